@@ -1,0 +1,28 @@
+// Subcommands of `waverley-bench` (one file per benchmark area), registered like the CLI's.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace waverley::bench {
+
+struct BenchEntry {
+  std::string name;
+  std::function<void(CLI::App&)> add;
+};
+
+std::vector<BenchEntry>& bench_registry();
+
+struct BenchRegistrar {
+  BenchRegistrar(std::string name, std::function<void(CLI::App&)> add) {
+    bench_registry().push_back({std::move(name), std::move(add)});
+  }
+};
+
+#define WAVERLEY_REGISTER_BENCH(name, fn) \
+  static const ::waverley::bench::BenchRegistrar waverley_bench_registrar_##fn{name, fn}
+
+}  // namespace waverley::bench

@@ -1,0 +1,99 @@
+// Mission wire types: vehicles, tasks with rewards, home (rendezvous), environment and planner
+// options. After parsing, every position is known both in WGS-84 and in local metres about home.
+#pragma once
+
+#include "waverley/protocol/geo.hpp"
+#include "waverley/protocol/vessel.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace waverley::protocol {
+
+inline constexpr int kProtocolVersion = 1;
+
+struct Position {
+  LatLon geo;
+  LocalPoint local;
+};
+
+enum class TaskKind { kWaypoint, kHold };
+
+struct Task {
+  std::string id;
+  Position position;
+  double reward = 0.0;
+  TaskKind kind = TaskKind::kWaypoint;
+  double hold_s = 0.0;  // kHold only: station-keeping duration
+};
+
+struct Vehicle {
+  std::string id;
+  Vessel vessel;
+  std::string vessel_ref;  // the preset or file name the vessel came from, if any
+  // Usable energy in this mission. Exactly one of budget_j / reserve_fraction is given in the
+  // file; after parsing budget_j is always set (capacity * (1 - reserve) when a reserve is given).
+  double budget_j = 0.0;
+  std::optional<double> reserve_fraction;
+  Position start;  // defaults to the mission home
+  std::optional<double> cruise_speed_mps;  // overrides vessel.control.cruise_speed_mps
+  double battery_capacity_j() const { return vessel.battery.capacity_j; }
+  double speed_mps() const { return cruise_speed_mps.value_or(vessel.control.cruise_speed_mps); }
+};
+
+// Wind is given as the direction it blows FROM (meteorological, degrees clockwise from north);
+// current as the direction it flows TO (oceanographic). Gust level is the standard deviation of
+// the wind speed about its mean.
+struct Environment {
+  double wind_speed_mps = 0.0;
+  double wind_from_deg = 0.0;
+  double gust_mps = 0.0;
+  double current_speed_mps = 0.0;
+  double current_to_deg = 0.0;
+  // Forecast uncertainty of the means (per Monte Carlo scenario draw).
+  double wind_speed_sigma = 0.2;      // sigma of the log of the wind-speed factor
+  double wind_direction_sigma_deg = 10.0;
+  double current_speed_sigma = 0.2;
+  double current_direction_sigma_deg = 10.0;
+};
+
+enum class TrajectoryMode { kPaper, kRealistic };
+enum class RiskMode { kExpected, kGaussian, kScenarios };
+
+struct RiskOptions {
+  RiskMode mode = RiskMode::kExpected;
+  double alpha = 0.05;  // max P(route energy > budget)
+};
+
+struct PlannerOptions {
+  TrajectoryMode mode = TrajectoryMode::kPaper;
+  int samples = 10000;   // Monte Carlo samples behind means/std/skew
+  int scenarios = 1000;  // stored scenario vectors per leg (<= samples)
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0 = hardware concurrency
+  double time_limit_s = 2.0;
+  RiskOptions risk;
+  // Supervisor thresholds carried with the plan (negative disables a check).
+  double delta_b = 0.5, delta_p = 0.85, delta_t = -1.0;
+  // Expected heading change at the start of a leg in realistic mode (unknown to a matrix entry:
+  // pi/2 is the mean turn for uniformly distributed incoming headings).
+  double expected_turn_rad = 1.5707963267948966;
+};
+
+struct Mission {
+  int version = kProtocolVersion;
+  std::string name;
+  LatLon home_geo;  // rendezvous; origin of the local frame
+  std::vector<Vehicle> vehicles;
+  std::vector<Task> tasks;
+  Environment environment;
+  PlannerOptions planner;
+};
+
+std::string_view to_string(TaskKind k);
+std::string_view to_string(TrajectoryMode m);
+std::string_view to_string(RiskMode m);
+
+}  // namespace waverley::protocol

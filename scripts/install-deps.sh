@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages waverley builds with, only those missing. Needs root or sudo.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
+  libcpp-httplib-dev nlohmann-json3-dev libgeographiclib-dev libsqlite3-dev
+  libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo_cmd=()
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+  echo "installing: ${missing[*]}" >&2
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Runs every test: installs missing Debian packages, configures and builds (Release), runs ctest.
+#   scripts/test.sh              Release build in build/
+#   scripts/test.sh --sanitize   AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+build_dir=build
+flags=(-DCMAKE_BUILD_TYPE=Release)
+if [[ "${1:-}" == "--sanitize" ]]; then
+  build_dir=build-asan
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DWAVERLEY_SANITIZE=ON -DWAVERLEY_BUILD_BENCH=OFF)
+fi
+[[ "${CI:-}" == "true" ]] && flags+=(-DWAVERLEY_WERROR=ON)
+cmake -S . -B "$build_dir" "${flags[@]}" >/dev/null
+cmake --build "$build_dir" -j "$(nproc)"
+ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"

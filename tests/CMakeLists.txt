@@ -1,0 +1,20 @@
+# One GoogleTest executable per module; test files are picked up by folder.
+function(waverley_test_suite name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main waverley_flags)
+  target_compile_definitions(${name} PRIVATE
+    WAVERLEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WAVERLEY_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    WAVERLEY_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+waverley_test_suite(protocol_tests protocol waverley_protocol)
+waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_identification
+                    waverley_optimisation)
+waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
+waverley_test_suite(cli_tests cli waverley_protocol)
