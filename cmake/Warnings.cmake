@@ -2,8 +2,11 @@
 # third-party headers (included as SYSTEM) do not trip -Werror.
 add_library(waverley_flags INTERFACE)
 target_compile_options(waverley_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                -Wnon-virtual-dtor -Wold-style-cast
-                                                )
+                                                -Wnon-virtual-dtor -Wold-style-cast)
+# GCC 12 reports false -Wrestrict on std::string concatenation at -O2+ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(waverley_flags INTERFACE -Wno-restrict)
+endif()
 if(WAVERLEY_WERROR)
   target_compile_options(waverley_flags INTERFACE -Werror)
 endif()

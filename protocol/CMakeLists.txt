@@ -10,7 +10,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUT=${PRESETS_CPP} "-DFILES=${VESSEL_PRESETS}"
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   DEPENDS ${VESSEL_PRESETS} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
-  COMMENT "Embedding vessel presets")
+  COMMENT "Embedding vessel presets"
+  VERBATIM)
 
 add_library(waverley_protocol STATIC ${PROTOCOL_SOURCES} ${PRESETS_CPP})
 target_include_directories(waverley_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

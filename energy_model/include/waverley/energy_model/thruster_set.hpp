@@ -43,12 +43,19 @@ class ThrusterSet {
   const std::vector<protocol::Thruster>& thrusters() const { return thrusters_; }
 
  private:
+  // Fixed-max-size (stack) types so that the per-call products never touch the heap.
+  using GainMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBoxQpSize, 3>;
+
+  // The optimal thrusts; `iterations` is 0 on the unconstrained fast path.
+  QpVector solve(const Eigen::Vector3d& tau, int* iterations) const;
+
   std::vector<protocol::Thruster> thrusters_;
   AllocationMode mode_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> T_;
   Eigen::Matrix3d Q_;
-  QpMatrix H_;                                  // 2 (W + T'QT)
-  Eigen::Matrix<double, Eigen::Dynamic, 3> K_;  // unconstrained f = K tau
+  QpMatrix H_;    // 2 (W + T'QT)
+  GainMatrix K_;  // unconstrained f = K tau = (W + T'QT)^-1 T'Q tau
+  GainMatrix G_;  // QP linear term g = G tau = -2 T'Q tau
   QpVector lo_, hi_;
 };
 

@@ -88,6 +88,9 @@ struct Mission {
   LatLon home_geo;  // rendezvous; origin of the local frame
   std::vector<Vehicle> vehicles;
   std::vector<Task> tasks;
+  // true: the tasks must be visited in the listed order (e.g. a survey pattern); the planner
+  // may still drop tasks the budget cannot reach, but never reorders.
+  bool ordered = false;
   Environment environment;
   PlannerOptions planner;
 };

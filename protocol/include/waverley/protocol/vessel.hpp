@@ -12,6 +12,8 @@
 
 namespace waverley::protocol {
 
+inline constexpr int kVesselVersion = 1;
+
 struct Hull {
   double mass_kg = 0.0;
   double x_g_m = 0.0;             // centre of gravity ahead of the body origin
@@ -115,6 +117,7 @@ struct Uncertainty {
 
 struct Vessel {
   std::string name;
+  std::string description;
   Hull hull;
   std::vector<Thruster> thrusters;
   AllocationConfig autopilot;

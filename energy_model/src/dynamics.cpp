@@ -1,0 +1,124 @@
+#include "waverley/energy_model/dynamics.hpp"
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <numbers>
+
+namespace waverley::energy {
+
+HullModel HullModel::from(const protocol::Hull& h) {
+  HullModel m;
+  m.m = h.mass_kg;
+  m.xg = h.x_g_m;
+  m.iz = h.inertia_z_kgm2;
+  m.xudot = h.x_udot;
+  m.yvdot = h.y_vdot;
+  m.yrdot = h.y_rdot;
+  m.nvdot = h.n_vdot;
+  m.nrdot = h.n_rdot;
+  m.xu = h.x_u;
+  m.yv = h.y_v;
+  m.yr = h.y_r;
+  m.nv = h.n_v;
+  m.nr = h.n_r;
+  m.xuu = h.x_uu;
+  m.yvv = h.y_vv;
+  m.nrr = h.n_rr;
+  return m;
+}
+
+Eigen::Matrix3d HullModel::mass_matrix() const {
+  Eigen::Matrix3d mass;
+  mass << m - xudot, 0.0, 0.0,        //
+      0.0, m - yvdot, m * xg - yrdot,  //
+      0.0, m * xg - nvdot, iz - nrdot;
+  return mass;
+}
+
+Vector3 HullModel::inertia_force(const Vector3& a) const {
+  return {(m - xudot) * a[0], (m - yvdot) * a[1] + (m * xg - yrdot) * a[2],
+          (m * xg - nvdot) * a[1] + (iz - nrdot) * a[2]};
+}
+
+Vector3 HullModel::coriolis_force(const Vector3& nu) const {
+  const double u = nu[0], v = nu[1], r = nu[2];
+  // Rigid body, linear-velocity-independent form: C_RB nu = [-m(v r + xg r^2), m u r, m xg u r].
+  const Vector3 rigid{-m * (v * r + xg * r * r), m * u * r, m * xg * u * r};
+  // Added mass (Fossen eq. 6.55 reduced to 3 DOF, symmetric cross term).
+  const double yr_sym = 0.5 * (yrdot + nvdot);
+  const Vector3 added{(yvdot * v + yr_sym * r) * r, -xudot * u * r,
+                      -(yvdot * v + yr_sym * r) * u + xudot * u * v};
+  return rigid + added;
+}
+
+Vector3 HullModel::damping_force(const Vector3& nu) const {
+  const double u = nu[0], v = nu[1], r = nu[2];
+  return {-(xu * u + xuu * std::abs(u) * u), -(yv * v + yr * r + yvv * std::abs(v) * v),
+          -(nv * v + nr * r + nrr * std::abs(r) * r)};
+}
+
+Vector3 current_in_body(double current_east, double current_north, double psi) {
+  const double c = std::cos(psi), s = std::sin(psi);
+  return {c * current_east + s * current_north, -s * current_east + c * current_north, 0.0};
+}
+
+namespace {
+// d/dt of the body-frame current at yaw rate r (the current is constant in the earth frame).
+Vector3 current_rate(const Vector3& nu_c, double r) { return {nu_c[1] * r, -nu_c[0] * r, 0.0}; }
+}  // namespace
+
+Vector3 required_force(const HullModel& hull, const Vector3& nu, const Vector3& nu_dot, double psi,
+                       double current_east, double current_north, const Vector3& tau_wind) {
+  const Vector3 nu_c = current_in_body(current_east, current_north, psi);
+  const Vector3 nu_r = nu - nu_c;
+  const Vector3 nu_r_dot = nu_dot - current_rate(nu_c, nu[2]);
+  return hull.inertia_force(nu_r_dot) + hull.coriolis_force(nu_r) + hull.damping_force(nu_r) -
+         tau_wind;
+}
+
+StateDerivative state_derivative(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,
+                                 const VesselState& state, const Vector3& tau,
+                                 const Vector3& tau_wind, double current_east,
+                                 double current_north) {
+  const double psi = state.eta[2];
+  const Vector3 nu_c = current_in_body(current_east, current_north, psi);
+  const Vector3 nu_r = state.nu - nu_c;
+  const Vector3 nu_r_dot =
+      mass_inverse * (tau + tau_wind - hull.coriolis_force(nu_r) - hull.damping_force(nu_r));
+  const double c = std::cos(psi), s = std::sin(psi);
+  StateDerivative d;
+  d.eta_dot = {c * state.nu[0] - s * state.nu[1], s * state.nu[0] + c * state.nu[1],
+               state.nu[2]};
+  d.nu_dot = nu_r_dot + current_rate(nu_c, state.nu[2]);
+  return d;
+}
+
+VesselState rk4_step(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,
+                     const VesselState& s0, const Vector3& tau, const Vector3& tau_wind,
+                     double current_east, double current_north, double dt) {
+  auto f = [&](const VesselState& s) {
+    return state_derivative(hull, mass_inverse, s, tau, tau_wind, current_east, current_north);
+  };
+  auto advance = [](const VesselState& s, const StateDerivative& d, double h) {
+    return VesselState{s.eta + h * d.eta_dot, s.nu + h * d.nu_dot};
+  };
+  const StateDerivative k1 = f(s0);
+  const StateDerivative k2 = f(advance(s0, k1, 0.5 * dt));
+  const StateDerivative k3 = f(advance(s0, k2, 0.5 * dt));
+  const StateDerivative k4 = f(advance(s0, k3, dt));
+  VesselState s1;
+  s1.eta = s0.eta + dt / 6.0 * (k1.eta_dot + 2.0 * k2.eta_dot + 2.0 * k3.eta_dot + k4.eta_dot);
+  s1.nu = s0.nu + dt / 6.0 * (k1.nu_dot + 2.0 * k2.nu_dot + 2.0 * k3.nu_dot + k4.nu_dot);
+  s1.eta[2] = wrap_angle(s1.eta[2]);
+  return s1;
+}
+
+double wrap_angle(double angle) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  double a = std::fmod(angle + std::numbers::pi, kTwoPi);
+  if (a <= 0.0) a += kTwoPi;
+  return a - std::numbers::pi;
+}
+
+}  // namespace waverley::energy

@@ -1,0 +1,155 @@
+#include "waverley/energy_model/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace waverley::energy {
+
+TrajectoryOptions TrajectoryOptions::from(const protocol::Vessel& vessel, double speed_mps,
+                                          const protocol::PlannerOptions& planner) {
+  TrajectoryOptions o;
+  o.mode = planner.mode;
+  o.speed_mps = speed_mps;
+  o.max_accel_mps2 = vessel.control.max_accel_mps2;
+  o.max_yaw_rate_rps = vessel.control.max_yaw_rate_rps;
+  o.max_yaw_accel_rps2 = vessel.control.max_yaw_accel_rps2;
+  o.arrival_radius_m = vessel.control.arrival_radius_m;
+  o.expected_turn_rad = planner.expected_turn_rad;
+  return o;
+}
+
+bool TrajectoryOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(speed_mps > 0.0)) return fail("speed_mps must be positive");
+  if (!(time_step_s > 0.0)) return fail("time_step_s must be positive");
+  if (mode == protocol::TrajectoryMode::kRealistic) {
+    if (!(max_accel_mps2 > 0.0)) return fail("max_accel_mps2 must be positive");
+    if (!(max_yaw_rate_rps > 0.0)) return fail("max_yaw_rate_rps must be positive");
+    if (!(max_yaw_accel_rps2 > 0.0)) return fail("max_yaw_accel_rps2 must be positive");
+    if (!(arrival_radius_m >= 0.0)) return fail("arrival_radius_m must be non-negative");
+    if (!(expected_turn_rad >= 0.0 && expected_turn_rad <= 3.141592653589794)) {
+      return fail("expected_turn_rad must be in [0, pi]");
+    }
+  }
+  return true;
+}
+
+namespace {
+
+// Appends one time step, merging it into the previous state when identical.
+void push_step(Trajectory& t, const ReferenceState& s) {
+  ++t.steps;
+  t.duration_s += s.duration_s;
+  if (!t.states.empty()) {
+    ReferenceState& last = t.states.back();
+    if (last.nu == s.nu && last.nu_dot == s.nu_dot && last.psi == s.psi && last.mode == s.mode) {
+      last.duration_s += s.duration_s;
+      return;
+    }
+  }
+  t.states.push_back(s);
+}
+
+// A rest-to-rest move of length `distance` with rate limit v_max and acceleration limit a_max
+// (trapezoidal, or triangular when too short to reach v_max). Returns {rate, acceleration} at t.
+struct Profile {
+  double distance, v_peak, a, t_ramp, t_total;
+  Profile(double d, double v_max, double a_max) : distance(d), a(a_max) {
+    v_peak = std::min(v_max, std::sqrt(d * a_max));
+    t_ramp = v_peak / a_max;
+    const double cruise = v_peak > 0.0 ? (d - v_peak * t_ramp) / v_peak : 0.0;
+    t_total = 2.0 * t_ramp + std::max(0.0, cruise);
+  }
+  void at(double t, double& rate, double& accel) const {
+    if (t < t_ramp) {
+      rate = a * t;
+      accel = a;
+    } else if (t > t_total - t_ramp) {
+      rate = a * (t_total - t);
+      accel = -a;
+    } else {
+      rate = v_peak;
+      accel = 0.0;
+    }
+  }
+};
+
+// Samples a profile at the mid-point of each step; the last step is shortened to end exactly.
+template <typename MakeState>
+void sample_profile(Trajectory& t, const Profile& p, double dt, MakeState make) {
+  for (double t0 = 0.0; t0 < p.t_total - 1e-12; t0 += dt) {
+    const double h = std::min(dt, p.t_total - t0);
+    double rate = 0.0, accel = 0.0;
+    p.at(t0 + 0.5 * h, rate, accel);
+    ReferenceState s = make(rate, accel);
+    s.duration_s = h;
+    push_step(t, s);
+  }
+}
+
+}  // namespace
+
+Trajectory leg_trajectory(protocol::LocalPoint from, protocol::LocalPoint to,
+                          const TrajectoryOptions& o) {
+  Trajectory t;
+  const double dx = to.east_m - from.east_m, dy = to.north_m - from.north_m;
+  const double length = std::hypot(dx, dy);
+  if (length == 0.0) return t;
+  const double psi = std::atan2(dy, dx);
+
+  if (o.mode == protocol::TrajectoryMode::kPaper) {
+    ReferenceState s;
+    s.nu = {o.speed_mps, 0.0, 0.0};
+    s.psi = psi;
+    s.duration_s = length / o.speed_mps;
+    push_step(t, s);
+    t.length_m = length;
+    return t;
+  }
+
+  // Turn in place onto the leg heading; the turn ends exactly on psi.
+  if (o.expected_turn_rad > 0.0) {
+    const Profile turn(o.expected_turn_rad, o.max_yaw_rate_rps, o.max_yaw_accel_rps2);
+    double turned = 0.0;
+    sample_profile(t, turn, o.time_step_s, [&](double rate, double accel) {
+      ReferenceState s;
+      s.nu = {0.0, 0.0, rate};
+      s.nu_dot = {0.0, 0.0, accel};
+      // Heading at the step's mid-point: start heading plus the angle turned so far.
+      s.psi = psi - o.expected_turn_rad + turned + 0.5 * rate * o.time_step_s;
+      turned += rate * o.time_step_s;
+      return s;
+    });
+  }
+
+  // Surge from rest to rest, stopping on the radius of acceptance.
+  const double distance = std::max(0.0, length - o.arrival_radius_m);
+  if (distance > 0.0) {
+    const Profile surge(distance, o.speed_mps, o.max_accel_mps2);
+    sample_profile(t, surge, o.time_step_s, [&](double speed, double accel) {
+      ReferenceState s;
+      s.nu = {speed, 0.0, 0.0};
+      s.nu_dot = {accel, 0.0, 0.0};
+      s.psi = psi;
+      return s;
+    });
+  }
+  t.length_m = distance;
+  return t;
+}
+
+Trajectory hold_trajectory(double psi, double duration_s) {
+  Trajectory t;
+  if (duration_s <= 0.0) return t;
+  ReferenceState s;
+  s.psi = psi;
+  s.duration_s = duration_s;
+  s.mode = AllocationMode::kDynamicPositioning;
+  push_step(t, s);
+  return t;
+}
+
+}  // namespace waverley::energy

@@ -1,0 +1,37 @@
+// Pieces of mission parsing shared by the native and the GeoJSON readers.
+#pragma once
+
+#include "waverley/protocol/json_reader.hpp"
+#include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/mission_io.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace waverley::protocol::detail {
+
+// {"lat", "lon"} with range checks.
+LatLon parse_latlon(ObjectReader& o);
+// Projects a WGS-84 point; errors (far outside the home's UTM zone) name `path`.
+Position make_position(LatLon geo, const LocalFrame& frame, const std::string& path);
+// {"lat", "lon"} or {"east_m", "north_m"} (local metres about home).
+Position parse_position(const JsonReader& r, const LocalFrame& frame);
+
+// Reads "reward", "kind" and "hold_s" of a task from `o` (the caller reads id and position).
+void parse_task_details(ObjectReader& o, Task& task);
+// Unique task ids, none "home"; id_paths[i] is the pointer of tasks[i]'s id.
+void check_task_ids(const std::vector<Task>& tasks, const std::vector<std::string>& id_paths);
+
+// `vehicles` may be absent (then options.default_vessel supplies one vehicle, or the error
+// names `missing_path`).
+std::vector<Vehicle> parse_vehicles(const std::optional<JsonReader>& vehicles,
+                                    const std::string& missing_path, const LocalFrame& frame,
+                                    const MissionParseOptions& options);
+Environment parse_environment(const JsonReader& r);
+PlannerOptions parse_planner(const JsonReader& r);
+void check_version(const JsonReader& r);
+
+Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions& options);
+
+}  // namespace waverley::protocol::detail

@@ -1,0 +1,58 @@
+#include "tour.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace waverley::solver::internal {
+
+Tour::Tour(const Model& model) {
+  routes.resize(model.num_vehicles());
+  route_of.assign(model.num_nodes(), -1);
+  for (int v = 0; v < model.num_vehicles(); ++v) {
+    routes[v].cost = model.vehicle(v).usable ? model.RouteCost(v, {}) : 0.0;
+  }
+  Recount();
+}
+
+void Tour::SetRoute(const Model& model, int v, std::vector<int> nodes) {
+  Route& r = routes[v];
+  for (int i : r.nodes) route_of[i] = -1;
+  r.nodes = std::move(nodes);
+  r.reward = 0.0;
+  for (int i : r.nodes) {
+    route_of[i] = v;
+    r.reward += model.Reward(i);
+  }
+  r.cost = model.vehicle(v).usable ? model.RouteCost(v, r.nodes) : 0.0;
+  Recount();
+}
+
+void Tour::Recount() {
+  reward = 0.0;
+  cost = 0.0;
+  for (const auto& r : routes) {
+    reward += r.reward;
+    cost += r.cost;
+  }
+}
+
+bool Tour::BetterThan(const Tour& other) const {
+  if (RewardGreater(reward, other.reward)) return true;
+  if (RewardGreater(other.reward, reward)) return false;
+  return cost < other.cost - 1e-9 * (1.0 + std::abs(other.cost));
+}
+
+std::uint64_t Tour::Fingerprint() const {
+  std::uint64_t h = 0;
+  for (size_t i = 0; i < route_of.size(); ++i) {
+    if (route_of[i] < 0) continue;
+    std::uint64_t x = (static_cast<std::uint64_t>(i) << 8) ^ 0x9E3779B97F4A7C15ULL;
+    x ^= x >> 31;
+    x *= 0xBF58476D1CE4E5B9ULL;
+    x ^= x >> 29;
+    h += x;  // sum: independent of which route holds the node (identical vehicles are symmetric)
+  }
+  return h;
+}
+
+}  // namespace waverley::solver::internal

@@ -1,0 +1,39 @@
+// A solution under search: the free part of every route plus who visits what.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "model.hpp"
+
+namespace waverley::solver::internal {
+
+struct Route {
+  std::vector<int> nodes;  // customers only, between the vehicle's (prefix) start and its end
+  double cost = 0.0;
+  double reward = 0.0;
+};
+
+class Tour {
+ public:
+  Tour() = default;
+  explicit Tour(const Model& model);
+
+  std::vector<Route> routes;
+  std::vector<int> route_of;  // per node: vehicle index, or -1 when not visited
+  double reward = 0.0;
+  double cost = 0.0;
+
+  // Replace route v's nodes (cost recomputed from the matrix) and update bookkeeping.
+  void SetRoute(const Model& model, int v, std::vector<int> nodes);
+  void Recount();
+  // Lexicographic objective: more reward, then less total cost.
+  bool BetterThan(const Tour& other) const;
+  // Order-independent fingerprint of the visited set per route (elite pool duplicates).
+  std::uint64_t Fingerprint() const;
+};
+
+// Rewards compared with a small tolerance so that summation order does not matter.
+inline bool RewardGreater(double a, double b) { return a > b + 1e-9 * (1.0 + b); }
+
+}  // namespace waverley::solver::internal
