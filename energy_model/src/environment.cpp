@@ -43,9 +43,15 @@ EnvironmentState EnvironmentState::with_wind_speed(double speed) const {
 Vector3 wind_load(const protocol::Hull& hull, const EnvironmentState& env, double psi,
                   const Vector3& nu, const WindCoefficients& c) {
   const double cs = std::cos(psi), sn = std::sin(psi);
+  return wind_load_body(hull, cs * env.wind_east + sn * env.wind_north,
+                        -sn * env.wind_east + cs * env.wind_north, nu, c);
+}
+
+Vector3 wind_load_body(const protocol::Hull& hull, double air_x, double air_y, const Vector3& nu,
+                       const WindCoefficients& c) {
   // Relative air velocity in the body frame.
-  const double wx = cs * env.wind_east + sn * env.wind_north - nu[0];
-  const double wy = -sn * env.wind_east + cs * env.wind_north - nu[1];
+  const double wx = air_x - nu[0];
+  const double wy = air_y - nu[1];
   const double speed2 = wx * wx + wy * wy;
   if (speed2 == 0.0) return Vector3::Zero();
   const double speed = std::sqrt(speed2);

@@ -37,6 +37,10 @@ struct EnvironmentState {
 // windage centre lies aft of midships.
 Vector3 wind_load(const protocol::Hull& hull, const EnvironmentState& env, double psi,
                   const Vector3& nu, const WindCoefficients& c = {});
+// The same from the air velocity already in the body frame (wx, wy over ground): the Monte
+// Carlo loop rotates the wind once per state and scales it per gust node.
+Vector3 wind_load_body(const protocol::Hull& hull, double air_x, double air_y, const Vector3& nu,
+                       const WindCoefficients& c = {});
 
 // Gauss-Hermite nodes for E[f(V + g)], g ~ N(0, s^2): speeds V + s*{-sqrt3, 0, sqrt3} with
 // weights {1/6, 2/3, 1/6}; exact for polynomials up to degree 5, so the mean of the quadratic

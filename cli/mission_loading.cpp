@@ -1,0 +1,55 @@
+#include "mission_loading.hpp"
+
+#include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission_io.hpp"
+
+#include <filesystem>
+
+namespace waverley::cli {
+
+void MissionArguments::add_to(CLI::App& c) {
+  c.add_option("--mission", mission_path, "Mission file: native JSON or GeoJSON FeatureCollection")
+      ->required();
+  c.add_option("--vessel", vessel,
+               "Vessel preset (waverley-asv, otter) or JSON file; supplies the vehicle when the "
+               "mission lists none");
+  c.add_option("--budget", budget_j,
+               "Energy budget (J) of the --vessel vehicle (default: battery minus 20 % reserve)");
+  c.add_option("--samples", samples, "Monte Carlo samples behind each leg's mean/std/skewness")
+      ->check(CLI::PositiveNumber);
+  c.add_option("--scenarios", scenarios, "Scenario vectors kept per leg (<= samples)")
+      ->check(CLI::NonNegativeNumber);
+  c.add_option("--mode", mode, "Trajectory model: paper (constant speed) or realistic")
+      ->check(CLI::IsMember({"paper", "realistic"}));
+  c.add_option("--seed", seed, "Random seed of the Monte Carlo draws");
+  c.add_option("--threads", threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+protocol::Vessel load_vessel(const std::string& ref) {
+  return protocol::parse_vessel(protocol::default_vessel_resolver(".")(ref));
+}
+
+protocol::Mission MissionArguments::load() const {
+  protocol::MissionParseOptions options;
+  const auto dir = std::filesystem::path(mission_path).parent_path().string();
+  options.resolve_vessel = protocol::default_vessel_resolver(dir.empty() ? "." : dir);
+  if (!vessel.empty()) options.default_vessel = load_vessel(vessel);
+  options.default_budget_j = budget_j;
+  protocol::Mission mission = protocol::parse_mission(protocol::read_json_file(mission_path), options);
+  protocol::PlannerOptions& p = mission.planner;
+  if (samples) p.samples = *samples;
+  if (scenarios) p.scenarios = *scenarios;
+  if (p.scenarios > p.samples) {
+    throw Error(ErrorCode::kInvalidField, "expected at most --samples (" +
+                                              std::to_string(p.samples) + ")",
+                "--scenarios");
+  }
+  if (threads) p.threads = *threads;
+  if (seed) p.seed = *seed;
+  if (mode) p.mode = *mode == "realistic" ? protocol::TrajectoryMode::kRealistic
+                                          : protocol::TrajectoryMode::kPaper;
+  return mission;
+}
+
+}  // namespace waverley::cli

@@ -1,0 +1,31 @@
+// Loading a mission for a CLI command: the mission file (native JSON or GeoJSON), an optional
+// --vessel (a preset name or a JSON file) that supplies the vehicle when the file has none, and
+// command-line overrides of the mission's planner options.
+#pragma once
+
+#include "waverley/protocol/mission.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+namespace waverley::cli {
+
+struct MissionArguments {
+  std::string mission_path;
+  std::string vessel;  // preset name or file; empty: the mission's own vehicles
+  std::optional<double> budget_j;
+  std::optional<int> samples, scenarios, threads;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> mode;  // paper | realistic
+
+  // Adds --mission, --vessel, --budget, --samples, --scenarios, --mode, --seed, --threads.
+  void add_to(CLI::App& command);
+  protocol::Mission load() const;
+};
+
+// A vessel from a preset name ("waverley-asv") or a JSON file.
+protocol::Vessel load_vessel(const std::string& ref);
+
+}  // namespace waverley::cli
