@@ -62,16 +62,19 @@ Bound Bound::at_most(double hi) {
   return {-kInf, hi, false, false, "a number <= " + format_number(hi)};
 }
 Bound Bound::closed(double lo, double hi) {
-  return {lo, hi, false, false, "a number in [" + format_number(lo) + ", " + format_number(hi) + "]"};
+  return {lo, hi, false, false,
+          "a number in [" + format_number(lo) + ", " + format_number(hi) + "]"};
 }
 Bound Bound::open(double lo, double hi) {
   return {lo, hi, true, true, "a number in (" + format_number(lo) + ", " + format_number(hi) + ")"};
 }
 Bound Bound::closed_open(double lo, double hi) {
-  return {lo, hi, false, true, "a number in [" + format_number(lo) + ", " + format_number(hi) + ")"};
+  return {lo, hi, false, true,
+          "a number in [" + format_number(lo) + ", " + format_number(hi) + ")"};
 }
 Bound Bound::open_closed(double lo, double hi) {
-  return {lo, hi, true, false, "a number in (" + format_number(lo) + ", " + format_number(hi) + "]"};
+  return {lo, hi, true, false,
+          "a number in (" + format_number(lo) + ", " + format_number(hi) + "]"};
 }
 
 bool Bound::contains(double x) const {
@@ -173,7 +176,18 @@ bool ObjectReader::has(std::string_view key) const { return j_->contains(key); }
 
 JsonReader ObjectReader::required(std::string_view key) {
   auto value = optional(key);
-  if (!value) throw_missing(field_path(key));
+  if (!value) {
+    // A misspelt required key shows up as "missing": point at the likely culprit.
+    std::string message = "missing required field";
+    for (const auto& item : j_->items()) {
+      if (used_.count(item.key())) continue;
+      if (edit_distance(item.key(), key) <= std::max<std::size_t>(1, key.size() / 3)) {
+        message += " (is \"" + item.key() + "\" a misspelling?)";
+        break;
+      }
+    }
+    throw Error(ErrorCode::kMissingField, message, field_path(key));
+  }
   return *value;
 }
 

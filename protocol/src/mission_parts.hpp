@@ -32,6 +32,14 @@ Environment parse_environment(const JsonReader& r);
 PlannerOptions parse_planner(const JsonReader& r);
 void check_version(const JsonReader& r);
 
+// The two document formats (see mission_io.hpp); parse_mission picks one by the "type" member.
+Mission parse_native_mission(const JsonReader& root, const MissionParseOptions& options);
 Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions& options);
+
+// The vehicle, environment and planner parts of to_json(Mission), shared by both writers.
+nlohmann::json vehicles_to_json(const std::vector<Vehicle>& vehicles);
+nlohmann::json environment_to_json(const Environment& e);
+nlohmann::json planner_to_json(const PlannerOptions& p);
+nlohmann::json latlon_to_json(LatLon p);
 
 }  // namespace waverley::protocol::detail

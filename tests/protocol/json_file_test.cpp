@@ -1,0 +1,73 @@
+// Files: missing, unreadable and malformed files give errors naming the file; vessel files are
+// found relative to the mission file.
+#include "protocol_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace waverley::protocol::test {
+namespace {
+
+TEST(ReadJsonFile, MissingFile) {
+  EXPECT_TRUE(fails_with([] { read_json_file("/nonexistent/mission.json"); }, ErrorCode::kNotFound,
+                         "", "/nonexistent/mission.json"));
+}
+
+TEST(ReadJsonFile, Directory) {
+  const auto dir = scratch_dir();
+  EXPECT_TRUE(fails_with([&] { read_json_file(dir.string()); }, ErrorCode::kNotFound, "",
+                         "is a directory"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReadJsonFile, SyntaxErrorGivesLineAndColumn) {
+  const auto dir = scratch_dir();
+  const auto file = dir / "bad.json";
+  std::ofstream(file) << "{\n  \"version\": 1,\n  \"tasks\": [,]\n}\n";
+  try {
+    read_json_file(file.string());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kParseError);
+    EXPECT_NE(e.message().find("bad.json"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("line 3"), std::string::npos) << e.message();
+    EXPECT_EQ(e.message().find("[json.exception"), std::string::npos) << e.message();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReadMissionFile, VesselFileRelativeToMission) {
+  const auto dir = scratch_dir();
+  json boat = default_vessel_resolver()("waverley-asv");
+  boat["name"] = "asv-variant";
+  boat["hotel"]["mean_w"] = 30.0;
+  std::filesystem::create_directories(dir / "vessels");
+  std::ofstream(dir / "vessels" / "variant.json") << boat.dump(2);
+  json mission = native_mission();
+  mission["vehicles"][0]["vessel"] = "vessels/variant.json";
+  std::ofstream(dir / "mission.json") << mission.dump(2);
+
+  const Mission m = read_mission_file((dir / "mission.json").string());
+  EXPECT_EQ(m.vehicles[0].vessel.name, "asv-variant");
+  EXPECT_DOUBLE_EQ(m.vehicles[0].vessel.hotel.mean_w, 30.0);
+  EXPECT_EQ(m.vehicles[0].vessel_ref, "vessels/variant.json");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReadMissionFile, ErrorInReferencedVesselNamesBothDocuments) {
+  const auto dir = scratch_dir();
+  json boat = default_vessel_resolver()("waverley-asv");
+  boat["hull"]["mass_kg"] = -1;
+  std::ofstream(dir / "broken.json") << boat.dump();
+  json mission = native_mission();
+  mission["vehicles"][0]["vessel"] = "broken.json";
+  std::ofstream(dir / "mission.json") << mission.dump();
+  EXPECT_TRUE(fails_with([&] { read_mission_file((dir / "mission.json").string()); },
+                         ErrorCode::kInvalidField, "/vehicles/0/vessel",
+                         "in vessel \"broken.json\": /hull/mass_kg: expected a positive number"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace waverley::protocol::test
