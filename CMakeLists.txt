@@ -33,6 +33,7 @@ pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 add_subdirectory(protocol)
 add_subdirectory(energy_model)
 add_subdirectory(solver)
+add_subdirectory(planner)
 add_subdirectory(cli)
 
 if(WAVERLEY_BUILD_TESTS)

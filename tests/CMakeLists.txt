@@ -17,4 +17,5 @@ waverley_test_suite(protocol_tests protocol waverley_protocol)
 waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_identification
                     waverley_optimisation)
 waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
+waverley_test_suite(planner_tests planner waverley_planner)
 waverley_test_suite(cli_tests cli waverley_protocol)
