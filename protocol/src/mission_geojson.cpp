@@ -143,7 +143,8 @@ Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions&
     ignore_annotations(p, properties.json());
     p.finish();
     m.tasks.push_back(std::move(task));
-    task_points.push_back({geo, json_pointer_append(feature.path(), "geometry")});
+    task_points.push_back(
+        {geo, json_pointer_append(json_pointer_append(feature.path(), "geometry"), "coordinates")});
   }
   if (!home) {
     throw Error(ErrorCode::kMissingField,

@@ -7,6 +7,7 @@
 #include <GeographicLib/Constants.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -88,10 +89,25 @@ LatLon parse_latlon(ObjectReader& o) {
 }
 
 Position make_position(LatLon geo, const LocalFrame& frame, const std::string& path) {
+  Position p{geo, {}};
   try {
-    return {geo, frame.to_local(geo)};
+    p.local = frame.to_local(geo);
   } catch (const GeographicLib::GeographicErr& e) {
     throw_invalid(path, std::string("cannot project about the mission home: ") + e.what());
+  }
+  check_mission_radius(p.local, path);
+  return p;
+}
+
+void check_mission_radius(LocalPoint p, const std::string& path) {
+  // Far beyond any small-vehicle mission, and where a forced-zone UTM frame stops being a
+  // sensible local frame; usually swapped latitude/longitude or a sign slip.
+  const double d = std::hypot(p.east_m, p.north_m);
+  if (!(d <= kMaxMissionRadiusM)) {
+    std::ostringstream out;
+    out << "is " << std::round(d / 1000.0) << " km from the mission home; positions must be "
+        << "within " << kMaxMissionRadiusM / 1000.0 << " km (latitude and longitude swapped?)";
+    throw_invalid(path, out.str());
   }
 }
 
@@ -106,6 +122,7 @@ Position parse_position(const JsonReader& r, const LocalFrame& frame) {
   if (local) {
     p.local.east_m = o.number("east_m");
     p.local.north_m = o.number("north_m");
+    check_mission_radius(p.local, r.path());
     try {
       p.geo = frame.to_latlon(p.local);
     } catch (const GeographicLib::GeographicErr& e) {
@@ -121,7 +138,8 @@ Position parse_position(const JsonReader& r, const LocalFrame& frame) {
 void parse_task_details(ObjectReader& o, Task& task) {
   task.reward = o.number("reward", Bound::non_negative());
   if (const auto kind = o.optional("kind")) {
-    task.kind = kind->choice<TaskKind>({{"waypoint", TaskKind::kWaypoint}, {"hold", TaskKind::kHold}});
+    task.kind =
+        kind->choice<TaskKind>({{"waypoint", TaskKind::kWaypoint}, {"hold", TaskKind::kHold}});
   }
   const auto hold = o.optional("hold_s");
   if (task.kind == TaskKind::kHold) {
@@ -198,9 +216,10 @@ Environment parse_environment(const JsonReader& r) {
     env.current_to_deg = c.number_or("to_deg", 0.0, Bound::closed(0.0, 360.0));
     c.finish();
   }
-  env.wind_speed_sigma = o.number_or("wind_speed_sigma", env.wind_speed_sigma, Bound::non_negative());
-  env.wind_direction_sigma_deg = o.number_or("wind_direction_sigma_deg",
-                                             env.wind_direction_sigma_deg, Bound::closed(0, 180));
+  env.wind_speed_sigma =
+      o.number_or("wind_speed_sigma", env.wind_speed_sigma, Bound::non_negative());
+  env.wind_direction_sigma_deg =
+      o.number_or("wind_direction_sigma_deg", env.wind_direction_sigma_deg, Bound::closed(0, 180));
   env.current_speed_sigma =
       o.number_or("current_speed_sigma", env.current_speed_sigma, Bound::non_negative());
   env.current_direction_sigma_deg = o.number_or(
@@ -250,10 +269,10 @@ PlannerOptions parse_planner(const JsonReader& r) {
 
 void check_version(const JsonReader& r) {
   if (r.integer(-1000000, 1000000) != kProtocolVersion) {
-    throw Error(ErrorCode::kUnsupported,
-                "unsupported version (this build reads version " +
-                    std::to_string(kProtocolVersion) + ")",
-                r.path());
+    throw Error(
+        ErrorCode::kUnsupported,
+        "unsupported version (this build reads version " + std::to_string(kProtocolVersion) + ")",
+        r.path());
   }
 }
 

@@ -13,7 +13,12 @@ namespace waverley::protocol::detail {
 
 // {"lat", "lon"} with range checks.
 LatLon parse_latlon(ObjectReader& o);
-// Projects a WGS-84 point; errors (far outside the home's UTM zone) name `path`.
+// Positions farther than this from home are rejected (see check_mission_radius).
+inline constexpr double kMaxMissionRadiusM = 100'000.0;
+void check_mission_radius(LocalPoint p, const std::string& path);
+
+// Projects a WGS-84 point; errors (cannot project, or farther than kMaxMissionRadiusM from
+// home) name `path`.
 Position make_position(LatLon geo, const LocalFrame& frame, const std::string& path);
 // {"lat", "lon"} or {"east_m", "north_m"} (local metres about home).
 Position parse_position(const JsonReader& r, const LocalFrame& frame);

@@ -71,3 +71,21 @@ TEST(ReadMissionFile, ErrorInReferencedVesselNamesBothDocuments) {
 
 }  // namespace
 }  // namespace waverley::protocol::test
+
+namespace waverley::protocol::test {
+namespace {
+
+TEST(ReadJsonFile, DuplicateKeyNamedByPointer) {
+  const auto dir = scratch_dir();
+  const auto file = dir / "dup.json";
+  std::ofstream(file) << R"({"version": 1, "tasks": [{"id": "a"}, 3, [1, {"x": 0}],
+    {"id": "b", "reward": 1, "nested": {"reward": 2}, "reward": 9}]})";
+  EXPECT_TRUE(fails_with([&] { read_json_file(file.string()); }, ErrorCode::kParseError,
+                         "/tasks/3/reward", "key given twice"));
+  std::ofstream(file) << R"({"a": {"k": 1}, "b": [{"k": 1}, {"k": 2}], "c": {"k": {"k": 3}}})";
+  EXPECT_NO_THROW(read_json_file(file.string()));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace waverley::protocol::test

@@ -19,7 +19,8 @@
 //     }],
 //     "tasks": [{
 //       "id": "t1",                                   unique, not "home"
-//       "position": {"lat", "lon"} | {"east_m", "north_m"},  local metres about home (UTM grid)
+//       "position": {"lat", "lon"} | {"east_m", "north_m"},  local metres about home (UTM grid);
+//                                                   within 100 km of home
 //       "reward": 5,                                  >= 0
 //       "kind": "waypoint" | "hold",                  optional, default "waypoint"
 //       "hold_s": 30                                  required for "hold", forbidden otherwise
@@ -99,7 +100,8 @@ nlohmann::json to_json(const Mission& m);
 nlohmann::json to_geojson(const Mission& m);
 
 // Reads a file and parses it as JSON; errors (kNotFound, kParseError) name the file, and a
-// parse error its line and column.
+// parse error its line and column. A key repeated within one object is a kParseError whose
+// field() is its pointer (JSON parsers silently keep one of the two values).
 nlohmann::json read_json_file(const std::string& path);
 
 // read_json_file + parse_mission; without a resolver in `options`, vessel files are looked up
