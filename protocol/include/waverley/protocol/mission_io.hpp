@@ -29,7 +29,9 @@
 //     "environment": {"wind": {"speed_mps", "from_deg", "gust_mps"},
 //                     "current": {"speed_mps", "to_deg"},
 //                     "wind_speed_sigma", "wind_direction_sigma_deg",
-//                     "current_speed_sigma", "current_direction_sigma_deg"},  all optional
+//                     "current_speed_sigma", "current_direction_sigma_deg"},  all optional;
+//                     directions in degrees from north (the UTM grid north of the local
+//                     frame differs by the meridian convergence, 0.12 deg at the trial datum)
 //     "planner": {"mode": "paper" | "realistic", "samples", "scenarios", "seed", "threads",
 //                 "time_limit_s", "risk": {"mode": "expected" | "gaussian" | "scenarios",
 //                 "alpha"}, "delta_b", "delta_p", "delta_t", "expected_turn_rad"}  all optional
