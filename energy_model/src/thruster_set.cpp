@@ -4,6 +4,7 @@
 #include "waverley/protocol/error.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -75,13 +76,24 @@ ThrusterSet::ThrusterSet(const protocol::Vessel& vessel, AllocationMode mode)
   const GainMatrix TtQ = T_.transpose() * Q_;
   K_ = A.llt().solve(TtQ);
   G_ = -2.0 * TtQ;
+
+  // Exact tracking: minimise f'Wf subject to T f = P tau (P the Q-orthogonal projection onto the
+  // range of T). With S = W^-1/2 and R = Q^1/2: f = S (R T S)^+ R tau.
+  QpVector s_diag(n);
+  for (int i = 0; i < n; ++i) s_diag(i) = 1.0 / std::sqrt(W(i, i));
+  const Eigen::Vector3d r_diag = Q_.diagonal().cwiseSqrt();
+  const Eigen::MatrixXd scaled = r_diag.asDiagonal() * T_ * s_diag.asDiagonal();
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(scaled);
+  rank_ = static_cast<int>(cod.rank());
+  const Eigen::MatrixXd pinv = cod.pseudoInverse();
+  K_exact_ = s_diag.asDiagonal() * pinv * r_diag.asDiagonal();
 }
 
-QpVector ThrusterSet::solve(const Eigen::Vector3d& tau, int* iterations) const {
+QpVector ThrusterSet::qp_thrust(const Eigen::Vector3d& tau, int* iterations) const {
   QpVector f;
   f.noalias() = K_ * tau;
   if (within_bounds(f, lo_, hi_)) {
-    *iterations = 0;
+    if (iterations != nullptr) *iterations = 0;
     return f;
   }
   QpVector g;
@@ -90,8 +102,43 @@ QpVector ThrusterSet::solve(const Eigen::Vector3d& tau, int* iterations) const {
   // itself, at the cost of another factorisation).
   const QpVector x0 = f.cwiseMax(lo_).cwiseMin(hi_);
   BoxQpResult qp = solve_box_qp(H_, g, lo_, hi_, &x0);
-  *iterations = qp.iterations;
+  if (iterations != nullptr) *iterations = qp.iterations;
   return qp.x;
+}
+
+QpVector ThrusterSet::solve(const Eigen::Vector3d& tau, int* iterations) const {
+  QpVector f;
+  f.noalias() = K_exact_ * tau;
+  if (within_bounds(f, lo_, hi_)) {
+    *iterations = 0;
+    return f;
+  }
+  // Some thruster would exceed its limit. With as many independent directions as thrusters the
+  // exact solution is unique, so tau is unattainable and the finite-Q QP shares the shortfall.
+  int qp_iterations = 0;
+  const QpVector plain = qp_thrust(tau, &qp_iterations);
+  *iterations = qp_iterations;
+  if (rank_ >= size()) return plain;
+
+  // Over-actuated: other thrusters may still make up for the saturated ones. Emulate the PID
+  // integrator: raise the demand by the remaining error until the achieved force matches.
+  // The attainable part of tau (its projection onto the range of T).
+  const Eigen::Vector3d target = T_ * (K_exact_ * tau);
+  const double tolerance = 1e-10 * (1.0 + target.norm());
+  Eigen::Vector3d demand = tau;
+  QpVector current = plain;
+  double error = (target - T_ * current).norm();
+  for (int k = 0; k < 20 && error > tolerance; ++k) {
+    demand += target - T_ * current;
+    int more = 0;
+    const QpVector next = qp_thrust(demand, &more);
+    *iterations += more;
+    const double next_error = (target - T_ * next).norm();
+    if (!(next_error < 0.5 * error)) break;  // not converging: tau is not attainable
+    current = next;
+    error = next_error;
+  }
+  return error <= tolerance ? current : plain;
 }
 
 QpVector ThrusterSet::allocate_thrust(const Eigen::Vector3d& tau) const {

@@ -2,8 +2,17 @@
 // (Handbook of Marine Craft Hydrodynamics and Motion Control, ch. 12):
 //   minimise f'Wf + s'Qs  subject to  T f = tau + s,  f_min <= f <= f_max
 // T's column i is [cos a_i, sin a_i, l_x,i sin a_i - l_y,i cos a_i]. Substituting s = T f - tau
-// leaves a box-constrained QP in f, solved exactly by solve_box_qp. The unconstrained solution is a
-// fixed linear map of tau, precomputed, so the common unsaturated case costs one 3x3 product.
+// leaves a box-constrained QP in f, solved exactly by solve_box_qp.
+//
+// The energy model and the simulator need the force the vessel really gets. With a finite slack
+// weight the QP under-delivers every demand by s = O(W/Q) (about 5e-3 N of a 20 N surge demand
+// for the trial ASV); on the vessel the PID integrators remove that steady error by raising the
+// demand. allocate() therefore returns the Q -> infinity limit of the QP: when tau is attainable
+// within the thrust limits, T f = tau exactly (minimum f'Wf among the exact solutions; only the
+// part of tau in the range of T when T is rank deficient, e.g. sway for two fixed propellers);
+// when it is not, the finite-Q QP decides how the shortfall is shared. The unsaturated exact
+// solution is a fixed linear map of tau, precomputed, so the common case costs one 3x3 product.
+// qp_thrust() is the plain finite-Q QP (what the onboard allocator computes in one tick).
 #pragma once
 
 #include "waverley/energy_model/box_qp.hpp"
@@ -18,10 +27,10 @@ namespace waverley::energy {
 enum class AllocationMode { kAutopilot, kDynamicPositioning };
 
 struct AllocationResult {
-  QpVector thrust_n;            // per thruster
+  QpVector thrust_n;             // per thruster
   Eigen::Vector3d tau_achieved;  // T f: [X (N), Y (N), N (N·m)]
-  QpVector duty;                // ESC duty per thruster, [-1, 1] (or [0, 1])
-  bool saturated = false;       // some thruster at a limit
+  QpVector duty;                 // ESC duty per thruster, [-1, 1] (or [0, 1])
+  bool saturated = false;        // some thruster at a limit
   int iterations = 0;
 };
 
@@ -32,6 +41,8 @@ class ThrusterSet {
   AllocationResult allocate(const Eigen::Vector3d& tau) const;
   // Thrusts only (the Monte Carlo hot path): skips duty cycles.
   QpVector allocate_thrust(const Eigen::Vector3d& tau) const;
+  // The finite-slack-weight QP exactly as stated above, without the exact-tracking limit.
+  QpVector qp_thrust(const Eigen::Vector3d& tau, int* iterations = nullptr) const;
 
   // Electrical power of a thrust vector (sum over thrusters), scaled by `power_scale`.
   double electrical_power_w(const QpVector& thrust_n, double power_scale = 1.0) const;
@@ -46,16 +57,18 @@ class ThrusterSet {
   // Fixed-max-size (stack) types so that the per-call products never touch the heap.
   using GainMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxBoxQpSize, 3>;
 
-  // The optimal thrusts; `iterations` is 0 on the unconstrained fast path.
+  // The allocated thrusts; `iterations` is 0 on the unconstrained fast path.
   QpVector solve(const Eigen::Vector3d& tau, int* iterations) const;
 
   std::vector<protocol::Thruster> thrusters_;
   AllocationMode mode_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> T_;
   Eigen::Matrix3d Q_;
-  QpMatrix H_;    // 2 (W + T'QT)
-  GainMatrix K_;  // unconstrained f = K tau = (W + T'QT)^-1 T'Q tau
-  GainMatrix G_;  // QP linear term g = G tau = -2 T'Q tau
+  QpMatrix H_;          // 2 (W + T'QT)
+  GainMatrix K_;        // unconstrained finite-Q optimum f = K tau = (W + T'QT)^-1 T'Q tau
+  GainMatrix K_exact_;  // its Q -> infinity limit: W^-1/2 (Q^1/2 T W^-1/2)^+ Q^1/2
+  int rank_ = 0;        // rank of T
+  GainMatrix G_;        // QP linear term g = G tau = -2 T'Q tau
   QpVector lo_, hi_;
 };
 
