@@ -21,8 +21,7 @@ ScenarioDraw draw_scenario(std::uint64_t seed, std::uint64_t index) {
   return d;
 }
 
-SampleModel nominal_sample_model(const protocol::Vessel& vessel,
-                                 const protocol::Environment& env) {
+SampleModel nominal_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env) {
   SampleModel s;
   s.hull = HullModel::from(vessel.hull);
   s.hotel_w = vessel.hotel.mean_w;
@@ -39,8 +38,12 @@ SampleModel make_sample_model(const protocol::Vessel& vessel, const protocol::En
   HullModel& h = s.hull;
   h.xudot *= added(0);
   h.yvdot *= added(1);
+  // Y_rdot and N_vdot are one coupling term of the added-mass matrix, which is symmetric for a
+  // body in an ideal fluid at rest: scaling them by independent factors would make M asymmetric
+  // (and the sampled M_A unphysical). They share draw 2; draw 3 is kept unused so that the draw
+  // layout, and every other coefficient's factor, stays the same.
   h.yrdot *= added(2);
-  h.nvdot *= added(3);
+  h.nvdot *= added(2);
   h.nrdot *= added(4);
   h.xu *= damp(5);
   h.yv *= damp(6);

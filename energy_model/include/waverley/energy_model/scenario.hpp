@@ -6,6 +6,7 @@
 // Distributions (documented in docs/energy-model.md):
 //  - each added-mass and damping derivative: nominal * exp(sigma z), independent per coefficient,
 //    sigma = vessel.uncertainty.{added_mass,damping}_sigma (log-normal, median = identified value);
+//    Y_rdot and N_vdot share one factor so that the sampled mass matrix stays symmetric;
 //  - power curve: one factor exp(sigma_pc z) on every thruster's power;
 //  - hotel load: N(mean_w, std_w), truncated at 0;
 //  - wind speed: mean * exp(sigma_w z) and direction + sigma_dir z; current likewise.
