@@ -45,7 +45,13 @@ void push_step(Trajectory& t, const ReferenceState& s) {
   t.duration_s += s.duration_s;
   if (!t.states.empty()) {
     ReferenceState& last = t.states.back();
-    if (last.nu == s.nu && last.nu_dot == s.nu_dot && last.psi == s.psi && last.mode == s.mode) {
+    // Equal up to rounding (1e-9 of the values): steps computed from position differences
+    // differ in the last bits, and the power is smooth in the state.
+    const auto same = [](const Vector3& a, const Vector3& b) {
+      return (a - b).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + a.cwiseAbs().maxCoeff());
+    };
+    if (same(last.nu, s.nu) && same(last.nu_dot, s.nu_dot) && std::abs(last.psi - s.psi) <= 1e-12 &&
+        last.mode == s.mode) {
       last.duration_s += s.duration_s;
       return;
     }
@@ -54,7 +60,7 @@ void push_step(Trajectory& t, const ReferenceState& s) {
 }
 
 // A rest-to-rest move of length `distance` with rate limit v_max and acceleration limit a_max
-// (trapezoidal, or triangular when too short to reach v_max). Returns {rate, acceleration} at t.
+// (trapezoidal, or triangular when too short to reach v_max).
 struct Profile {
   double distance, v_peak, a, t_ramp, t_total;
   Profile(double d, double v_max, double a_max) : distance(d), a(a_max) {
@@ -63,28 +69,36 @@ struct Profile {
     const double cruise = v_peak > 0.0 ? (d - v_peak * t_ramp) / v_peak : 0.0;
     t_total = 2.0 * t_ramp + std::max(0.0, cruise);
   }
-  void at(double t, double& rate, double& accel) const {
-    if (t < t_ramp) {
-      rate = a * t;
-      accel = a;
-    } else if (t > t_total - t_ramp) {
-      rate = a * (t_total - t);
-      accel = -a;
-    } else {
-      rate = v_peak;
-      accel = 0.0;
+  double rate(double t) const {
+    if (t <= t_ramp) return a * t;
+    if (t >= t_total - t_ramp) return a * std::max(0.0, t_total - t);
+    return v_peak;
+  }
+  double position(double t) const {
+    if (t <= t_ramp) return 0.5 * a * t * t;
+    if (t >= t_total - t_ramp) {
+      const double left = std::max(0.0, t_total - t);
+      return distance - 0.5 * a * left * left;
     }
+    return 0.5 * a * t_ramp * t_ramp + v_peak * (t - t_ramp);
   }
 };
 
-// Samples a profile at the mid-point of each step; the last step is shortened to end exactly.
+// Each step carries the step's mean rate and mean acceleration, so that the steps add up to the
+// exact distance (or angle) and end at rest whatever the step length; a step that straddles a
+// corner of the profile is not mis-sampled as a mid-point rule would. The last step is shortened
+// to end exactly at t_total. `make(rate, accel, position_at_mid_step)`.
 template <typename MakeState>
 void sample_profile(Trajectory& t, const Profile& p, double dt, MakeState make) {
-  for (double t0 = 0.0; t0 < p.t_total - 1e-12; t0 += dt) {
-    const double h = std::min(dt, p.t_total - t0);
-    double rate = 0.0, accel = 0.0;
-    p.at(t0 + 0.5 * h, rate, accel);
-    ReferenceState s = make(rate, accel);
+  const int steps = static_cast<int>(std::ceil(p.t_total / dt - 1e-9));
+  for (int k = 0; k < steps; ++k) {
+    const double t0 = k * dt;
+    const double t1 = std::min(p.t_total, t0 + dt);
+    const double h = t1 - t0;
+    if (!(h > 0.0)) break;
+    const double rate = (p.position(t1) - p.position(t0)) / h;
+    const double accel = (p.rate(t1) - p.rate(t0)) / h;
+    ReferenceState s = make(rate, accel, p.position(0.5 * (t0 + t1)));
     s.duration_s = h;
     push_step(t, s);
   }
@@ -113,14 +127,12 @@ Trajectory leg_trajectory(protocol::LocalPoint from, protocol::LocalPoint to,
   // Turn in place onto the leg heading; the turn ends exactly on psi.
   if (o.expected_turn_rad > 0.0) {
     const Profile turn(o.expected_turn_rad, o.max_yaw_rate_rps, o.max_yaw_accel_rps2);
-    double turned = 0.0;
-    sample_profile(t, turn, o.time_step_s, [&](double rate, double accel) {
+    sample_profile(t, turn, o.time_step_s, [&](double rate, double accel, double turned) {
       ReferenceState s;
       s.nu = {0.0, 0.0, rate};
       s.nu_dot = {0.0, 0.0, accel};
-      // Heading at the step's mid-point: start heading plus the angle turned so far.
-      s.psi = psi - o.expected_turn_rad + turned + 0.5 * rate * o.time_step_s;
-      turned += rate * o.time_step_s;
+      // Heading at the step's mid-point: start heading plus the angle turned by then.
+      s.psi = wrap_angle(psi - o.expected_turn_rad + turned);
       return s;
     });
   }
@@ -129,7 +141,7 @@ Trajectory leg_trajectory(protocol::LocalPoint from, protocol::LocalPoint to,
   const double distance = std::max(0.0, length - o.arrival_radius_m);
   if (distance > 0.0) {
     const Profile surge(distance, o.speed_mps, o.max_accel_mps2);
-    sample_profile(t, surge, o.time_step_s, [&](double speed, double accel) {
+    sample_profile(t, surge, o.time_step_s, [&](double speed, double accel, double /*covered*/) {
       ReferenceState s;
       s.nu = {speed, 0.0, 0.0};
       s.nu_dot = {accel, 0.0, 0.0};
