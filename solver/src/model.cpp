@@ -1,6 +1,7 @@
 #include "model.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "waverley/solver/risk.hpp"
 
@@ -42,21 +43,48 @@ Model::Model(const Problem& problem, const RiskOptions& risk)
     }
   }
   is_customer_.assign(n_, 0);
+  // A customer is kept when some vehicle could reach it at all: shortest path from the start to
+  // it plus shortest path from it to the end within the budget. Shortest paths, not direct legs,
+  // because a cost matrix need not satisfy the triangle inequality (a detour may be cheaper).
+  std::vector<char> reachable_any(n_, 0);
+  for (const auto& mv : vehicles_) {
+    if (!mv.usable) continue;
+    const std::vector<double> from = ShortestFrom(mv.start, false);
+    const std::vector<double> to = ShortestFrom(mv.end, true);
+    for (int i = 0; i < n_; ++i) {
+      if (from[i] + to[i] <= mv.limit) reachable_any[i] = 1;
+    }
+  }
   for (int i = 0; i < n_; ++i) {
     if (special[i]) continue;
-    bool reachable = false;
-    for (const auto& mv : vehicles_) {
-      if (mv.usable && Cost(mv.start, i) + Cost(i, mv.end) <= mv.limit) {
-        reachable = true;
-        break;
-      }
-    }
+    const bool reachable = reachable_any[i] != 0;
     if (reachable) {
       customers_.push_back(i);
       is_customer_[i] = 1;
       upper_bound_ += reward_[i];
     }
   }
+}
+
+std::vector<double> Model::ShortestFrom(int source, bool reverse) const {
+  // Dense Dijkstra (costs are >= 0): O(n^2).
+  std::vector<double> dist(n_, std::numeric_limits<double>::infinity());
+  std::vector<char> fixed(n_, 0);
+  dist[source] = 0.0;
+  for (int round = 0; round < n_; ++round) {
+    int u = -1;
+    for (int i = 0; i < n_; ++i) {
+      if (!fixed[i] && (u < 0 || dist[i] < dist[u])) u = i;
+    }
+    if (u < 0 || dist[u] == std::numeric_limits<double>::infinity()) break;
+    fixed[u] = 1;
+    for (int i = 0; i < n_; ++i) {
+      if (fixed[i] || i == u) continue;
+      const double c = dist[u] + (reverse ? Cost(i, u) : Cost(u, i));
+      if (c < dist[i]) dist[i] = c;
+    }
+  }
+  return dist;
 }
 
 double Model::RouteCost(int v, const std::vector<int>& nodes) const {

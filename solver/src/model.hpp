@@ -16,9 +16,9 @@ inline constexpr double kBudgetRelTol = 1e-10;
 struct ModelVehicle {
   int start = 0;  // the free part starts here: the last node of the prefix, or the real start
   int end = 0;
-  double budget = 0.0;  // what is left after the prefix
-  double limit = 0.0;   // budget with tolerance, what checks compare against
-  bool usable = false;  // can go start -> end within budget
+  double budget = 0.0;      // what is left after the prefix
+  double limit = 0.0;       // budget with tolerance, what checks compare against
+  bool usable = false;      // can go start -> end within budget
   std::vector<int> prefix;  // real start followed by the fixed prefix (for output and risk)
   double prefix_cost = 0.0;
   double full_budget = 0.0;
@@ -54,6 +54,9 @@ class Model {
   std::vector<int> FullRoute(int v, const std::vector<int>& nodes) const;
 
  private:
+  // Shortest path costs from `source` to every node (reverse: from every node to `source`).
+  std::vector<double> ShortestFrom(int source, bool reverse) const;
+
   const Problem* problem_;
   RiskOptions risk_;
   bool risk_active_ = false;

@@ -29,10 +29,9 @@ class Rng {
     s_[3] = Rotl(s_[3], 45);
     return result;
   }
-  // Uniform in [0, n), n > 0 (multiply-shift; bias is negligible for the sizes used here).
+  // Uniform in [0, n), 0 < n < 2^31 (multiply-shift on 32 bits; bias is negligible here).
   int Below(int n) {
-    return static_cast<int>((static_cast<unsigned __int128>(Next()) * static_cast<unsigned>(n)) >>
-                            64);
+    return static_cast<int>(((Next() >> 32) * static_cast<std::uint64_t>(n)) >> 32);
   }
   int Between(int lo, int hi) { return lo + Below(hi - lo + 1); }  // inclusive
   double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }

@@ -16,7 +16,10 @@ Tour::Tour(const Model& model) {
 
 void Tour::SetRoute(const Model& model, int v, std::vector<int> nodes) {
   Route& r = routes[v];
-  for (int i : r.nodes) route_of[i] = -1;
+  // Only nodes still marked as this route's: a swap may already have given one to another.
+  for (int i : r.nodes) {
+    if (route_of[i] == v) route_of[i] = -1;
+  }
   r.nodes = std::move(nodes);
   r.reward = 0.0;
   for (int i : r.nodes) {

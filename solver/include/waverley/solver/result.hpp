@@ -22,8 +22,8 @@ struct RoutePlan {
   // Full route: start, fixed prefix, chosen customers, end. Empty when the vehicle cannot even go
   // from its start (through its prefix) to its end within budget.
   std::vector<int> nodes;
-  double cost = 0.0;    // sum of the legs' costs (cost matrix)
-  double reward = 0.0;  // rewards of the customers and prefix nodes on it
+  double cost = 0.0;      // sum of the legs' costs (cost matrix)
+  double reward = 0.0;    // rewards of the customers and prefix nodes on it
   bool has_risk = false;  // risk filled when the problem had a scenario matrix
   RouteRisk risk;
 };

@@ -1,0 +1,70 @@
+// `waverley solve INSTANCE [--time-limit S] [--seed N] [--threads T]`: the TOP solver on a
+// benchmark or matrix file; prints one JSON object
+// {"reward": R, "routes": [[...], ...], "seconds": S, "status": "..."}.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "solve_instance.hpp"
+#include "waverley/protocol/error.hpp"
+#include "waverley/solver/solver.hpp"
+
+namespace waverley::cli {
+namespace {
+
+struct SolveArgs {
+  std::string instance;
+  double time_limit = 2.0;
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+nlohmann::ordered_json number_json(double x) {
+  if (std::floor(x) == x && std::abs(x) < 9e15) return static_cast<long long>(x);
+  return x;
+}
+
+void run_solve(const SolveArgs& args) {
+  solver::Problem problem = load_solve_instance(args.instance);
+  solver::SolverOptions options;
+  options.time_limit_seconds = args.time_limit;
+  options.seed = args.seed;
+  options.threads = args.threads;
+  solver::SolveResult result;
+  try {
+    result = solver::Solve(problem, options);
+  } catch (const std::invalid_argument& e) {
+    throw Error(ErrorCode::kInvalidField, e.what());
+  }
+  nlohmann::ordered_json out;
+  out["reward"] = number_json(result.reward);
+  out["routes"] = nlohmann::ordered_json::array();
+  for (const auto& route : result.routes) out["routes"].push_back(route.nodes);
+  out["seconds"] = std::round(result.seconds * 1e4) / 1e4;
+  out["status"] = solver::StatusName(result.status);
+  const std::string text = out.dump();  // complete before the first byte goes out
+  std::cout << text << "\n";
+}
+
+void add_solve_command(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  auto* cmd = app.add_subcommand(
+      "solve", "Solve a team orienteering instance (Chao .txt or matrix .json); prints JSON");
+  cmd->add_option("instance", args->instance, "instance file (.txt Chao/OP format or .json)")
+      ->required();
+  cmd->add_option("--time-limit", args->time_limit, "wall-clock limit in seconds (default 2)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", args->seed, "random seed (default 1)");
+  cmd->add_option("--threads", args->threads, "worker threads, 0 = all cores (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([args]() { run_solve(*args); });
+}
+
+}  // namespace
+
+WAVERLEY_REGISTER_COMMAND("solve", add_solve_command);
+
+}  // namespace waverley::cli

@@ -1,0 +1,121 @@
+#include "route_order.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace waverley::solver::internal {
+namespace {
+
+struct Sequence {
+  std::vector<int> seq;     // start, nodes..., end
+  std::vector<double> fwd;  // fwd[p] = cost of seq[0..p] walked forward
+  std::vector<double> bwd;  // bwd[p] = cost of seq[0..p] walked backward (legs reversed)
+
+  void Build(const Model& m, int start, const std::vector<int>& nodes, int end) {
+    seq.clear();
+    seq.push_back(start);
+    seq.insert(seq.end(), nodes.begin(), nodes.end());
+    seq.push_back(end);
+    fwd.assign(seq.size(), 0.0);
+    bwd.assign(seq.size(), 0.0);
+    for (size_t p = 1; p < seq.size(); ++p) {
+      fwd[p] = fwd[p - 1] + m.Cost(seq[p - 1], seq[p]);
+      bwd[p] = bwd[p - 1] + m.Cost(seq[p], seq[p - 1]);
+    }
+  }
+};
+
+// Applies the candidate order when the risk constraint (if any) accepts it.
+bool Accept(const Model& m, int v, std::vector<int> candidate, std::vector<int>* nodes,
+            double* cost) {
+  if (m.has_risk() && !m.RiskOk(v, candidate)) return false;
+  *nodes = std::move(candidate);
+  *cost = m.RouteCost(v, *nodes);
+  return true;
+}
+
+bool TwoOpt(const Model& m, int v, const Sequence& s, double eps, std::vector<int>* nodes,
+            double* cost) {
+  const auto& q = s.seq;
+  const int last = static_cast<int>(q.size()) - 2;  // last free position
+  for (int i = 1; i < last; ++i) {
+    const double in_old = m.Cost(q[i - 1], q[i]);
+    for (int j = i + 1; j <= last; ++j) {
+      const double old_cost = in_old + (s.fwd[j] - s.fwd[i]) + m.Cost(q[j], q[j + 1]);
+      const double new_cost =
+          m.Cost(q[i - 1], q[j]) + (s.bwd[j] - s.bwd[i]) + m.Cost(q[i], q[j + 1]);
+      if (new_cost < old_cost - eps) {
+        std::vector<int> cand(q.begin() + 1, q.end() - 1);
+        std::reverse(cand.begin() + (i - 1), cand.begin() + j);
+        if (Accept(m, v, std::move(cand), nodes, cost)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool OrOpt(const Model& m, int v, const Sequence& s, double eps, std::vector<int>* nodes,
+           double* cost) {
+  const auto& q = s.seq;
+  const int last = static_cast<int>(q.size()) - 2;
+  for (int len = 1; len <= 3; ++len) {
+    for (int i = 1; i + len - 1 <= last; ++i) {
+      const int k = i + len - 1;  // last position of the segment
+      const int first_node = q[i];
+      const int last_node = q[k];
+      const double seg = s.fwd[k] - s.fwd[i];
+      const double seg_rev = s.bwd[k] - s.bwd[i];
+      const double removal =
+          m.Cost(q[i - 1], first_node) + m.Cost(last_node, q[k + 1]) - m.Cost(q[i - 1], q[k + 1]);
+      for (int p = 0; p <= last; ++p) {
+        if (p >= i - 1 && p <= k) continue;  // edge (p, p+1) touches the segment
+        const double base = m.Cost(q[p], q[p + 1]);
+        const double forward = m.Cost(q[p], first_node) + m.Cost(last_node, q[p + 1]) - base;
+        const double reverse =
+            len > 1 ? m.Cost(q[p], last_node) + m.Cost(first_node, q[p + 1]) - base + seg_rev - seg
+                    : forward;
+        const bool rev = reverse < forward;
+        if (std::min(forward, reverse) - removal < -eps) {
+          std::vector<int> cand;
+          cand.reserve(q.size());
+          for (int t = 1; t <= last; ++t) {
+            if (t >= i && t <= k) continue;
+            cand.push_back(q[t]);
+            if (t == p) {
+              for (int u = 0; u < len; ++u) cand.push_back(rev ? q[k - u] : q[i + u]);
+            }
+          }
+          if (p == 0) {
+            std::vector<int> seg_nodes;
+            for (int u = 0; u < len; ++u) seg_nodes.push_back(rev ? q[k - u] : q[i + u]);
+            cand.insert(cand.begin(), seg_nodes.begin(), seg_nodes.end());
+          }
+          if (Accept(m, v, std::move(cand), nodes, cost)) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool ImproveRouteOrder(const Model& model, int v, std::vector<int>* nodes, double* cost) {
+  if (nodes->size() < 2) return false;
+  const auto& mv = model.vehicle(v);
+  Sequence s;
+  bool changed = false;
+  // Bounded so that a pathological asymmetric matrix cannot cycle on rounding.
+  for (int round = 0; round < 1000; ++round) {
+    s.Build(model, mv.start, *nodes, mv.end);
+    const double eps = 1e-10 * (1.0 + std::abs(*cost));
+    if (TwoOpt(model, v, s, eps, nodes, cost) || OrOpt(model, v, s, eps, nodes, cost)) {
+      changed = true;
+      continue;
+    }
+    break;
+  }
+  return changed;
+}
+
+}  // namespace waverley::solver::internal
