@@ -168,3 +168,40 @@ TEST(Trajectory, OptionsValidation) {
 
 }  // namespace
 }  // namespace waverley::energy
+
+namespace waverley::energy {
+namespace {
+
+// Every realistic-mode state of both presets must be attainable by the autopilot allocation,
+// with margin: also with every damping derivative 25 % larger (a 2.2-sigma Monte Carlo draw).
+TEST(Trajectory, RealisticStatesAreWithinThePresetsThrust) {
+  for (const std::string& name : test::preset_names()) {
+    const protocol::Vessel v = test::load_preset(name);
+    const ThrusterSet autopilot(v, AllocationMode::kAutopilot);
+    protocol::PlannerOptions planner;
+    planner.mode = protocol::TrajectoryMode::kRealistic;
+    planner.expected_turn_rad = std::numbers::pi;
+    const TrajectoryOptions o = TrajectoryOptions::from(v, v.control.cruise_speed_mps, planner);
+    const Trajectory leg = leg_trajectory({0.0, 0.0}, {60.0, 25.0}, o);
+    for (const double factor : {1.0, 1.25}) {
+      HullModel hull = HullModel::from(v.hull);
+      for (double* d :
+           {&hull.xu, &hull.yv, &hull.yr, &hull.nv, &hull.nr, &hull.xuu, &hull.yvv, &hull.nrr}) {
+        *d *= factor;
+      }
+      for (const ReferenceState& s : leg.states) {
+        const Vector3 tau = required_force(hull, s.nu, s.nu_dot, s.psi, 0.0, 0.0, Vector3::Zero());
+        const AllocationResult a = autopilot.allocate(tau);
+        EXPECT_FALSE(a.saturated) << name << " x" << factor << " r " << s.nu[2] << " u " << s.nu[0];
+        // The Otter's fixed propellers make no sway force (the x_g coupling asks for some in a
+        // yaw acceleration): compare surge and yaw there, all three for the ASV.
+        Vector3 error = a.tau_achieved - tau;
+        if (name == "otter") error[1] = 0.0;
+        EXPECT_LT(error.norm(), 1e-6 * (1.0 + tau.norm())) << name;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace waverley::energy
