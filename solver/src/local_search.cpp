@@ -42,10 +42,21 @@ struct Top3 {
   }
 };
 
+std::uint64_t Signature(const Tour& t) {
+  std::uint64_t h = 0;
+  for (const auto& r : t.routes) h = h * 0x9E3779B97F4A7C15ULL + r.version;
+  return h;
+}
+
 }  // namespace
 
 LocalSearch::LocalSearch(const Model& model, const Deadline& deadline)
-    : model_(model), deadline_(deadline) {}
+    : model_(model), deadline_(deadline) {
+  const size_t m = static_cast<size_t>(model.num_vehicles());
+  order_clean_.assign(m, 0);
+  pair_clean_.assign(m * m, {0, 0});
+  exchange_clean_.assign(m, {0, 0});
+}
 
 int LocalSearch::Node(const Tour& t, int v, int p) const {
   const auto& nodes = t.routes[v].nodes;
@@ -148,13 +159,14 @@ bool LocalSearch::ImproveOrders(Tour* t) {
   bool changed = false;
   for (int v = 0; v < model_.num_vehicles(); ++v) {
     auto& r = t->routes[v];
-    if (!model_.vehicle(v).usable || r.nodes.size() < 2) continue;
+    if (!model_.vehicle(v).usable || r.nodes.size() < 2 || order_clean_[v] == r.version) continue;
     std::vector<int> nodes = r.nodes;
     double cost = r.cost;
     if (ImproveRouteOrder(model_, v, &nodes, &cost) && cost < r.cost) {
       t->SetRoute(model_, v, std::move(nodes));
       changed = true;
     }
+    order_clean_[v] = r.version;
   }
   if (changed) t->Recount();
   return changed;
@@ -170,6 +182,8 @@ bool LocalSearch::Exchange(Tour* t) {
     const auto& r = t->routes[v];
     const int k = static_cast<int>(r.nodes.size());
     if (k == 0) continue;
+    const std::pair<std::uint64_t, std::uint64_t> key{r.version, Signature(*t)};
+    if (exchange_clean_[v] == key) continue;
     // Insertion edges of every unvisited node into route v.
     top.assign(unvisited_.size(), Top3{});
     for (size_t a = 0; a < unvisited_.size(); ++a) {
@@ -229,7 +243,10 @@ bool LocalSearch::Exchange(Tour* t) {
         best_edge = e;
       }
     }
-    if (best_pos < 0) continue;
+    if (best_pos < 0) {
+      exchange_clean_[v] = key;
+      continue;
+    }
     std::vector<int> cand = r.nodes;
     const int u = unvisited_[best_a];
     if (best_edge == -2) {
@@ -253,6 +270,12 @@ bool LocalSearch::InterRoute(Tour* t) {
   if (m < 2) return false;
   bool changed = false;
   std::vector<Top3> a_into_b, b_into_a;
+  auto fill = [this, t](int v, std::vector<int>* seq) {
+    seq->clear();
+    seq->push_back(model_.vehicle(v).start);
+    seq->insert(seq->end(), t->routes[v].nodes.begin(), t->routes[v].nodes.end());
+    seq->push_back(model_.vehicle(v).end);
+  };
   for (int a = 0; a < m && !deadline_.Expired(); ++a) {
     if (!model_.vehicle(a).usable) continue;
     for (int b = 0; b < m; ++b) {
@@ -262,22 +285,28 @@ bool LocalSearch::InterRoute(Tour* t) {
       const int ka = static_cast<int>(ra.nodes.size());
       const int kb = static_cast<int>(rb.nodes.size());
       if (ka == 0) continue;
+      auto& memo = pair_clean_[static_cast<size_t>(a) * m + b];
+      if (memo.first == ra.version && memo.second == rb.version) continue;
+      fill(a, &seq_a_);
+      fill(b, &seq_b_);
+      const int* sa = seq_a_.data();
+      const int* sb = seq_b_.data();
       a_into_b.assign(ka, Top3{});
       b_into_a.assign(kb, Top3{});
       for (int i = 1; i <= ka; ++i) {
-        const int x = Node(*t, a, i);
+        const int x = sa[i];
+        const double* from_x = model_.Row(x);
         for (int e = 0; e <= kb; ++e) {
-          const int p = Node(*t, b, e);
-          const int q = Node(*t, b, e + 1);
-          a_into_b[i - 1].Offer(model_.Cost(p, x) + model_.Cost(x, q) - model_.Cost(p, q), e);
+          a_into_b[i - 1].Offer(
+              model_.Cost(sb[e], x) + from_x[sb[e + 1]] - model_.Cost(sb[e], sb[e + 1]), e);
         }
       }
       for (int j = 1; j <= kb; ++j) {
-        const int y = Node(*t, b, j);
+        const int y = sb[j];
+        const double* from_y = model_.Row(y);
         for (int e = 0; e <= ka; ++e) {
-          const int p = Node(*t, a, e);
-          const int q = Node(*t, a, e + 1);
-          b_into_a[j - 1].Offer(model_.Cost(p, y) + model_.Cost(y, q) - model_.Cost(p, q), e);
+          b_into_a[j - 1].Offer(
+              model_.Cost(sa[e], y) + from_y[sa[e + 1]] - model_.Cost(sa[e], sa[e + 1]), e);
         }
       }
       const double la = model_.vehicle(a).limit;
@@ -286,7 +315,7 @@ bool LocalSearch::InterRoute(Tour* t) {
       int bi = -1, bj = -1;  // bj = 0: relocate
       int ea = -1, eb = -1;  // edges (-2: the edge created by the removal)
       for (int i = 1; i <= ka; ++i) {
-        const int pa = Node(*t, a, i - 1), x = Node(*t, a, i), na = Node(*t, a, i + 1);
+        const int pa = sa[i - 1], x = sa[i], na = sa[i + 1];
         const double rem_a = model_.Cost(pa, x) + model_.Cost(x, na) - model_.Cost(pa, na);
         // Relocate x into b.
         const double dx = a_into_b[i - 1].delta[0];
@@ -297,9 +326,9 @@ bool LocalSearch::InterRoute(Tour* t) {
           eb = a_into_b[i - 1].edge[0];
           ea = -1;
         }
+        const double room_a = la - (ra.cost - rem_a);
         for (int j = 1; j <= kb; ++j) {
-          const int pb = Node(*t, b, j - 1), y = Node(*t, b, j), nb = Node(*t, b, j + 1);
-          const double rem_b = model_.Cost(pb, y) + model_.Cost(y, nb) - model_.Cost(pb, nb);
+          const int pb = sb[j - 1], y = sb[j], nb = sb[j + 1];
           double dy = kInf;
           int ey = b_into_a[j - 1].Avoiding(i - 1, i, &dy);
           const double dyn = model_.Cost(pa, y) + model_.Cost(y, na) - model_.Cost(pa, na);
@@ -307,6 +336,8 @@ bool LocalSearch::InterRoute(Tour* t) {
             dy = dyn;
             ey = -2;
           }
+          if (dy > room_a) continue;  // y does not fit into a in place of x
+          const double rem_b = model_.Cost(pb, y) + model_.Cost(y, nb) - model_.Cost(pb, nb);
           double dxb = kInf;
           int ex = a_into_b[i - 1].Avoiding(j - 1, j, &dxb);
           const double dxn = model_.Cost(pb, x) + model_.Cost(x, nb) - model_.Cost(pb, nb);
@@ -315,7 +346,7 @@ bool LocalSearch::InterRoute(Tour* t) {
             ex = -2;
           }
           const double delta = dy - rem_a + dxb - rem_b;
-          if (delta < best && ra.cost - rem_a + dy <= la && rb.cost - rem_b + dxb <= lb) {
+          if (delta < best && rb.cost - rem_b + dxb <= lb) {
             best = delta;
             bi = i;
             bj = j;
@@ -324,7 +355,10 @@ bool LocalSearch::InterRoute(Tour* t) {
           }
         }
       }
-      if (bi < 0) continue;
+      if (bi < 0) {
+        memo = {ra.version, rb.version};
+        continue;
+      }
       auto place = [](std::vector<int>* nodes, int removed_pos, int edge, int node) {
         // removed_pos: 1-based position removed (0: none); edge -2: into the removal's gap.
         if (removed_pos > 0 && edge == -2) {
@@ -351,7 +385,10 @@ bool LocalSearch::InterRoute(Tour* t) {
       if (model_.has_risk()) {
         const double ca = model_.RouteCost(a, na_nodes);
         const double cb = model_.RouteCost(b, nb_nodes);
-        if (!Feasible(a, na_nodes, ca) || !Feasible(b, nb_nodes, cb)) continue;
+        if (!Feasible(a, na_nodes, ca) || !Feasible(b, nb_nodes, cb)) {
+          memo = {ra.version, rb.version};
+          continue;
+        }
       }
       t->SetRoute(model_, a, std::move(na_nodes));
       t->SetRoute(model_, b, std::move(nb_nodes));
@@ -372,8 +409,8 @@ bool LocalSearch::InsertWithReorder(Tour* t) {
       const Slot s = BestSlot(*t, v, u);
       if (s.edge < 0) continue;
       const double over = t->routes[v].cost + s.delta - mv.limit;
-      if (over <= 0.0 || over > 0.1 * mv.budget) continue;
-      if (++attempts > 40 || deadline_.Expired()) return false;
+      if (over <= 0.0 || over > 0.05 * mv.budget) continue;
+      if (++attempts > 8 || deadline_.Expired()) return false;
       std::vector<int> nodes = t->routes[v].nodes;
       nodes.insert(nodes.begin() + s.edge, u);
       double cost = t->routes[v].cost + s.delta;

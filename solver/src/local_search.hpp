@@ -50,6 +50,12 @@ class LocalSearch {
 
   const Model& model_;
   const Deadline& deadline_;
+  // Versions found locally optimal: per route for the order, per ordered pair for InterRoute,
+  // per route and whole-tour signature for Exchange (it also depends on the unvisited set).
+  std::vector<std::uint64_t> order_clean_;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> pair_clean_;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> exchange_clean_;
+  std::vector<int> seq_a_, seq_b_;
   std::vector<int> unvisited_;
   std::vector<double> slot_delta_;
   std::vector<int> slot_edge_;

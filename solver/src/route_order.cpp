@@ -34,43 +34,54 @@ bool Accept(const Model& m, int v, std::vector<int> candidate, std::vector<int>*
   return true;
 }
 
-bool TwoOpt(const Model& m, int v, const Sequence& s, double eps, std::vector<int>* nodes,
-            double* cost) {
-  const auto& q = s.seq;
-  const int last = static_cast<int>(q.size()) - 2;  // last free position
-  for (int i = 1; i < last; ++i) {
+// One sweep of 2-opt moves; an applied move is followed by a rebuild and the sweep goes on from
+// the same position (no restart from the beginning).
+bool TwoOpt(const Model& m, int v, Sequence* s, std::vector<int>* nodes, double* cost) {
+  bool changed = false;
+  const auto& mv = m.vehicle(v);
+  for (int i = 1; i < static_cast<int>(s->seq.size()) - 2; ++i) {
+    const auto& q = s->seq;
+    const int last = static_cast<int>(q.size()) - 2;
+    const double eps = 1e-10 * (1.0 + std::abs(*cost));
     const double in_old = m.Cost(q[i - 1], q[i]);
     for (int j = i + 1; j <= last; ++j) {
-      const double old_cost = in_old + (s.fwd[j] - s.fwd[i]) + m.Cost(q[j], q[j + 1]);
+      const double old_cost = in_old + (s->fwd[j] - s->fwd[i]) + m.Cost(q[j], q[j + 1]);
       const double new_cost =
-          m.Cost(q[i - 1], q[j]) + (s.bwd[j] - s.bwd[i]) + m.Cost(q[i], q[j + 1]);
+          m.Cost(q[i - 1], q[j]) + (s->bwd[j] - s->bwd[i]) + m.Cost(q[i], q[j + 1]);
       if (new_cost < old_cost - eps) {
         std::vector<int> cand(q.begin() + 1, q.end() - 1);
         std::reverse(cand.begin() + (i - 1), cand.begin() + j);
-        if (Accept(m, v, std::move(cand), nodes, cost)) return true;
+        if (Accept(m, v, std::move(cand), nodes, cost)) {
+          s->Build(m, mv.start, *nodes, mv.end);
+          changed = true;
+          break;  // q changed: rescan this i
+        }
       }
     }
   }
-  return false;
+  return changed;
 }
 
-bool OrOpt(const Model& m, int v, const Sequence& s, double eps, std::vector<int>* nodes,
-           double* cost) {
-  const auto& q = s.seq;
-  const int last = static_cast<int>(q.size()) - 2;
+bool OrOpt(const Model& m, int v, Sequence* s, std::vector<int>* nodes, double* cost) {
+  bool changed = false;
+  const auto& mv = m.vehicle(v);
   for (int len = 1; len <= 3; ++len) {
-    for (int i = 1; i + len - 1 <= last; ++i) {
+    for (int i = 1; i + len - 1 <= static_cast<int>(s->seq.size()) - 2; ++i) {
+      const auto& q = s->seq;
+      const int last = static_cast<int>(q.size()) - 2;
+      const double eps = 1e-10 * (1.0 + std::abs(*cost));
       const int k = i + len - 1;  // last position of the segment
       const int first_node = q[i];
       const int last_node = q[k];
-      const double seg = s.fwd[k] - s.fwd[i];
-      const double seg_rev = s.bwd[k] - s.bwd[i];
+      const double seg = s->fwd[k] - s->fwd[i];
+      const double seg_rev = s->bwd[k] - s->bwd[i];
       const double removal =
           m.Cost(q[i - 1], first_node) + m.Cost(last_node, q[k + 1]) - m.Cost(q[i - 1], q[k + 1]);
       for (int p = 0; p <= last; ++p) {
         if (p >= i - 1 && p <= k) continue;  // edge (p, p+1) touches the segment
         const double base = m.Cost(q[p], q[p + 1]);
         const double forward = m.Cost(q[p], first_node) + m.Cost(last_node, q[p + 1]) - base;
+        if (len == 1 && forward - removal >= -eps) continue;
         const double reverse =
             len > 1 ? m.Cost(q[p], last_node) + m.Cost(first_node, q[p + 1]) - base + seg_rev - seg
                     : forward;
@@ -78,24 +89,24 @@ bool OrOpt(const Model& m, int v, const Sequence& s, double eps, std::vector<int
         if (std::min(forward, reverse) - removal < -eps) {
           std::vector<int> cand;
           cand.reserve(q.size());
+          std::vector<int> seg_nodes;
+          for (int u = 0; u < len; ++u) seg_nodes.push_back(rev ? q[k - u] : q[i + u]);
+          if (p == 0) cand.insert(cand.end(), seg_nodes.begin(), seg_nodes.end());
           for (int t = 1; t <= last; ++t) {
             if (t >= i && t <= k) continue;
             cand.push_back(q[t]);
-            if (t == p) {
-              for (int u = 0; u < len; ++u) cand.push_back(rev ? q[k - u] : q[i + u]);
-            }
+            if (t == p) cand.insert(cand.end(), seg_nodes.begin(), seg_nodes.end());
           }
-          if (p == 0) {
-            std::vector<int> seg_nodes;
-            for (int u = 0; u < len; ++u) seg_nodes.push_back(rev ? q[k - u] : q[i + u]);
-            cand.insert(cand.begin(), seg_nodes.begin(), seg_nodes.end());
+          if (Accept(m, v, std::move(cand), nodes, cost)) {
+            s->Build(m, mv.start, *nodes, mv.end);
+            changed = true;
+            break;  // q changed: go on with the next segment start
           }
-          if (Accept(m, v, std::move(cand), nodes, cost)) return true;
         }
       }
     }
   }
-  return false;
+  return changed;
 }
 
 }  // namespace
@@ -104,16 +115,14 @@ bool ImproveRouteOrder(const Model& model, int v, std::vector<int>* nodes, doubl
   if (nodes->size() < 2) return false;
   const auto& mv = model.vehicle(v);
   Sequence s;
+  s.Build(model, mv.start, *nodes, mv.end);
   bool changed = false;
-  // Bounded so that a pathological asymmetric matrix cannot cycle on rounding.
-  for (int round = 0; round < 1000; ++round) {
-    s.Build(model, mv.start, *nodes, mv.end);
-    const double eps = 1e-10 * (1.0 + std::abs(*cost));
-    if (TwoOpt(model, v, s, eps, nodes, cost) || OrOpt(model, v, s, eps, nodes, cost)) {
-      changed = true;
-      continue;
-    }
-    break;
+  // Sweeps until neither move helps; bounded so that rounding cannot make it cycle.
+  for (int round = 0; round < 100; ++round) {
+    const bool two = TwoOpt(model, v, &s, nodes, cost);
+    const bool orx = OrOpt(model, v, &s, nodes, cost);
+    if (!two && !orx) break;
+    changed = true;
   }
   return changed;
 }

@@ -1,15 +1,22 @@
 #include "tour.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace waverley::solver::internal {
+
+std::uint64_t NextRouteVersion() {
+  static std::atomic<std::uint64_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
 
 Tour::Tour(const Model& model) {
   routes.resize(model.num_vehicles());
   route_of.assign(model.num_nodes(), -1);
   for (int v = 0; v < model.num_vehicles(); ++v) {
     routes[v].cost = model.vehicle(v).usable ? model.RouteCost(v, {}) : 0.0;
+    routes[v].version = NextRouteVersion();
   }
   Recount();
 }
@@ -27,6 +34,7 @@ void Tour::SetRoute(const Model& model, int v, std::vector<int> nodes) {
     r.reward += model.Reward(i);
   }
   r.cost = model.vehicle(v).usable ? model.RouteCost(v, r.nodes) : 0.0;
+  r.version = NextRouteVersion();
   Recount();
 }
 

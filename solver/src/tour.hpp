@@ -12,7 +12,13 @@ struct Route {
   std::vector<int> nodes;  // customers only, between the vehicle's (prefix) start and its end
   double cost = 0.0;
   double reward = 0.0;
+  // Unique per content change (process-wide counter): lets the local search skip routes and
+  // route pairs it already found locally optimal. Copies of a tour share versions.
+  std::uint64_t version = 0;
 };
+
+// Next route version; process-wide, so that tours passed between threads never collide.
+std::uint64_t NextRouteVersion();
 
 class Tour {
  public:
