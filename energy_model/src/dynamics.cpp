@@ -70,11 +70,16 @@ Vector3 current_rate(const Vector3& nu_c, double r) { return {nu_c[1] * r, -nu_c
 
 Vector3 required_force(const HullModel& hull, const Vector3& nu, const Vector3& nu_dot, double psi,
                        double current_east, double current_north, const Vector3& tau_wind) {
-  const Vector3 nu_c = current_in_body(current_east, current_north, psi);
+  return required_force_body_current(hull, nu, nu_dot,
+                                     current_in_body(current_east, current_north, psi)) -
+         tau_wind;
+}
+
+Vector3 required_force_body_current(const HullModel& hull, const Vector3& nu, const Vector3& nu_dot,
+                                    const Vector3& nu_c) {
   const Vector3 nu_r = nu - nu_c;
   const Vector3 nu_r_dot = nu_dot - current_rate(nu_c, nu[2]);
-  return hull.inertia_force(nu_r_dot) + hull.coriolis_force(nu_r) + hull.damping_force(nu_r) -
-         tau_wind;
+  return hull.inertia_force(nu_r_dot) + hull.coriolis_force(nu_r) + hull.damping_force(nu_r);
 }
 
 StateDerivative state_derivative(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,

@@ -93,11 +93,13 @@ class ScenarioMatrixBuilder {
       std::unique_lock lock(mutex_);
       while (running_ > 0 || !started_all(threads)) {
         done_cv_.wait_for(lock, std::chrono::milliseconds(100));
-        if (progress) progress(legs_done_.load(), total);
+        if (progress && running_ > 0) progress(legs_done_.load(), total);
       }
     }
     for (auto& thread : pool) thread.join();
     if (error_) std::rethrow_exception(error_);
+    // Workers may all finish before the first poll: always report the end.
+    if (progress) progress(legs_done_.load(), total);
     summarise_normality();
   }
 

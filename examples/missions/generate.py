@@ -1,30 +1,20 @@
 #!/usr/bin/env python3
-"""Writes the example missions around the Lake Waverley trial datum and picks their provisional
-energy budgets.
+"""Writes the example missions around the Lake Waverley trial datum (geometry, rewards,
+environment); `tune_budgets.py` then sets their energy budgets with the real model.
 
 Task positions are hand-placed in local east/north metres about home (varied, not a grid) and
 converted to WGS-84 with the local radii of curvature of the WGS-84 ellipsoid (true north; the
 product's UTM grid differs from it by the meridian convergence, about 0.12 deg here, which does
 not matter for example data). Coordinates are written with 7 decimals (about 1 cm).
 
-Budgets are PROVISIONAL: a leg costs J_PER_M x length, a hold task HOLD_W x hold_s. For each
-mission the budget is the smallest multiple of 100 J with which a heuristic orienteering tour
-(randomised ratio insertion + 2-opt, many restarts) collects at least TARGET of the total reward;
-for the ordered mission the best order-preserving subset is found exhaustively. Retune them with
-the real energy model (`waverley energy`) once it is in place.
-
-Usage: python3 examples/missions/generate.py   (rewrites the four .geojson files beside it)
+Usage: python3 examples/missions/generate.py && python3 examples/missions/tune_budgets.py
 """
-import itertools
 import json
 import math
 import os
-import random
 
 HOME = (-41.431043, 147.188485)  # "Waverley Lake basecamp" datum (lat, lon)
-J_PER_M = 32.0  # provisional: "very roughly 25-40 J per metre at cruise"
-HOLD_W = 30.0   # provisional: hotel load plus light station-keeping thrust
-TARGET = 0.70   # fraction of the total reward that should fit in the budget
+PLACEHOLDER_BUDGET_J = 10000  # replaced by tune_budgets.py
 
 ENVIRONMENT = {
     "wind": {"speed_mps": 3.0, "from_deg": 270.0, "gust_mps": 1.0},
@@ -83,88 +73,7 @@ def to_latlon(east, north):
     return round(lat, 7), round(lon, 7)
 
 
-def node_cost_matrix(tasks):
-    pts = [(0.0, 0.0)] + [(t[1], t[2]) for t in tasks]
-    hold = [0.0] + [(t[4] or 0) * HOLD_W for t in tasks]
-    n = len(pts)
-    # Cost of leg i -> j includes the hold at j (a hold is paid when the task is done).
-    return [[0.0 if i == j else J_PER_M * math.dist(pts[i], pts[j]) + hold[j] for j in range(n)]
-            for i in range(n)]
-
-
-def route_cost(c, route):
-    seq = [0] + route + [0]
-    return sum(c[a][b] for a, b in zip(seq, seq[1:]))
-
-
-def two_opt(c, route):
-    improved = True
-    while improved:
-        improved = False
-        for i in range(len(route) - 1):
-            for j in range(i + 1, len(route)):
-                cand = route[:i] + route[i:j + 1][::-1] + route[j + 1:]
-                if route_cost(c, cand) < route_cost(c, route) - 1e-9:
-                    route, improved = cand, True
-    return route
-
-
-def best_unordered(tasks, budget, rng, restarts=300):
-    c = node_cost_matrix(tasks)
-    rewards = [0] + [t[3] for t in tasks]
-    best = (0, [])
-    for _ in range(restarts):
-        route = []
-        while True:
-            options = []
-            for k in range(1, len(rewards)):
-                if k in route:
-                    continue
-                for pos in range(len(route) + 1):
-                    cand = route[:pos] + [k] + route[pos:]
-                    cost = route_cost(c, cand)
-                    if cost <= budget:
-                        delta = cost - route_cost(c, route)
-                        options.append((rewards[k] / max(delta, 1.0) * rng.uniform(0.6, 1.4), cand))
-            if not options:
-                break
-            route = two_opt(c, max(options)[1])
-        reward = sum(rewards[k] for k in route)
-        if reward > best[0]:
-            best = (reward, route)
-    return best
-
-
-def best_ordered(tasks, budget):
-    c = node_cost_matrix(tasks)
-    rewards = [0] + [t[3] for t in tasks]
-    best = (0, [])
-    for mask in itertools.product([0, 1], repeat=len(tasks)):
-        route = [k + 1 for k in range(len(tasks)) if mask[k]]
-        if route_cost(c, route) <= budget:
-            reward = sum(rewards[k] for k in route)
-            if reward > best[0]:
-                best = (reward, route)
-    return best
-
-
-def pick_budget(tasks, ordered):
-    total = sum(t[3] for t in tasks)
-    # Start well below the all-task tour and step up 100 J at a time.
-    c = node_cost_matrix(tasks)
-    budget = 100.0 * math.floor(0.5 * route_cost(c, two_opt(c, list(range(1, len(tasks) + 1)))) / 100)
-    while True:
-        rng = random.Random(7)
-        reward, route = best_ordered(tasks, budget) if ordered else best_unordered(tasks, budget, rng)
-        if reward >= TARGET * total:
-            return budget, reward, total, route
-        budget += 100.0
-
-
 def write(name, tasks, ordered, description):
-    budget, reward, total, route = pick_budget(tasks, ordered)
-    full = route_cost(node_cost_matrix(tasks), two_opt(node_cost_matrix(tasks),
-                                                       list(range(1, len(tasks) + 1))))
     features = [{
         "type": "Feature",
         "geometry": {"type": "Point", "coordinates": [HOME[1], HOME[0]]},
@@ -185,16 +94,14 @@ def write(name, tasks, ordered, description):
     }
     if ordered:
         doc["ordered"] = True
-    doc["vehicles"] = [{"id": "asv-1", "vessel": "waverley-asv", "budget_j": int(budget)}]
+    doc["vehicles"] = [{"id": "asv-1", "vessel": "waverley-asv", "budget_j": PLACEHOLDER_BUDGET_J}]
     doc["environment"] = ENVIRONMENT
     doc["features"] = features
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), name + ".geojson")
     with open(path, "w") as f:
         f.write(dump(doc))
     reach = max(math.hypot(t[1], t[2]) for t in tasks)
-    print(f"{name}: {len(tasks)} tasks, reach {reach:.1f} m, all-task tour {full:.0f} J, "
-          f"budget {budget:.0f} J collects {reward}/{total} = {reward / total:.0%} "
-          f"(route {' '.join(tasks[k - 1][0] for k in route)}) -- {description}")
+    print(f"{name}: {len(tasks)} tasks, reach {reach:.1f} m -- {description}")
 
 
 def dump(doc):

@@ -40,6 +40,10 @@ Vector3 current_in_body(double current_east, double current_north, double psi);
 Vector3 required_force(const HullModel& hull, const Vector3& nu, const Vector3& nu_dot, double psi,
                        double current_east, double current_north, const Vector3& tau_wind);
 
+// The same with the current already in the body frame (nu_c = current_in_body(...)).
+Vector3 required_force_body_current(const HullModel& hull, const Vector3& nu, const Vector3& nu_dot,
+                                    const Vector3& nu_c);
+
 struct VesselState {
   Vector3 eta = Vector3::Zero();  // x east (m), y north (m), psi (rad, from east, CCW)
   Vector3 nu = Vector3::Zero();   // u, v (m/s), r (rad/s) over ground, body frame
