@@ -1,5 +1,7 @@
 #include "waverley/energy_model/scenario_matrix.hpp"
 
+#include "heading_power_table.hpp"
+
 #include "waverley/energy_model/leg_energy.hpp"
 #include "waverley/energy_model/normality.hpp"
 #include "waverley/energy_model/scenario.hpp"
@@ -12,6 +14,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace waverley::energy {
@@ -63,6 +66,29 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Runs fn(k) for k in [0, count) on `threads` threads; rethrows the first exception.
+template <typename Fn>
+void parallel_for(std::size_t count, int threads, Fn fn) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex mutex;
+  auto work = [&] {
+    try {
+      for (std::size_t k = next++; k < count && !failed; k = next++) fn(k);
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& thread : pool) thread.join();
+  if (error) std::rethrow_exception(error);
+}
+
 }  // namespace
 
 // Fills a ScenarioMatrix row by row on a pool of threads. A leg's numbers depend only on its
@@ -72,8 +98,16 @@ class ScenarioMatrixBuilder {
  public:
   ScenarioMatrixBuilder(ScenarioMatrix& matrix, const LegEnergyModel& model,
                         const std::vector<SampleModel>& samples,
-                        const std::vector<Trajectory>& trajectories)
-      : m_(matrix), model_(model), samples_(samples), trajectories_(trajectories) {}
+                        const std::vector<Trajectory>& trajectories,
+                        const detail::HeadingPowerTables* tables)
+      : m_(matrix), model_(model), samples_(samples), trajectories_(trajectories), tables_(tables) {
+    if (tables_ != nullptr) {
+      resolved_.resize(trajectories_.size());
+      for (std::size_t leg = 0; leg < trajectories_.size(); ++leg) {
+        resolved_[leg] = tables_->resolve(trajectories_[leg]);
+      }
+    }
+  }
 
   // The whole build (the free function forwards here: this class may write the matrix).
   static ScenarioMatrix build(const std::vector<MatrixNode>& nodes,
@@ -136,10 +170,14 @@ class ScenarioMatrixBuilder {
     const Trajectory& trajectory = trajectories_[m_.index(i, j)];
     const std::size_t count = samples_.size();
     double sum = 0.0;
-    for (std::size_t k = 0; k < count; ++k) {
-      energies[k] = model_.energy_j(samples_[k], trajectory);
-      sum += energies[k];
+    const int leg = m_.index(i, j);
+    if (tables_ != nullptr) {
+      std::fill(energies.begin(), energies.end(), 0.0);
+      tables_->add_energy(model_, samples_, resolved_[leg], energies);
+    } else {
+      for (std::size_t k = 0; k < count; ++k) energies[k] = model_.energy_j(samples_[k], trajectory);
     }
+    for (double e : energies) sum += e;
     // Two-pass central moments: exact enough for skewness where a one-pass sum of cubes is not.
     const double mean = sum / static_cast<double>(count);
     double m2 = 0.0, m3 = 0.0;
@@ -150,7 +188,6 @@ class ScenarioMatrixBuilder {
     }
     m2 /= static_cast<double>(count);
     m3 /= static_cast<double>(count);
-    const int leg = m_.index(i, j);
     m_.mean_[leg] = mean;
     m_.std_[leg] = count > 1 ? std::sqrt(m2 * count / (count - 1.0)) : 0.0;
     m_.skew_[leg] = m2 > 1e-24 * mean * mean && m2 > 0.0 ? m3 / std::pow(m2, 1.5) : 0.0;
@@ -186,6 +223,8 @@ class ScenarioMatrixBuilder {
   const LegEnergyModel& model_;
   const std::vector<SampleModel>& samples_;
   const std::vector<Trajectory>& trajectories_;
+  const detail::HeadingPowerTables* tables_;
+  std::vector<std::vector<detail::HeadingPowerTables::TabulatedState>> resolved_;
 
   std::atomic<int> next_row_{0};
   std::atomic<std::size_t> legs_done_{0};
@@ -230,7 +269,20 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   threads = std::clamp(threads, 1, std::max(1, n));
   const LegEnergyModel model(vessel);
   const auto sampling_start = std::chrono::steady_clock::now();
-  if (n > 1) ScenarioMatrixBuilder(matrix, model, samples, trajectories).run(threads, progress);
+  std::optional<detail::HeadingPowerTables> tables;
+  if (options.tabulate_headings && n > 1) {
+    tables.emplace(trajectories, samples.size(), options.max_table_bytes);
+    if (tables->empty()) {
+      tables.reset();
+    } else {
+      parallel_for(samples.size(), threads,
+                   [&](std::size_t k) { tables->fill(model, samples[k], k); });
+    }
+  }
+  if (n > 1) {
+    ScenarioMatrixBuilder(matrix, model, samples, trajectories, tables ? &*tables : nullptr)
+        .run(threads, progress);
+  }
 
   MatrixTimings& t = matrix.timings_;
   t.sampling_s = seconds_since(sampling_start);

@@ -84,23 +84,34 @@ struct Profile {
   }
 };
 
-// Each step carries the step's mean rate and mean acceleration, so that the steps add up to the
-// exact distance (or angle) and end at rest whatever the step length; a step that straddles a
-// corner of the profile is not mis-sampled as a mid-point rule would. The last step is shortened
-// to end exactly at t_total. `make(rate, accel, position_at_mid_step)`.
+// Each step carries the step's exact mean rate and acceleration, so that the steps add up to the
+// exact distance (or angle) and end at rest whatever the step length. The ramp up is stepped from
+// its start, the constant-rate part from the end of the ramp, and the ramp down is the ramp up
+// mirrored (stepped from its end): every leg with the same peak rate then has bitwise the same
+// ramp states, which the Monte Carlo heading tables rely on. Steps are shortened where a phase
+// ends. `make(rate, accel, position_at_mid_step)`.
 template <typename MakeState>
 void sample_profile(Trajectory& t, const Profile& p, double dt, MakeState make) {
-  const int steps = static_cast<int>(std::ceil(p.t_total / dt - 1e-9));
-  for (int k = 0; k < steps; ++k) {
-    const double t0 = k * dt;
-    const double t1 = std::min(p.t_total, t0 + dt);
-    const double h = t1 - t0;
-    if (!(h > 0.0)) break;
-    const double rate = (p.position(t1) - p.position(t0)) / h;
-    const double accel = (p.rate(t1) - p.rate(t0)) / h;
+  auto emit = [&](double t0, double t1, double rate, double accel) {
     ReferenceState s = make(rate, accel, p.position(0.5 * (t0 + t1)));
-    s.duration_s = h;
+    s.duration_s = t1 - t0;
     push_step(t, s);
+  };
+  auto steps = [&](double length) { return static_cast<int>(std::ceil(length / dt - 1e-9)); };
+  const double up = p.t_ramp, down = p.t_total - p.t_ramp;
+  const int ramp_steps = steps(up);
+  for (int k = 0; k < ramp_steps; ++k) {
+    const double t0 = k * dt, t1 = std::min(up, t0 + dt);
+    emit(t0, t1, 0.5 * p.a * (t0 + t1), p.a);
+  }
+  const int cruise_steps = down > up ? steps(down - up) : 0;
+  for (int k = 0; k < cruise_steps; ++k) {
+    const double t0 = up + k * dt, t1 = std::min(down, t0 + dt);
+    emit(t0, t1, p.v_peak, 0.0);
+  }
+  for (int k = ramp_steps - 1; k >= 0; --k) {
+    const double t0 = k * dt, t1 = std::min(up, t0 + dt);
+    emit(p.t_total - t1, p.t_total - t0, 0.5 * p.a * (t0 + t1), -p.a);
   }
 }
 

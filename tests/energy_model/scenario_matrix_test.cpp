@@ -229,3 +229,51 @@ TEST(ScenarioMatrix, ReportsProgressUpToTheLegCount) {
 
 }  // namespace
 }  // namespace waverley::energy
+
+namespace waverley::energy {
+namespace {
+
+// The heading tables are an approximation: bound its error against the exact evaluation, in wind
+// with gusts and a current, for both trajectory modes.
+TEST(ScenarioMatrix, HeadingTablesAgreeWithExactEvaluation) {
+  const auto vessel = asv();
+  protocol::Environment env = westerly(5);
+  env.current_speed_mps = 0.1;
+  env.current_to_deg = 30;
+  env.wind_speed_sigma = 0.2;
+  env.wind_direction_sigma_deg = 20;
+  for (auto mode : {protocol::TrajectoryMode::kPaper, protocol::TrajectoryMode::kRealistic}) {
+    TrajectoryOptions options = paper(vessel);
+    options.mode = mode;
+    ScenarioMatrixOptions exact = small(2);
+    exact.samples = exact.scenarios = 100;
+    exact.tabulate_headings = false;
+    ScenarioMatrixOptions tabulated = exact;
+    tabulated.tabulate_headings = true;
+    // Enough legs that states recur more often than the grid has headings.
+    std::vector<MatrixNode> nodes = star();
+    for (int k = 0; k < 6; ++k) {
+      nodes.push_back({"u" + std::to_string(k), {-30.0 + 9 * k, 25.0 - 7 * k}, 0});
+    }
+    const ScenarioMatrix a = build_scenario_matrix(nodes, vessel, env, options, exact);
+    const ScenarioMatrix b = build_scenario_matrix(nodes, vessel, env, options, tabulated);
+    double worst_mean = 0.0, worst_scenario = 0.0;
+    for (int i = 0; i < a.size(); ++i) {
+      for (int j = 0; j < a.size(); ++j) {
+        if (i == j) continue;
+        worst_mean = std::max(worst_mean, std::abs(a.mean(i, j) - b.mean(i, j)) / a.mean(i, j));
+        for (int s = 0; s < a.scenarios(); ++s) {
+          const double x = a.scenario_row(i, j)[s], y = b.scenario_row(i, j)[s];
+          worst_scenario = std::max(worst_scenario, std::abs(x - y) / x);
+        }
+      }
+    }
+    EXPECT_LT(worst_mean, 1e-3) << protocol::to_string(mode);
+    EXPECT_LT(worst_scenario, 1e-2) << protocol::to_string(mode);
+    std::printf("%s: worst relative difference mean %.2e, scenario %.2e\n",
+                std::string(protocol::to_string(mode)).c_str(), worst_mean, worst_scenario);
+  }
+}
+
+}  // namespace
+}  // namespace waverley::energy

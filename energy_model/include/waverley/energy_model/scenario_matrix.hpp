@@ -28,6 +28,11 @@ struct ScenarioMatrixOptions {
   int scenarios = 1000;  // draws kept as vectors (<= samples)
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all hardware threads
+  // Evaluate recurring motion states on a 5-degree heading grid per sample and interpolate
+  // (see src/heading_power_table.hpp): an order of magnitude faster for realistic trajectories,
+  // within about 1e-4 of the exact energies (tests/energy_model). false: every state exactly.
+  bool tabulate_headings = true;
+  std::size_t max_table_bytes = std::size_t{512} << 20;  // tables beyond this are not kept
   bool IsValid(std::string* error) const;
 };
 
