@@ -26,7 +26,8 @@ std::uint64_t WorkerSeed(std::uint64_t seed, int index) {
 }
 
 std::int64_t AutoStagnation(int customers) {
-  return std::max<std::int64_t>(2000, 200 * static_cast<std::int64_t>(customers));
+  // Small instances converge fast but are cheap to iterate on: 2000 stopped p1.3.o 4.7 % short.
+  return std::max<std::int64_t>(10000, 300 * static_cast<std::int64_t>(customers));
 }
 
 void Validate(const Problem& problem, const SolverOptions& options) {

@@ -21,9 +21,11 @@ namespace waverley::solver::internal {
 // Tuning of the search; fixed defaults (measured on the Chao set, see docs/solver.md).
 struct WorkerParams {
   // Simulated-annealing acceptance on the reward: a candidate that loses d reward is accepted
-  // with probability exp(-d / T), T falling from start_temperature * (mean customer reward) to 0
-  // over each cycle of cycle_iterations; then the worker reheats from an elite solution.
-  double start_temperature = 0.6;
+  // with probability exp(-d / T), T falling quadratically from start_temperature * (mean
+  // customer reward) to 0 over each cycle of cycle_iterations; then the worker reheats from an
+  // elite solution. A hot start (5, i.e. almost a random walk early in a cycle) beat 0.2-3 on
+  // the Chao sets 4 and 5 (mean gap 0.08 % vs 0.52 % at 0.6 on p4.2.*, 1 s, 2 threads).
+  double start_temperature = 5.0;
   int cycle_iterations = 600;
   double insert_noise = 0.2;       // noise on insertion scores after a removal
   double random_insertion = 0.25;  // share of repairs that insert in a random order instead
