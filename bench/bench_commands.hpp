@@ -23,6 +23,6 @@ struct BenchRegistrar {
 };
 
 #define WAVERLEY_REGISTER_BENCH(name, fn) \
-  static const ::waverley::bench::BenchRegistrar waverley_bench_registrar_##fn{name, fn}
+  static const ::waverley::bench::BenchRegistrar waverley_bench_registrar_##fn { name, fn }
 
 }  // namespace waverley::bench

@@ -82,8 +82,9 @@ void run(const EnergyBenchArguments& a) {
   std::printf("# energy matrix, vessel %s, wind 3 m/s from W, gust 1 m/s\n", vessel.name.c_str());
   std::printf("\n## %d tasks within %.0f m (n = %d nodes, %d legs)\n\n", a.tasks, a.radius_m,
               a.tasks + 1, a.tasks * (a.tasks + 1));
-  std::printf("| mode | samples | threads | wall s | sample-legs/s | speed-up | scenario MB | "
-              "4 n^2 NS MB |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mode | samples | threads | wall s | sample-legs/s | speed-up | scenario MB | "
+      "4 n^2 NS MB |\n|---|---|---|---|---|---|---|---|\n");
   const auto nodes = disc_nodes(a.tasks, a.radius_m, 11);
   for (auto mode : modes) {
     double one = 0.0;
@@ -98,9 +99,10 @@ void run(const EnergyBenchArguments& a) {
     }
   }
 
-  std::printf("\n## scaling, 2 threads\n\n| tasks | legs | paper s (%d samples) | realistic s "
-              "(%d samples) |\n|---|---|---|---|\n",
-              paper_samples, realistic_samples);
+  std::printf(
+      "\n## scaling, 2 threads\n\n| tasks | legs | paper s (%d samples) | realistic s "
+      "(%d samples) |\n|---|---|---|---|\n",
+      paper_samples, realistic_samples);
   for (int tasks : {10, 20, 40, 80}) {
     const auto scaled = disc_nodes(tasks, a.radius_m, 11);
     const double p = measure(scaled, vessel, env, modes[0], paper_samples, 2).seconds;
@@ -112,8 +114,9 @@ void run(const EnergyBenchArguments& a) {
 
 void add_energy_bench(CLI::App& app) {
   auto args = std::make_shared<EnergyBenchArguments>();
-  CLI::App* c = app.add_subcommand("energy", "Scenario-matrix throughput: both trajectory modes, "
-                                             "1 and 2 threads, scaling with the task count");
+  CLI::App* c = app.add_subcommand("energy",
+                                   "Scenario-matrix throughput: both trajectory modes, "
+                                   "1 and 2 threads, scaling with the task count");
   c->add_option("--vessel", args->vessel, "Vessel preset or file");
   c->add_option("--tasks", args->tasks, "Tasks in the main measurement");
   c->add_option("--radius", args->radius_m, "Radius (m) of the disc the tasks lie in");

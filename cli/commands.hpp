@@ -27,6 +27,6 @@ struct CommandRegistrar {
 };
 
 #define WAVERLEY_REGISTER_COMMAND(name, fn) \
-  static const ::waverley::cli::CommandRegistrar waverley_registrar_##fn{name, fn}
+  static const ::waverley::cli::CommandRegistrar waverley_registrar_##fn { name, fn }
 
 }  // namespace waverley::cli

@@ -36,19 +36,20 @@ protocol::Mission MissionArguments::load() const {
   options.resolve_vessel = protocol::default_vessel_resolver(dir.empty() ? "." : dir);
   if (!vessel.empty()) options.default_vessel = load_vessel(vessel);
   options.default_budget_j = budget_j;
-  protocol::Mission mission = protocol::parse_mission(protocol::read_json_file(mission_path), options);
+  protocol::Mission mission =
+      protocol::parse_mission(protocol::read_json_file(mission_path), options);
   protocol::PlannerOptions& p = mission.planner;
   if (samples) p.samples = *samples;
   if (scenarios) p.scenarios = *scenarios;
   if (p.scenarios > p.samples) {
-    throw Error(ErrorCode::kInvalidField, "expected at most --samples (" +
-                                              std::to_string(p.samples) + ")",
-                "--scenarios");
+    throw Error(ErrorCode::kInvalidField,
+                "expected at most --samples (" + std::to_string(p.samples) + ")", "--scenarios");
   }
   if (threads) p.threads = *threads;
   if (seed) p.seed = *seed;
-  if (mode) p.mode = *mode == "realistic" ? protocol::TrajectoryMode::kRealistic
-                                          : protocol::TrajectoryMode::kPaper;
+  if (mode)
+    p.mode = *mode == "realistic" ? protocol::TrajectoryMode::kRealistic
+                                  : protocol::TrajectoryMode::kPaper;
   return mission;
 }
 

@@ -48,8 +48,9 @@ void run_plan(const PlanArguments& a) {
 void add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArguments>();
   CLI::App* c = app.add_subcommand(
-      "plan", "Plan a mission: Monte Carlo energy matrix, then team orienteering within each "
-              "vehicle's budget; prints the routes as JSON");
+      "plan",
+      "Plan a mission: Monte Carlo energy matrix, then team orienteering within each "
+      "vehicle's budget; prints the routes as JSON");
   args->mission.add_to(*c);
   c->add_option("--time-limit", args->time_limit_s, "Solver time limit (s)")
       ->check(CLI::PositiveNumber);

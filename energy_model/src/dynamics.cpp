@@ -30,7 +30,7 @@ HullModel HullModel::from(const protocol::Hull& h) {
 
 Eigen::Matrix3d HullModel::mass_matrix() const {
   Eigen::Matrix3d mass;
-  mass << m - xudot, 0.0, 0.0,        //
+  mass << m - xudot, 0.0, 0.0,         //
       0.0, m - yvdot, m * xg - yrdot,  //
       0.0, m * xg - nvdot, iz - nrdot;
   return mass;
@@ -93,8 +93,7 @@ StateDerivative state_derivative(const HullModel& hull, const Eigen::Matrix3d& m
       mass_inverse * (tau + tau_wind - hull.coriolis_force(nu_r) - hull.damping_force(nu_r));
   const double c = std::cos(psi), s = std::sin(psi);
   StateDerivative d;
-  d.eta_dot = {c * state.nu[0] - s * state.nu[1], s * state.nu[0] + c * state.nu[1],
-               state.nu[2]};
+  d.eta_dot = {c * state.nu[0] - s * state.nu[1], s * state.nu[0] + c * state.nu[1], state.nu[2]};
   d.nu_dot = nu_r_dot + current_rate(nu_c, state.nu[2]);
   return d;
 }

@@ -7,8 +7,8 @@
 namespace waverley::energy::detail {
 
 HeadingPowerTables::ShapeKey HeadingPowerTables::key_of(const ReferenceState& s) {
-  return {s.nu[0], s.nu[1], s.nu[2], s.nu_dot[0], s.nu_dot[1], s.nu_dot[2],
-          static_cast<int>(s.mode)};
+  return {
+      s.nu[0], s.nu[1], s.nu[2], s.nu_dot[0], s.nu_dot[1], s.nu_dot[2], static_cast<int>(s.mode)};
 }
 
 HeadingPowerTables::Stencil HeadingPowerTables::stencil(double psi) {

@@ -78,9 +78,11 @@ nlohmann::json to_json(const ScenarioMatrix& m, bool include_scenarios) {
         {"legs_rejected", ns.legs_rejected},
         {"fraction_rejected", ns.fraction_rejected},
         {"mean_statistic", ns.mean_statistic},
-        {"statistic", square(n, [&](int a, int b) {
-           return a == b ? nlohmann::json(nullptr) : number_or_null(m.anderson_darling(a, b));
-         })}}},
+        {"statistic", square(n,
+                             [&](int a, int b) {
+                               return a == b ? nlohmann::json(nullptr)
+                                             : number_or_null(m.anderson_darling(a, b));
+                             })}}},
       {"timings",
        {{"setup_s", t.trajectories_s},
         {"sampling_s", t.sampling_s},

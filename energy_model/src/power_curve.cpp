@@ -20,8 +20,8 @@ double thruster_power_w(const protocol::PowerCurve& curve, double thrust_n) {
   // In single precision (relative error ~1e-7, far below the curve's own uncertainty and the
   // float scenario storage): glibc's expf/logf cost a fraction of a double pow, and this is the
   // Monte Carlo inner loop.
-  const float power = std::exp(static_cast<float>(curve.exponent) *
-                               std::log(static_cast<float>(magnitude)));
+  const float power =
+      std::exp(static_cast<float>(curve.exponent) * std::log(static_cast<float>(magnitude)));
   return k * static_cast<double>(power);
 }
 

@@ -49,9 +49,7 @@ Trajectory leg_with_hold(const MatrixNode& from, const MatrixNode& to,
   Trajectory t = leg_trajectory(from.position, to.position, options);
   if (to.hold_s > 0.0) {
     // Station keeping at the heading of arrival (the heading the leg ends on).
-    const double psi = t.states.empty()
-                           ? 0.0
-                           : t.states.back().psi;
+    const double psi = t.states.empty() ? 0.0 : t.states.back().psi;
     const Trajectory hold = hold_trajectory(psi, to.hold_s);
     t.states.insert(t.states.end(), hold.states.begin(), hold.states.end());
     t.duration_s += hold.duration_s;
@@ -110,8 +108,7 @@ class ScenarioMatrixBuilder {
   }
 
   // The whole build (the free function forwards here: this class may write the matrix).
-  static ScenarioMatrix build(const std::vector<MatrixNode>& nodes,
-                              const protocol::Vessel& vessel,
+  static ScenarioMatrix build(const std::vector<MatrixNode>& nodes, const protocol::Vessel& vessel,
                               const protocol::Environment& environment,
                               const TrajectoryOptions& trajectory,
                               const ScenarioMatrixOptions& options,
@@ -175,7 +172,8 @@ class ScenarioMatrixBuilder {
       std::fill(energies.begin(), energies.end(), 0.0);
       tables_->add_energy(model_, samples_, resolved_[leg], energies);
     } else {
-      for (std::size_t k = 0; k < count; ++k) energies[k] = model_.energy_j(samples_[k], trajectory);
+      for (std::size_t k = 0; k < count; ++k)
+        energies[k] = model_.energy_j(samples_[k], trajectory);
     }
     for (double e : energies) sum += e;
     // Two-pass central moments: exact enough for skewness where a one-pass sum of cubes is not.
@@ -252,8 +250,9 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   std::vector<Trajectory> trajectories(static_cast<std::size_t>(n) * n);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if (i != j) trajectories[static_cast<std::size_t>(i) * n + j] =
-          leg_with_hold(nodes[i], nodes[j], trajectory);
+      if (i != j)
+        trajectories[static_cast<std::size_t>(i) * n + j] =
+            leg_with_hold(nodes[i], nodes[j], trajectory);
     }
   }
   // One vehicle model and weather per scenario, shared by every leg (common random numbers).
@@ -264,8 +263,8 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   }
   matrix.timings_.trajectories_s = seconds_since(start);
 
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, std::max(1, n));
   const LegEnergyModel model(vessel);
   const auto sampling_start = std::chrono::steady_clock::now();

@@ -25,9 +25,15 @@ solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
   solver::RiskOptions r;
   r.alpha = risk.alpha;
   switch (risk.mode) {
-    case protocol::RiskMode::kExpected: r.mode = solver::RiskMode::kExpected; break;
-    case protocol::RiskMode::kGaussian: r.mode = solver::RiskMode::kGaussian; break;
-    case protocol::RiskMode::kScenarios: r.mode = solver::RiskMode::kScenarios; break;
+    case protocol::RiskMode::kExpected:
+      r.mode = solver::RiskMode::kExpected;
+      break;
+    case protocol::RiskMode::kGaussian:
+      r.mode = solver::RiskMode::kGaussian;
+      break;
+    case protocol::RiskMode::kScenarios:
+      r.mode = solver::RiskMode::kScenarios;
+      break;
   }
   return r;
 }
@@ -137,8 +143,8 @@ GroupResult solve_group(const protocol::Mission& mission, const Group& group,
   const solver::RiskOptions risk = risk_options(mission.planner.risk);
   std::shared_ptr<const solver::ScenarioMatrix> scenarios;
   if (m.scenarios() > 0) {
-    scenarios = std::make_shared<const solver::ScenarioMatrix>(solver::ScenarioMatrix::View(
-        n, m.scenarios(), m.scenario_row(0, 0), problem.cost, stddev));
+    scenarios = std::make_shared<const solver::ScenarioMatrix>(
+        solver::ScenarioMatrix::View(n, m.scenarios(), m.scenario_row(0, 0), problem.cost, stddev));
     problem.scenarios = scenarios;
   } else if (risk.mode == solver::RiskMode::kScenarios) {
     throw Error(ErrorCode::kInvalidField, "risk mode \"scenarios\" needs scenarios > 0",
@@ -207,7 +213,8 @@ GroupResult solve_group(const protocol::Mission& mission, const Group& group,
 }
 
 bool same_vessel(const protocol::Vehicle& a, const protocol::Vehicle& b) {
-  return a.speed_mps() == b.speed_mps() && protocol::to_json(a.vessel) == protocol::to_json(b.vessel);
+  return a.speed_mps() == b.speed_mps() &&
+         protocol::to_json(a.vessel) == protocol::to_json(b.vessel);
 }
 
 }  // namespace
@@ -271,8 +278,8 @@ nlohmann::json to_json(const Plan& plan) {
   for (const VehiclePlan& v : plan.vehicles) {
     nlohmann::json legs = nlohmann::json::array();
     for (const PlannedLeg& leg : v.legs) {
-      legs.push_back({{"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j},
-                      {"std_j", leg.std_j}});
+      legs.push_back(
+          {{"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}});
     }
     vehicles.push_back({{"id", v.vehicle},
                         {"budget_j", v.budget_j},

@@ -20,7 +20,8 @@ struct CommandRun {
 
 // Runs the binary with stderr folded into a file, so that stdout holds the JSON only.
 CommandRun run(const std::string& args, const std::string& err_file = "/dev/null") {
-  const std::string command = std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_file;
+  const std::string command =
+      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_file;
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer{};
@@ -40,7 +41,7 @@ std::string example(const std::string& name) {
 
 TEST(EnergyCommand, WritesTheMatrixOfTheCloseMission) {
   const CommandRun r = run("energy --mission " + example("waverley-close.geojson") +
-                    " --samples 300 --scenarios 100 --threads 2");
+                           " --samples 300 --scenarios 100 --threads 2");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   const auto& nodes = j.at("nodes");
@@ -78,7 +79,7 @@ TEST(EnergyCommand, OutFileAndSeedReproduce) {
 
 TEST(PlanCommand, PlansTheMediumMissionWithinBudget) {
   const CommandRun r = run("plan --mission " + example("waverley-medium.geojson") +
-                    " --vessel waverley-asv --samples 500 --scenarios 200 --time-limit 0.5");
+                           " --vessel waverley-asv --samples 500 --scenarios 200 --time-limit 0.5");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_FALSE(j.at("vehicles").empty());

@@ -37,7 +37,8 @@ struct RelativeResidual {
 double initial_k(const std::vector<PowerSample>& table, bool forward, double a) {
   std::vector<double> ratios;
   for (const PowerSample& s : table) {
-    if ((s.thrust_n > 0.0) == forward) ratios.push_back(s.power_w / std::pow(std::abs(s.thrust_n), a));
+    if ((s.thrust_n > 0.0) == forward)
+      ratios.push_back(s.power_w / std::pow(std::abs(s.thrust_n), a));
   }
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   return ratios[ratios.size() / 2];
@@ -98,10 +99,10 @@ PowerCurveFit fit_power_curve(const std::vector<PowerSample>& table,
   }
   const int free_parameters = 1 + (reverse > 0 ? 1 : 0) + (options.fit_exponent ? 1 : 0);
   if (static_cast<int>(table.size()) < free_parameters) {
-    throw Error(ErrorCode::kInvalidField,
-                "the table has fewer rows than free parameters (" +
-                    std::to_string(free_parameters) + ")",
-                "");
+    throw Error(
+        ErrorCode::kInvalidField,
+        "the table has fewer rows than free parameters (" + std::to_string(free_parameters) + ")",
+        "");
   }
 
   double exponent = options.initial_exponent;
@@ -154,13 +155,11 @@ PowerCurveFit fit_power_curve(const std::vector<PowerSample>& table,
 
 // ../shared/VESSELS.md §3: Blue Robotics T200 bollard data, negative thrust = reverse.
 std::vector<PowerSample> t200_12v_table() {
-  return {{3.8, 6.0},    {12.6, 40.0},  {24.1, 107.0},
-          {36.4, 203.0}, {-10.0, 40.0}, {-28.4, 204.0}};
+  return {{3.8, 6.0}, {12.6, 40.0}, {24.1, 107.0}, {36.4, 203.0}, {-10.0, 40.0}, {-28.4, 204.0}};
 }
 
 std::vector<PowerSample> t200_16v_table() {
-  return {{5.9, 13.0},   {17.8, 74.0},  {33.5, 190.0},
-          {51.5, 381.0}, {-14.1, 70.0}, {-39.9, 389.0}};
+  return {{5.9, 13.0}, {17.8, 74.0}, {33.5, 190.0}, {51.5, 381.0}, {-14.1, 70.0}, {-39.9, 389.0}};
 }
 
 }  // namespace waverley::energy

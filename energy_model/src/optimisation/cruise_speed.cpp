@@ -53,9 +53,8 @@ CruiseSpeed optimal_cruise_speed(const protocol::Vessel& vessel,
                                  const CruiseSpeedOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(ErrorCode::kInvalidField, error);
-  const double lo = options.min_speed_mps > 0.0
-                        ? options.min_speed_mps
-                        : std::max(vessel.control.min_speed_mps, 0.05);
+  const double lo = options.min_speed_mps > 0.0 ? options.min_speed_mps
+                                                : std::max(vessel.control.min_speed_mps, 0.05);
   const double hi =
       options.max_speed_mps > 0.0 ? options.max_speed_mps : vessel.control.max_speed_mps;
   if (!(hi > lo)) {

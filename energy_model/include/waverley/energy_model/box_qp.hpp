@@ -10,8 +10,8 @@ namespace waverley::energy {
 
 inline constexpr int kMaxBoxQpSize = 8;
 using QpVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBoxQpSize, 1>;
-using QpMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBoxQpSize,
-                               kMaxBoxQpSize>;
+using QpMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBoxQpSize, kMaxBoxQpSize>;
 
 struct BoxQpResult {
   QpVector x;

@@ -21,7 +21,7 @@ struct CruiseSpeed {
   double energy_per_m_j = 0.0;  // J/m at the optimum
   double propulsion_w = 0.0;    // at the optimum
   double hotel_w = 0.0;
-  bool at_bound = false;        // the optimum lies on the allowed range's edge
+  bool at_bound = false;  // the optimum lies on the allowed range's edge
   int evaluations = 0;
 };
 

@@ -20,7 +20,7 @@ struct WindCoefficients {
 };
 
 struct EnvironmentState {
-  double wind_east = 0.0, wind_north = 0.0;  // air velocity (where it blows to), m/s
+  double wind_east = 0.0, wind_north = 0.0;        // air velocity (where it blows to), m/s
   double current_east = 0.0, current_north = 0.0;  // water velocity, m/s
   double gust_std = 0.0;  // standard deviation of the wind speed about its mean, m/s
 

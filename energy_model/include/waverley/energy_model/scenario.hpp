@@ -42,7 +42,6 @@ struct SampleModel {
 SampleModel make_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env,
                               const ScenarioDraw& draw);
 // The identified (nominal) vessel in the mean environment.
-SampleModel nominal_sample_model(const protocol::Vessel& vessel,
-                                 const protocol::Environment& env);
+SampleModel nominal_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env);
 
 }  // namespace waverley::energy

@@ -32,10 +32,10 @@ class Bound {
   static Bound non_positive() { return {-kInf, 0.0, false, false, "a number <= 0"}; }
   static Bound at_least(double lo);
   static Bound at_most(double hi);
-  static Bound closed(double lo, double hi);      // [lo, hi]
-  static Bound open(double lo, double hi);        // (lo, hi)
-  static Bound closed_open(double lo, double hi); // [lo, hi)
-  static Bound open_closed(double lo, double hi); // (lo, hi]
+  static Bound closed(double lo, double hi);       // [lo, hi]
+  static Bound open(double lo, double hi);         // (lo, hi)
+  static Bound closed_open(double lo, double hi);  // [lo, hi)
+  static Bound open_closed(double lo, double hi);  // (lo, hi]
 
   bool contains(double x) const;
   const std::string& description() const { return description_; }
@@ -44,7 +44,11 @@ class Bound {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   Bound() = default;
   Bound(double lo, double hi, bool lo_open, bool hi_open, std::string description)
-      : lo_(lo), hi_(hi), lo_open_(lo_open), hi_open_(hi_open), description_(std::move(description)) {}
+      : lo_(lo),
+        hi_(hi),
+        lo_open_(lo_open),
+        hi_open_(hi_open),
+        description_(std::move(description)) {}
   double lo_ = -kInf, hi_ = kInf;
   bool lo_open_ = false, hi_open_ = false;
   std::string description_ = "a finite number";

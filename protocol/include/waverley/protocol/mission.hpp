@@ -37,7 +37,7 @@ struct Vehicle {
   // file; after parsing budget_j is always set (capacity * (1 - reserve) when a reserve is given).
   double budget_j = 0.0;
   std::optional<double> reserve_fraction;
-  Position start;  // defaults to the mission home
+  Position start;                          // defaults to the mission home
   std::optional<double> cruise_speed_mps;  // overrides vessel.control.cruise_speed_mps
   double battery_capacity_j() const { return vessel.battery.capacity_j; }
   double speed_mps() const { return cruise_speed_mps.value_or(vessel.control.cruise_speed_mps); }
@@ -53,7 +53,7 @@ struct Environment {
   double current_speed_mps = 0.0;
   double current_to_deg = 0.0;
   // Forecast uncertainty of the means (per Monte Carlo scenario draw).
-  double wind_speed_sigma = 0.2;      // sigma of the log of the wind-speed factor
+  double wind_speed_sigma = 0.2;  // sigma of the log of the wind-speed factor
   double wind_direction_sigma_deg = 10.0;
   double current_speed_sigma = 0.2;
   double current_direction_sigma_deg = 10.0;

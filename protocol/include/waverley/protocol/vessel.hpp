@@ -16,8 +16,8 @@ inline constexpr int kVesselVersion = 1;
 
 struct Hull {
   double mass_kg = 0.0;
-  double x_g_m = 0.0;             // centre of gravity ahead of the body origin
-  double inertia_z_kgm2 = 0.0;    // yaw moment of inertia about the body origin
+  double x_g_m = 0.0;           // centre of gravity ahead of the body origin
+  double inertia_z_kgm2 = 0.0;  // yaw moment of inertia about the body origin
   // Added-mass derivatives (SNAME, negative).
   double x_udot = 0.0, y_vdot = 0.0, y_rdot = 0.0, n_vdot = 0.0, n_rdot = 0.0;
   // Linear damping derivatives (negative).
@@ -35,8 +35,8 @@ struct Hull {
 // P = k_forward * T^exponent for T > dead_band, k_reverse * |T|^exponent for T < -dead_band,
 // and 0 inside the dead band.
 struct PowerCurve {
-  double k_forward = 0.0;   // W / N^exponent
-  double k_reverse = 0.0;   // W / N^exponent
+  double k_forward = 0.0;  // W / N^exponent
+  double k_reverse = 0.0;  // W / N^exponent
   double exponent = 1.5;
   double dead_band_n = 0.0;
 };
@@ -69,8 +69,8 @@ struct Thruster {
 // One fixed-azimuth allocation configuration: the azimuth of every thruster (rad, from the body
 // x axis towards port) and the QP weights min f'Wf + s'Qs subject to T(alpha) f = tau + s.
 struct AllocationConfig {
-  std::vector<double> azimuth_rad;    // one per thruster
-  std::vector<double> thrust_weight;  // diagonal of W, one per thruster
+  std::vector<double> azimuth_rad;           // one per thruster
+  std::vector<double> thrust_weight;         // diagonal of W, one per thruster
   double slack_weight[3] = {1e5, 1e5, 1e5};  // diagonal of Q for X, Y, N
 };
 
@@ -90,8 +90,8 @@ struct Control {
   double arrival_radius_m = 0.0;
   double hold_yaw_tolerance_rad = 0.0;
   double los_heading_gate_rad = 0.6283185307179586;  // pi/5: surge set-point 0 beyond this
-  Pid surge, yaw;                 // autopilot
-  Pid dp_surge, dp_sway, dp_yaw;  // dynamic positioning
+  Pid surge, yaw;                                    // autopilot
+  Pid dp_surge, dp_sway, dp_yaw;                     // dynamic positioning
 };
 
 struct Battery {
