@@ -6,7 +6,6 @@
 #include "waverley/energy_model/mission_matrix.hpp"
 #include "waverley/protocol/error.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -49,13 +48,8 @@ void run_energy(const EnergyArguments& a) {
   out["optimal_cruise_speed"] = {{"speed_mps", cruise.speed_mps},
                                  {"energy_per_m_j", cruise.energy_per_m_j},
                                  {"at_bound", cruise.at_bound}};
-  const std::string text = out.dump(1) + "\n";
-  if (a.out.empty()) {
-    std::cout << text;
-    return;
-  }
-  std::ofstream file(a.out);
-  if (!(file << text)) throw Error(ErrorCode::kInvalidField, "cannot write the file", "--out");
+  write_document(out.dump(1) + "\n", a.out);
+  if (a.out.empty()) return;
   std::cerr << "wrote " << a.out << " (" << matrix.size() << " nodes, " << matrix.samples()
             << " samples, " << matrix.timings().total_s << " s)\n";
 }

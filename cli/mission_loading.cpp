@@ -4,6 +4,8 @@
 #include "waverley/protocol/mission_io.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 
 namespace waverley::cli {
 
@@ -24,6 +26,15 @@ void MissionArguments::add_to(CLI::App& c) {
   c.add_option("--seed", seed, "Random seed of the Monte Carlo draws");
   c.add_option("--threads", threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
+}
+
+void write_document(const std::string& text, const std::string& out_path) {
+  if (out_path.empty()) {
+    std::cout << text;
+    return;
+  }
+  std::ofstream file(out_path);
+  if (!(file << text)) throw Error(ErrorCode::kInvalidField, "cannot write the file", "--out");
 }
 
 protocol::Vessel load_vessel(const std::string& ref) {

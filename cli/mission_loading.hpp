@@ -25,6 +25,10 @@ struct MissionArguments {
   protocol::Mission load() const;
 };
 
+// Writes a finished JSON document to `out_path`, or to stdout when it is empty; throws
+// Error(kInvalidField, "--out") when the file cannot be written.
+void write_document(const std::string& text, const std::string& out_path);
+
 // A vessel from a preset name ("waverley-asv") or a JSON file.
 protocol::Vessel load_vessel(const std::string& ref);
 

@@ -6,8 +6,6 @@
 #include "waverley/planner/plan.hpp"
 #include "waverley/protocol/error.hpp"
 
-#include <fstream>
-#include <iostream>
 #include <memory>
 
 namespace waverley::cli {
@@ -36,13 +34,7 @@ void run_plan(const PlanArguments& a) {
     plan = planner::plan_mission(
         mission, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   }
-  const std::string text = planner::to_json(plan).dump(2) + "\n";
-  if (a.out.empty()) {
-    std::cout << text;
-    return;
-  }
-  std::ofstream file(a.out);
-  if (!(file << text)) throw Error(ErrorCode::kInvalidField, "cannot write the file", "--out");
+  write_document(planner::to_json(plan).dump(2) + "\n", a.out);
 }
 
 void add_plan_command(CLI::App& app) {
