@@ -19,6 +19,7 @@ struct EnergyBenchArguments {
   int realistic_samples = 1000;
   int tasks = 30;
   double radius_m = 45.0;
+  std::string mission = "examples/missions/waverley-medium.geojson";
   bool quick = false;
 };
 
@@ -79,6 +80,25 @@ void run(const EnergyBenchArguments& a) {
   const protocol::TrajectoryMode modes[] = {protocol::TrajectoryMode::kPaper,
                                             protocol::TrajectoryMode::kRealistic};
 
+  if (!a.mission.empty()) {
+    protocol::MissionParseOptions parse;
+    parse.resolve_vessel = protocol::default_vessel_resolver(".");
+    const protocol::Mission m = protocol::parse_mission(protocol::read_json_file(a.mission), parse);
+    const auto nodes = energy::mission_nodes(m);
+    std::printf("# %s: %zu tasks (n = %zu nodes), its own environment and vehicle\n\n",
+                a.mission.c_str(), m.tasks.size(), nodes.size());
+    std::printf("| mode | samples | threads | wall s | sample-legs/s |\n|---|---|---|---|---|\n");
+    for (auto mode : modes) {
+      for (int threads : {1, 2}) {
+        const Row r = measure(nodes, m.vehicles.at(0).vessel, m.environment, mode,
+                              samples_for(mode), threads);
+        std::printf("| %s | %d | %d | %.3f | %.3g |\n", name(mode), samples_for(mode), threads,
+                    r.seconds, r.sample_legs_per_s);
+        std::fflush(stdout);
+      }
+    }
+    std::printf("\n");
+  }
   std::printf("# energy matrix, vessel %s, wind 3 m/s from W, gust 1 m/s\n", vessel.name.c_str());
   std::printf("\n## %d tasks within %.0f m (n = %d nodes, %d legs)\n\n", a.tasks, a.radius_m,
               a.tasks + 1, a.tasks * (a.tasks + 1));
@@ -122,6 +142,7 @@ void add_energy_bench(CLI::App& app) {
   c->add_option("--radius", args->radius_m, "Radius (m) of the disc the tasks lie in");
   c->add_option("--paper-samples", args->paper_samples, "Samples in paper mode");
   c->add_option("--realistic-samples", args->realistic_samples, "Samples in realistic mode");
+  c->add_option("--mission", args->mission, "Mission measured first (empty: skip)");
   c->add_flag("--quick", args->quick, "A tenth of the samples (smoke run)");
   c->callback([args] { run(*args); });
 }

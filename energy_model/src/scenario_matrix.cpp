@@ -98,14 +98,11 @@ class ScenarioMatrixBuilder {
                         const std::vector<SampleModel>& samples,
                         const std::vector<Trajectory>& trajectories,
                         const detail::HeadingPowerTables* tables)
-      : m_(matrix), model_(model), samples_(samples), trajectories_(trajectories), tables_(tables) {
-    if (tables_ != nullptr) {
-      resolved_.resize(trajectories_.size());
-      for (std::size_t leg = 0; leg < trajectories_.size(); ++leg) {
-        resolved_[leg] = tables_->resolve(trajectories_[leg]);
-      }
-    }
-  }
+      : m_(matrix),
+        model_(model),
+        samples_(samples),
+        trajectories_(trajectories),
+        tables_(tables) {}
 
   // The whole build (the free function forwards here: this class may write the matrix).
   static ScenarioMatrix build(const std::vector<MatrixNode>& nodes, const protocol::Vessel& vessel,
@@ -170,7 +167,7 @@ class ScenarioMatrixBuilder {
     const int leg = m_.index(i, j);
     if (tables_ != nullptr) {
       std::fill(energies.begin(), energies.end(), 0.0);
-      tables_->add_energy(model_, samples_, resolved_[leg], energies);
+      tables_->add_energy(model_, samples_, tables_->resolve(trajectory), energies);
     } else {
       for (std::size_t k = 0; k < count; ++k)
         energies[k] = model_.energy_j(samples_[k], trajectory);
@@ -222,7 +219,6 @@ class ScenarioMatrixBuilder {
   const std::vector<SampleModel>& samples_;
   const std::vector<Trajectory>& trajectories_;
   const detail::HeadingPowerTables* tables_;
-  std::vector<std::vector<detail::HeadingPowerTables::TabulatedState>> resolved_;
 
   std::atomic<int> next_row_{0};
   std::atomic<std::size_t> legs_done_{0};
@@ -247,14 +243,16 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
 
   ScenarioMatrix matrix(nodes, options.samples, options.scenarios);
   const int n = matrix.size();
-  std::vector<Trajectory> trajectories(static_cast<std::size_t>(n) * n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j)
-        trajectories[static_cast<std::size_t>(i) * n + j] =
-            leg_with_hold(nodes[i], nodes[j], trajectory);
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::max(1, n));
+  const auto size = static_cast<std::size_t>(n);
+  std::vector<Trajectory> trajectories(size * size);
+  parallel_for(size, threads, [&](std::size_t i) {
+    for (std::size_t j = 0; j < size; ++j) {
+      if (i != j) trajectories[i * size + j] = leg_with_hold(nodes[i], nodes[j], trajectory);
     }
-  }
+  });
   // One vehicle model and weather per scenario, shared by every leg (common random numbers).
   std::vector<SampleModel> samples;
   samples.reserve(options.samples);
@@ -263,9 +261,6 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   }
   matrix.timings_.trajectories_s = seconds_since(start);
 
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, n));
   const LegEnergyModel model(vessel);
   const auto sampling_start = std::chrono::steady_clock::now();
   std::optional<detail::HeadingPowerTables> tables;
