@@ -1,3 +1,11 @@
+# The shared reference data (../shared: VESSELS.md, the benchmark instances) that some tests read.
+set(WAVERLEY_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Directory with VESSELS.md and benchmarks/ (the project's shared reference data)")
+if(NOT EXISTS "${WAVERLEY_SHARED_DIR}/VESSELS.md")
+  message(WARNING "WAVERLEY_SHARED_DIR=${WAVERLEY_SHARED_DIR} has no VESSELS.md: the tests that "
+                  "check against the shared reference data will fail")
+endif()
+
 # One GoogleTest executable per module; test files are picked up by folder.
 function(waverley_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -8,7 +16,7 @@ function(waverley_test_suite name dir)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main waverley_flags)
   target_compile_definitions(${name} PRIVATE
     WAVERLEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    WAVERLEY_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    WAVERLEY_SHARED_DIR="${WAVERLEY_SHARED_DIR}"
     WAVERLEY_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
