@@ -27,6 +27,7 @@ waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_ide
 waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
 waverley_test_suite(planner_tests planner waverley_planner)
 waverley_test_suite(cli_tests cli waverley_protocol)
+waverley_test_suite(server_tests server waverley_server)
 # The CLI tests run the real binary.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)

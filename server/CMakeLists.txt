@@ -1,0 +1,14 @@
+# The shoreside planning server: HTTP/JSON (cpp-httplib), a bounded planning job pool and a
+# SQLite store. The library holds everything so that tests run the real server in-process.
+find_package(SQLite3 REQUIRED)
+# Debian ships cpp-httplib as a compiled library with a pkg-config file but no CMake package.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(waverley_server STATIC ${SERVER_SOURCES})
+target_include_directories(waverley_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(waverley_server PUBLIC waverley_planner waverley_protocol PkgConfig::HTTPLIB
+                      SQLite::SQLite3 Threads::Threads PRIVATE waverley_flags)
+
+add_executable(waverley-server main.cpp)
+target_link_libraries(waverley-server PRIVATE waverley_server CLI11::CLI11 waverley_flags)

@@ -1,0 +1,69 @@
+// Mission lifecycle: validate and store a posted mission, plan it on the job pool, report
+// status and progress, serve plan versions. HTTP handlers stay thin and call only this.
+#pragma once
+
+#include "waverley/protocol/mission.hpp"
+#include "waverley/server/job_pool.hpp"
+#include "waverley/server/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace waverley::server {
+
+struct MissionStatus {
+  MissionRecord record;
+  double progress = 0.0;  // 0-1; 1 once ready
+  std::optional<int> plan_version;
+};
+
+class MissionService {
+ public:
+  MissionService(Store& store, std::size_t workers, std::size_t queue_capacity);
+  ~MissionService();
+  MissionService(const MissionService&) = delete;
+  MissionService& operator=(const MissionService&) = delete;
+
+  // Parses and validates synchronously (throws waverley::Error: the caller's 400), stores the
+  // mission and queues its planning job (throws kQueueFull when the pool is saturated; the
+  // mission is then not stored, so the client can simply retry). Returns the new id.
+  std::string create(const std::string& body);
+
+  // Nothing for an unknown id. With a positive `wait`, blocks until the mission is ready or
+  // failed, or the wait is over.
+  std::optional<MissionStatus> status(const std::string& id, std::chrono::milliseconds wait = {});
+  std::optional<PlanRecord> latest_plan(const std::string& id);
+
+  // Re-queues missions a previous process left queued or planning; the ones that do not fit
+  // in the queue are marked failed with the reason, never silently dropped.
+  void resume_unfinished();
+
+  // Running jobs finish; queued ones stay "queued" in the store for the next start.
+  void stop();
+
+ private:
+  bool enqueue(const std::string& id, const std::string& body);
+  void run_job(const std::string& id, const std::string& body);
+  void finish(const std::string& id, const std::string& status, const std::string& error);
+
+  Store& store_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, double> progress_;  // missions being planned by this process
+  bool stopping_ = false;
+  JobPool pool_;  // last: destroyed (joined) first, while the members its jobs use still live
+};
+
+// The mission document as the server accepts it (native JSON or GeoJSON). Vessels may be
+// built-in presets or inline objects; file paths are refused because a request must not make
+// the server read arbitrary files.
+nlohmann::json parse_body_json(const std::string& body);
+protocol::Mission parse_mission_body(const std::string& body);
+
+}  // namespace waverley::server

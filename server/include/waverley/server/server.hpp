@@ -1,0 +1,50 @@
+// The HTTP server: routes, authentication, the one error shape and request logging, over the
+// mission service. Runs in-process (tests start it on an ephemeral port) or from main.cpp.
+#pragma once
+
+#include "waverley/server/auth.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace waverley::server {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port (see Server::port)
+  std::string db = "waverley.db";
+  std::size_t http_threads = 8;
+  std::size_t job_workers = 1;  // planning jobs at a time; each already uses every core
+  std::size_t queue_capacity = 64;
+  std::size_t max_body_bytes = 4u << 20;
+  // Nothing means no authentication at all; only main.cpp's explicit --insecure-no-auth sets it.
+  std::optional<TokenTable> tokens;
+  // Receives each log line (one per request, with its newline), from HTTP threads
+  // concurrently; empty: std::cerr.
+  std::function<void(const std::string&)> log;
+};
+
+class Server {
+ public:
+  // Opens the store, resumes unfinished missions and binds the socket (throws on failure).
+  explicit Server(ServerConfig config);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  int port() const;
+  // Serves on a background thread until stop().
+  void start();
+  // Blocks the calling thread serving requests until stop() from elsewhere.
+  void run();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace waverley::server

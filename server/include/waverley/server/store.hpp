@@ -1,0 +1,53 @@
+// The durable state: missions (raw body as posted, status, error) and plan versions, in one
+// SQLite file in WAL mode so that an acknowledged write survives a crash. One connection behind
+// a mutex: writes are rare and small next to planning, so contention is not a concern yet.
+#pragma once
+
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace waverley::server {
+
+struct MissionRecord {
+  std::string id;
+  std::string body;
+  std::string status;        // queued | planning | ready | failed
+  std::string error;         // empty unless failed
+  std::int64_t created = 0;  // unix seconds
+};
+
+struct PlanRecord {
+  int version = 0;
+  std::string json;
+};
+
+class Store {
+ public:
+  // Opens (creating if needed) the database file; ":memory:" works for throwaway servers.
+  explicit Store(const std::string& path);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  void insert_mission(const MissionRecord& m);
+  void set_status(const std::string& id, const std::string& status, const std::string& error = {});
+  std::optional<MissionRecord> mission(const std::string& id);
+  // Missions a previous process left queued or planning, oldest first.
+  std::vector<MissionRecord> unfinished_missions();
+
+  // Stores the next plan version for the mission and returns its number.
+  int add_plan(const std::string& mission_id, const std::string& json);
+  std::optional<PlanRecord> latest_plan(const std::string& mission_id);
+
+ private:
+  void exec(const char* sql);
+  std::mutex mutex_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace waverley::server

@@ -1,0 +1,168 @@
+#include "waverley/server/missions.hpp"
+
+#include "waverley/planner/plan.hpp"
+#include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission_io.hpp"
+#include "waverley/server/error_json.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <random>
+#include <sstream>
+
+namespace waverley::server {
+namespace {
+
+std::string new_mission_id() {
+  // 128 random bits: ids are not guessable, so knowing one id says nothing about others.
+  static std::mutex mutex;
+  static std::random_device device;
+  std::lock_guard lock(mutex);
+  std::ostringstream out;
+  for (int i = 0; i < 4; ++i) out << std::hex << std::setw(8) << std::setfill('0') << device();
+  return out.str();
+}
+
+std::int64_t unix_now() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool is_finished(const std::string& status) { return status == "ready" || status == "failed"; }
+
+}  // namespace
+
+nlohmann::json parse_body_json(const std::string& body) {
+  try {
+    return nlohmann::json::parse(body);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(ErrorCode::kParseError, std::string("request body is not valid JSON: ") + e.what());
+  }
+}
+
+protocol::Mission parse_mission_body(const std::string& body) {
+  protocol::MissionParseOptions options;
+  const auto presets = protocol::vessel_preset_names();
+  const auto builtin = protocol::default_vessel_resolver(".");
+  options.resolve_vessel = [presets, builtin](const std::string& ref) {
+    if (std::find(presets.begin(), presets.end(), ref) == presets.end()) {
+      std::string names;
+      for (const auto& p : presets) names += (names.empty() ? "" : ", ") + p;
+      throw Error(ErrorCode::kNotFound, "unknown vessel \"" + ref +
+                                            "\": the server accepts the presets (" + names +
+                                            ") or an inline vessel object");
+    }
+    return builtin(ref);
+  };
+  return protocol::parse_mission(parse_body_json(body), options);
+}
+
+MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity)
+    : store_(store), pool_(workers, queue_capacity) {}
+
+MissionService::~MissionService() { stop(); }
+
+void MissionService::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  pool_.stop();
+}
+
+std::string MissionService::create(const std::string& body) {
+  parse_mission_body(body);  // throws the 400 before anything is stored
+  MissionRecord m{new_mission_id(), body, "queued", "", unix_now()};
+  store_.insert_mission(m);
+  if (!enqueue(m.id, body)) {
+    // Marked failed rather than deleted: the id never reached the client, but a row that
+    // vanishes would make the store harder to audit.
+    store_.set_status(m.id, "failed", error_json(ErrorCode::kQueueFull, "job queue full").dump());
+    throw Error(ErrorCode::kQueueFull, "the planning queue is full; retry later");
+  }
+  return m.id;
+}
+
+bool MissionService::enqueue(const std::string& id, const std::string& body) {
+  return pool_.try_submit([this, id, body] { run_job(id, body); });
+}
+
+void MissionService::run_job(const std::string& id, const std::string& body) {
+  {
+    std::lock_guard lock(mutex_);
+    progress_[id] = 0.0;
+  }
+  store_.set_status(id, "planning");
+  changed_.notify_all();
+  try {
+    const protocol::Mission mission = parse_mission_body(body);
+    // The matrix dominates the run time, so it gets most of the progress range.
+    const planner::Plan plan =
+        planner::plan_mission(mission, [this, &id](std::size_t done, std::size_t total) {
+          std::lock_guard lock(mutex_);
+          progress_[id] =
+              total ? 0.95 * static_cast<double>(done) / static_cast<double>(total) : 0.0;
+        });
+    store_.add_plan(id, planner::to_json(plan).dump());
+    finish(id, "ready", "");
+  } catch (const Error& e) {
+    finish(id, "failed", error_json(e).dump());
+  } catch (const std::exception& e) {
+    finish(id, "failed", error_json(ErrorCode::kInternal, e.what()).dump());
+  }
+}
+
+void MissionService::finish(const std::string& id, const std::string& status,
+                            const std::string& error) {
+  store_.set_status(id, status, error);
+  {
+    std::lock_guard lock(mutex_);
+    progress_.erase(id);
+  }
+  changed_.notify_all();
+}
+
+std::optional<MissionStatus> MissionService::status(const std::string& id,
+                                                    std::chrono::milliseconds wait) {
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    auto record = store_.mission(id);
+    if (!record) return std::nullopt;
+    const bool done = is_finished(record->status);
+    if (done || stopping_ || std::chrono::steady_clock::now() >= deadline) {
+      MissionStatus s;
+      s.record = std::move(*record);
+      if (s.record.status == "ready") {
+        s.progress = 1.0;
+      } else if (auto it = progress_.find(id); it != progress_.end()) {
+        s.progress = it->second;
+      }
+      lock.unlock();
+      if (auto plan = store_.latest_plan(id)) s.plan_version = plan->version;
+      return s;
+    }
+    // Woken on every status change; the timeout also bounds a missed notification.
+    changed_.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() +
+                                                     std::chrono::milliseconds(200)));
+  }
+}
+
+std::optional<PlanRecord> MissionService::latest_plan(const std::string& id) {
+  return store_.latest_plan(id);
+}
+
+void MissionService::resume_unfinished() {
+  for (const auto& m : store_.unfinished_missions()) {
+    store_.set_status(m.id, "queued");
+    if (!enqueue(m.id, m.body)) {
+      store_.set_status(
+          m.id, "failed",
+          error_json(ErrorCode::kQueueFull, "job queue full when the server restarted").dump());
+    }
+  }
+}
+
+}  // namespace waverley::server

@@ -1,0 +1,97 @@
+// Post a mission, wait for its plan, fetch it: the main path through the server.
+#include "test_server.hpp"
+#include "waverley/server/store.hpp"
+
+#include <gtest/gtest.h>
+
+namespace waverley::server::testing {
+namespace {
+
+// Posts the medium mission and waits until planning finishes; returns the mission id.
+std::string post_and_wait(const TestServer& server) {
+  auto cli = server.client();
+  auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
+  EXPECT_TRUE(created);
+  EXPECT_EQ(created->status, 201) << created->body;
+  const auto c = body_json(created);
+  EXPECT_EQ(c["status"], "queued");
+  const std::string id = c["id"];
+  auto status = cli.Get("/v1/missions/" + id + "?wait=20");
+  EXPECT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  const auto s = body_json(status);
+  EXPECT_EQ(s["status"], "ready") << s.dump();
+  EXPECT_EQ(s["progress"], 1.0);
+  EXPECT_EQ(s["plan_version"], 1);
+  EXPECT_TRUE(s["error"].is_null());
+  return id;
+}
+
+void expect_plan_within_budget(const nlohmann::json& plan) {
+  EXPECT_EQ(plan["plan_version"], 1);
+  ASSERT_EQ(plan["vehicles"].size(), 1u);
+  const auto& v = plan["vehicles"][0];
+  EXPECT_EQ(v["id"], "asv-1");
+  EXPECT_FALSE(v["tasks"].empty());
+  EXPECT_LE(v["energy_mean_j"].get<double>(), v["budget_j"].get<double>());
+  EXPECT_GT(plan["reward"].get<double>(), 0.0);
+}
+
+TEST(ServerLifecycle, HealthzNeedsNoToken) {
+  TempDb db;
+  TestServer server(db.path());
+  auto r = server.client("").Get("/healthz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body_json(r)["status"], "ok");
+}
+
+TEST(ServerLifecycle, PlansAMissionAndServesThePlan) {
+  TempDb db;
+  TestServer server(db.path());
+  const std::string id = post_and_wait(server);
+  auto plan = server.client().Get("/v1/missions/" + id + "/plan");
+  ASSERT_TRUE(plan);
+  ASSERT_EQ(plan->status, 200) << plan->body;
+  expect_plan_within_budget(body_json(plan));
+
+  // One log line per request, and never a token.
+  EXPECT_TRUE(server.wait_for_log("POST /v1/missions 201")) << server.log();
+  EXPECT_TRUE(server.wait_for_log("GET /v1/missions/" + id + "/plan 200")) << server.log();
+  EXPECT_EQ(server.log().find(kOperatorToken), std::string::npos);
+}
+
+TEST(ServerLifecycle, PersistsAcrossRestart) {
+  TempDb db;
+  std::string id;
+  {
+    TestServer server(db.path());
+    id = post_and_wait(server);
+  }
+  TestServer again(db.path());
+  auto status = again.client().Get("/v1/missions/" + id);
+  ASSERT_TRUE(status);
+  ASSERT_EQ(status->status, 200);
+  EXPECT_EQ(body_json(status)["status"], "ready");
+  auto plan = again.client().Get("/v1/missions/" + id + "/plan");
+  ASSERT_TRUE(plan);
+  ASSERT_EQ(plan->status, 200);
+  expect_plan_within_budget(body_json(plan));
+}
+
+TEST(ServerLifecycle, ResumesMissionsLeftQueued) {
+  TempDb db;
+  {
+    // A previous process acknowledged the mission and died before planning it.
+    Store store(db.path());
+    store.insert_mission({"left-over", medium_mission().dump(), "planning", "", 1});
+  }
+  TestServer server(db.path());
+  auto status = server.client().Get("/v1/missions/left-over?wait=20");
+  ASSERT_TRUE(status);
+  ASSERT_EQ(status->status, 200);
+  EXPECT_EQ(body_json(status)["status"], "ready") << status->body;
+}
+
+}  // namespace
+}  // namespace waverley::server::testing

@@ -1,0 +1,106 @@
+// A real waverley server on an ephemeral loopback port with a throwaway database, and the
+// mission bodies the tests post. No mocks: requests go through httplib over TCP.
+#pragma once
+
+#include "waverley/server/server.hpp"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+
+namespace waverley::server::testing {
+
+inline const std::string kOperatorToken = "operator-token-0123456789";
+inline const std::string kVehicleToken = "vehicle-token-asv1-0123456789";
+
+inline TokenTable test_tokens() {
+  return parse_tokens(
+      nlohmann::json{{"tokens",
+                      {{{"token", kOperatorToken}, {"role", "operator"}},
+                       {{"token", kVehicleToken}, {"role", "vehicle"}, {"vehicle", "asv-1"}}}}}
+          .dump());
+}
+
+// A fresh database path under the system temp dir, removed (with its WAL files) on destruction.
+class TempDb {
+ public:
+  TempDb() {
+    std::random_device rd;
+    path_ = (std::filesystem::temp_directory_path() /
+             ("waverley-server-test-" + std::to_string(rd()) + std::to_string(rd()) + ".db"))
+                .string();
+  }
+  ~TempDb() {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
+  }
+  TempDb(const TempDb&) = delete;
+  TempDb& operator=(const TempDb&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+class TestServer {
+ public:
+  explicit TestServer(const std::string& db, bool auth = true, std::size_t queue_capacity = 64) {
+    ServerConfig c;
+    c.queue_capacity = queue_capacity;
+    c.port = 0;
+    c.db = db;
+    c.http_threads = 4;
+    if (auth) c.tokens = test_tokens();
+    c.log = [this](const std::string& line) {
+      std::lock_guard lock(log_mutex_);
+      log_ += line;
+    };
+    server_ = std::make_unique<Server>(std::move(c));
+    server_->start();
+  }
+  ~TestServer() { server_->stop(); }
+
+  httplib::Client client(const std::string& token = kOperatorToken) const {
+    httplib::Client cli("127.0.0.1", server_->port());
+    cli.set_read_timeout(30, 0);
+    if (!token.empty()) cli.set_bearer_token_auth(token.c_str());
+    return cli;
+  }
+  std::string log() const {
+    std::lock_guard lock(log_mutex_);
+    return log_;
+  }
+  // httplib logs a request after sending its response, so a client may see the answer first.
+  bool wait_for_log(const std::string& text) const {
+    for (int i = 0; i < 200; ++i) {
+      if (log().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex log_mutex_;
+  std::string log_;
+  std::unique_ptr<Server> server_;
+};
+
+// The medium example with a small Monte Carlo budget so that planning takes well under a
+// second.
+inline nlohmann::json medium_mission() {
+  std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-medium.geojson");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["planner"] = {{"samples", 500}, {"scenarios", 200}, {"time_limit_s", 0.3}};
+  return j;
+}
+
+inline nlohmann::json body_json(const httplib::Result& r) { return nlohmann::json::parse(r->body); }
+
+}  // namespace waverley::server::testing
