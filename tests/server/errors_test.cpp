@@ -71,6 +71,14 @@ TEST_F(ServerErrors, KeepsServingAfterBadInput) {
   EXPECT_EQ(r->status, 200);
 }
 
+TEST_F(ServerErrors, OversizedBodyIsTooLarge) {
+  const std::string huge(5u << 20, ' ');  // over the default 4 MiB limit
+  expect_error(server_.client().Post("/v1/missions", huge, "application/json"), 413, "too_large");
+  auto r = server_.client().Get("/healthz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+}
+
 TEST(ServerQueue, FullQueueIsServiceUnavailable) {
   TempDb db;
   TestServer server(db.path(), true, 0);  // a queue that holds nothing is always full
