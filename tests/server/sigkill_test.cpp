@@ -1,0 +1,92 @@
+// A server killed with SIGKILL loses nothing it acknowledged: the server runs in a forked child
+// (so the kill is real), and a fresh server on the same database file serves what it answered.
+#include "test_server.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <csignal>
+
+namespace waverley::server::testing {
+namespace {
+
+// Forks a child serving on an ephemeral port; returns its pid and port. The test process is
+// single-threaded here (earlier tests join their servers), which is what makes fork safe.
+std::pair<pid_t, int> fork_server(const std::string& db) {
+  int fds[2];
+  if (pipe(fds) != 0) return {-1, 0};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    ServerConfig c;
+    c.port = 0;
+    c.db = db;
+    c.tokens = test_tokens();
+    c.log = [](const std::string&) {};
+    Server server(std::move(c));
+    server.start();
+    const int port = server.port();
+    if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);
+    for (;;) pause();  // until SIGKILL
+  }
+  close(fds[1]);
+  int port = 0;
+  if (read(fds[0], &port, sizeof port) != sizeof port) port = 0;
+  close(fds[0]);
+  return {pid, port};
+}
+
+// Kills the child however the test ends, so a failed assertion leaves no stray server.
+struct ChildGuard {
+  pid_t pid;
+  ~ChildGuard() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
+TEST(ServerSigkill, RestartServesEverythingAcknowledged) {
+  TempDb db;
+  const auto [pid, port] = fork_server(db.path());
+  ChildGuard guard{pid};
+  ASSERT_GT(pid, 0);
+  ASSERT_GT(port, 0);
+  httplib::Client cli("127.0.0.1", port);
+  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  cli.set_read_timeout(30, 0);
+
+  auto first = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 201);
+  const std::string planned = body_json(first)["id"];
+  auto ready = cli.Get("/v1/missions/" + planned + "?wait=20");
+  ASSERT_TRUE(ready);
+  ASSERT_EQ(body_json(ready)["status"], "ready");
+  // Acknowledged but (very likely) not planned yet when the kill lands.
+  auto second = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(second);
+  ASSERT_EQ(second->status, 201);
+  const std::string pending = body_json(second)["id"];
+
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
+  guard.pid = -1;
+  EXPECT_TRUE(WIFSIGNALED(wstatus));
+
+  TestServer again(db.path());
+  auto plan = again.client().Get("/v1/missions/" + planned + "/plan");
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->status, 200) << plan->body;
+  EXPECT_EQ(body_json(plan)["plan_version"], 1);
+  auto resumed = again.client().Get("/v1/missions/" + pending + "?wait=20");
+  ASSERT_TRUE(resumed);
+  ASSERT_EQ(resumed->status, 200);
+  EXPECT_EQ(body_json(resumed)["status"], "ready") << resumed->body;
+}
+
+}  // namespace
+}  // namespace waverley::server::testing
