@@ -58,8 +58,11 @@ struct Server::Impl {
     }
   }
 
-  // True when the caller may use operator endpoints; otherwise the 401/403 is already written.
-  bool require_operator(const httplib::Request& req, httplib::Response& res) {
+  // True when the caller may go on; otherwise the 401/403 is already written. Operators may
+  // do everything; a vehicle token only what concerns its own vehicle (`vehicle`, when the
+  // endpoint is about one).
+  bool authorize(const httplib::Request& req, httplib::Response& res,
+                 const std::string* vehicle = nullptr) {
     if (!config.tokens) return true;  // --insecure-no-auth
     const auto who = config.tokens->authenticate(req.get_header_value("Authorization"));
     if (!who) {
@@ -67,11 +70,15 @@ struct Server::Impl {
       send_error(res, ErrorCode::kUnauthorized, "a valid Bearer token is required");
       return false;
     }
-    if (who->role != Role::kOperator) {
-      send_error(res, ErrorCode::kForbidden, "this endpoint needs an operator token");
-      return false;
-    }
-    return true;
+    if (who->role == Role::kOperator) return true;
+    if (vehicle && *vehicle == who->vehicle) return true;
+    send_error(
+        res, ErrorCode::kForbidden,
+        vehicle ? "this token is for another vehicle" : "this endpoint needs an operator token");
+    return false;
+  }
+  bool require_operator(const httplib::Request& req, httplib::Response& res) {
+    return authorize(req, res);
   }
 
   void post_mission(const httplib::Request& req, httplib::Response& res) {
@@ -125,6 +132,28 @@ struct Server::Impl {
     nlohmann::json body = nlohmann::json::parse(plan->json);
     body["plan_version"] = plan->version;
     send_json(res, 200, body);
+  }
+
+  void get_vehicle_plan(const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.matches[1];
+    const std::string vehicle = req.matches[2];
+    // Checked before the lookup so that a vehicle learns nothing about other vehicles' missions.
+    if (!authorize(req, res, &vehicle)) return;
+    const auto plan = missions.latest_plan(id);
+    if (!plan) throw Error(ErrorCode::kNotFound, "no plan for mission " + id);
+    const nlohmann::json full = nlohmann::json::parse(plan->json);
+    for (const auto& v : full["vehicles"]) {
+      if (v["id"] == vehicle) {
+        send_json(res, 200,
+                  {{"mission", id},
+                   {"plan_version", plan->version},
+                   {"status", full["status"]},
+                   {"method", full["method"]},
+                   {"vehicle", v}});
+        return;
+      }
+    }
+    throw Error(ErrorCode::kNotFound, "mission " + id + " has no vehicle " + vehicle);
   }
 
   // Wraps a handler so that every waverley::Error becomes the one error shape.
@@ -197,6 +226,7 @@ struct Server::Impl {
     route("/v1/missions", "POST", guarded(&Impl::post_mission));
     route(R"(/v1/missions/([^/]+))", "GET", guarded(&Impl::get_mission));
     route(R"(/v1/missions/([^/]+)/plan)", "GET", guarded(&Impl::get_plan));
+    route(R"(/v1/missions/([^/]+)/vehicles/([^/]+)/plan)", "GET", guarded(&Impl::get_vehicle_plan));
 
     port = config.port == 0 ? http.bind_to_any_port(config.host)
                             : (http.bind_to_port(config.host, config.port) ? config.port : -1);

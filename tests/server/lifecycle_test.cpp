@@ -61,6 +61,29 @@ TEST(ServerLifecycle, PlansAMissionAndServesThePlan) {
   EXPECT_EQ(server.log().find(kOperatorToken), std::string::npos);
 }
 
+TEST(ServerLifecycle, VehicleReadsOnlyItsOwnPlan) {
+  TempDb db;
+  TestServer server(db.path());
+  const std::string id = post_and_wait(server);
+  auto own = server.client(kVehicleToken).Get("/v1/missions/" + id + "/vehicles/asv-1/plan");
+  ASSERT_TRUE(own);
+  ASSERT_EQ(own->status, 200) << own->body;
+  const auto j = body_json(own);
+  EXPECT_EQ(j["plan_version"], 1);
+  EXPECT_EQ(j["vehicle"]["id"], "asv-1");
+  EXPECT_FALSE(j["vehicle"]["tasks"].empty());
+
+  auto other = server.client(kVehicleToken).Get("/v1/missions/" + id + "/vehicles/asv-2/plan");
+  ASSERT_TRUE(other);
+  EXPECT_EQ(other->status, 403);
+  auto whole = server.client(kVehicleToken).Get("/v1/missions/" + id + "/plan");
+  ASSERT_TRUE(whole);
+  EXPECT_EQ(whole->status, 403);
+  auto missing = server.client().Get("/v1/missions/" + id + "/vehicles/asv-2/plan");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+}
+
 TEST(ServerLifecycle, PersistsAcrossRestart) {
   TempDb db;
   std::string id;
