@@ -58,8 +58,32 @@ protocol::Mission parse_mission_body(const std::string& body) {
   return protocol::parse_mission(parse_body_json(body), options);
 }
 
-MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity)
-    : store_(store), pool_(workers, queue_capacity) {}
+void check_limits(const protocol::Mission& m, bool geojson, const MissionLimits& limits) {
+  const auto over = [](const std::string& field, const std::string& what, double limit) {
+    std::ostringstream msg;
+    msg << what << " over the server's limit of " << limit;
+    throw Error(ErrorCode::kTooLarge, msg.str(), field);
+  };
+  if (m.tasks.size() > limits.max_tasks) {
+    over(geojson ? "/features" : "/tasks", "task count", static_cast<double>(limits.max_tasks));
+  }
+  if (m.vehicles.size() > limits.max_vehicles) {
+    over("/vehicles", "vehicle count", static_cast<double>(limits.max_vehicles));
+  }
+  if (m.planner.samples > limits.max_samples) {
+    over("/planner/samples", "samples", limits.max_samples);
+  }
+  if (m.planner.scenarios > limits.max_scenarios) {
+    over("/planner/scenarios", "scenarios", limits.max_scenarios);
+  }
+  if (m.planner.time_limit_s > limits.max_time_limit_s) {
+    over("/planner/time_limit_s", "time_limit_s", limits.max_time_limit_s);
+  }
+}
+
+MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
+                               MissionLimits limits)
+    : store_(store), limits_(limits), pool_(workers, queue_capacity) {}
 
 MissionService::~MissionService() { stop(); }
 
@@ -73,7 +97,9 @@ void MissionService::stop() {
 }
 
 std::string MissionService::create(const std::string& body) {
-  parse_mission_body(body);  // throws the 400 before anything is stored
+  // Throws the 400 (or 413) before anything is stored.
+  const bool geojson = parse_body_json(body).contains("features");
+  check_limits(parse_mission_body(body), geojson, limits_);
   MissionRecord m{new_mission_id(), body, "queued", "", unix_now()};
   store_.insert_mission(m);
   if (!enqueue(m.id, body)) {

@@ -79,6 +79,13 @@ TEST_F(ServerErrors, OversizedBodyIsTooLarge) {
   EXPECT_EQ(r->status, 200);
 }
 
+TEST_F(ServerErrors, OverLimitMissionIsTooLarge) {
+  auto m = medium_mission();
+  m["planner"]["samples"] = 1000000;  // valid for the protocol, over the server limit
+  expect_error(server_.client().Post("/v1/missions", m.dump(), "application/json"), 413,
+               "too_large", "/planner/samples");
+}
+
 TEST(ServerQueue, FullQueueIsServiceUnavailable) {
   TempDb db;
   TestServer server(db.path(), true, 0);  // a queue that holds nothing is always full

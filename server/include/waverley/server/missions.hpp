@@ -17,6 +17,19 @@
 
 namespace waverley::server {
 
+// Bounds on what one request may ask the planner to do, checked right after parsing and before
+// anything is stored or queued: the Monte Carlo and solver costs grow with each of these.
+struct MissionLimits {
+  std::size_t max_tasks = 500;
+  std::size_t max_vehicles = 16;
+  int max_samples = 100000;
+  int max_scenarios = 20000;
+  double max_time_limit_s = 60.0;
+};
+
+// Throws Error(kTooLarge) naming the field over a limit.
+void check_limits(const protocol::Mission& mission, bool geojson, const MissionLimits& limits);
+
 struct MissionStatus {
   MissionRecord record;
   double progress = 0.0;  // 0-1; 1 once ready
@@ -25,7 +38,8 @@ struct MissionStatus {
 
 class MissionService {
  public:
-  MissionService(Store& store, std::size_t workers, std::size_t queue_capacity);
+  MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
+                 MissionLimits limits = {});
   ~MissionService();
   MissionService(const MissionService&) = delete;
   MissionService& operator=(const MissionService&) = delete;
@@ -53,6 +67,7 @@ class MissionService {
   void finish(const std::string& id, const std::string& status, const std::string& error);
 
   Store& store_;
+  MissionLimits limits_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, double> progress_;  // missions being planned by this process
