@@ -1,9 +1,13 @@
-# The shared reference data (../shared: VESSELS.md, the benchmark instances) that some tests read.
-set(WAVERLEY_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+# The shared reference data (VESSELS.md, the benchmark instances) that some tests read: ../shared
+# beside the checkout when it is there, else the snapshot in tests/data/shared.
+set(waverley_default_shared "${PROJECT_SOURCE_DIR}/../shared")
+if(NOT EXISTS "${waverley_default_shared}/VESSELS.md")
+  set(waverley_default_shared "${CMAKE_CURRENT_SOURCE_DIR}/data/shared")
+endif()
+set(WAVERLEY_SHARED_DIR "${waverley_default_shared}" CACHE PATH
     "Directory with VESSELS.md and benchmarks/ (the project's shared reference data)")
 if(NOT EXISTS "${WAVERLEY_SHARED_DIR}/VESSELS.md")
-  message(WARNING "WAVERLEY_SHARED_DIR=${WAVERLEY_SHARED_DIR} has no VESSELS.md: the tests that "
-                  "check against the shared reference data will fail")
+  message(FATAL_ERROR "WAVERLEY_SHARED_DIR=${WAVERLEY_SHARED_DIR} has no VESSELS.md")
 endif()
 
 # One GoogleTest executable per module; test files are picked up by folder.
