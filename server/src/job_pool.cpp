@@ -30,6 +30,16 @@ void JobPool::stop() {
   }
 }
 
+std::size_t JobPool::queued() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+
+std::size_t JobPool::running() const {
+  std::lock_guard lock(mutex_);
+  return running_;
+}
+
 void JobPool::run() {
   for (;;) {
     std::function<void()> job;
@@ -39,8 +49,11 @@ void JobPool::run() {
       if (stopping_) return;
       job = std::move(queue_.front());
       queue_.pop_front();
+      ++running_;
     }
     job();  // jobs catch their own errors: one bad mission must not kill a worker
+    std::lock_guard lock(mutex_);
+    --running_;
   }
 }
 

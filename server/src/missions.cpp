@@ -82,8 +82,18 @@ void check_limits(const protocol::Mission& m, bool geojson, const MissionLimits&
 }
 
 MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
-                               MissionLimits limits)
-    : store_(store), limits_(limits), pool_(workers, queue_capacity) {}
+                               MissionLimits limits, EventBus* events)
+    : store_(store), limits_(limits), events_(events), pool_(workers, queue_capacity) {}
+
+void MissionService::set_status(const std::string& id, const std::string& status,
+                                const std::string& error) {
+  store_.set_status(id, status, error);
+  if (events_) {
+    nlohmann::json data = {{"id", id}, {"status", status}};
+    if (!error.empty()) data["error"] = nlohmann::json::parse(error)["error"];
+    events_->publish(id, "status", std::move(data));
+  }
+}
 
 MissionService::~MissionService() { stop(); }
 
@@ -105,7 +115,7 @@ std::string MissionService::create(const std::string& body) {
   if (!enqueue(m.id, body)) {
     // Marked failed rather than deleted: the id never reached the client, but a row that
     // vanishes would make the store harder to audit.
-    store_.set_status(m.id, "failed", error_json(ErrorCode::kQueueFull, "job queue full").dump());
+    set_status(m.id, "failed", error_json(ErrorCode::kQueueFull, "job queue full").dump());
     throw Error(ErrorCode::kQueueFull, "the planning queue is full; retry later");
   }
   return m.id;
@@ -120,7 +130,7 @@ void MissionService::run_job(const std::string& id, const std::string& body) {
     std::lock_guard lock(mutex_);
     progress_[id] = 0.0;
   }
-  store_.set_status(id, "planning");
+  set_status(id, "planning");
   changed_.notify_all();
   try {
     const protocol::Mission mission = parse_mission_body(body);
@@ -131,7 +141,8 @@ void MissionService::run_job(const std::string& id, const std::string& body) {
           progress_[id] =
               total ? 0.95 * static_cast<double>(done) / static_cast<double>(total) : 0.0;
         });
-    store_.add_plan(id, planner::to_json(plan).dump());
+    const int version = store_.add_plan(id, planner::to_json(plan).dump());
+    if (events_) events_->publish(id, "plan", {{"id", id}, {"plan_version", version}});
     finish(id, "ready", "");
   } catch (const Error& e) {
     finish(id, "failed", error_json(e).dump());
@@ -142,7 +153,7 @@ void MissionService::run_job(const std::string& id, const std::string& body) {
 
 void MissionService::finish(const std::string& id, const std::string& status,
                             const std::string& error) {
-  store_.set_status(id, status, error);
+  set_status(id, status, error);
   {
     std::lock_guard lock(mutex_);
     progress_.erase(id);
@@ -182,9 +193,9 @@ std::optional<PlanRecord> MissionService::latest_plan(const std::string& id) {
 
 void MissionService::resume_unfinished() {
   for (const auto& m : store_.unfinished_missions()) {
-    store_.set_status(m.id, "queued");
+    set_status(m.id, "queued");
     if (!enqueue(m.id, m.body)) {
-      store_.set_status(
+      set_status(
           m.id, "failed",
           error_json(ErrorCode::kQueueFull, "job queue full when the server restarted").dump());
     }

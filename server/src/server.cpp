@@ -1,212 +1,167 @@
 #include "waverley/server/server.hpp"
 
-#include "waverley/protocol/error.hpp"
+#include "context.hpp"
 #include "waverley/server/error_json.hpp"
-#include "waverley/server/missions.hpp"
-#include "waverley/server/store.hpp"
-
-#include <httplib.h>
 
 #include <chrono>
-#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
 namespace waverley::server {
 namespace {
 
-constexpr const char* kJson = "application/json";
-// Bounds ?wait so that a client cannot pin an HTTP thread indefinitely.
-constexpr double kMaxWaitSeconds = 60.0;
-
-// Request start time for the log line: pre-routing and logging run on the same HTTP thread.
+// Per-request state for the log line and metrics: pre-routing, the handler and the logger all
+// run on the same HTTP thread.
 thread_local std::chrono::steady_clock::time_point request_start;
+thread_local std::string request_route;
 
-void send_error(httplib::Response& res, ErrorCode code, const std::string& message,
-                const std::string& field = {}) {
-  res.status = http_status(code);
-  res.set_content(error_json(code, message, field).dump(), kJson);
-}
+const std::string kUnmatched = "unmatched";
 
-void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
-  res.status = status;
-  res.set_content(body.dump(), kJson);
+// "/v1/missions/{id}/plan.geojson" -> "/v1/missions/([^/]+)/plan\.geojson"
+std::string path_regex(const std::string& path) {
+  static const std::regex param(R"(\{[^}/]+\})");
+  std::string out;
+  std::size_t last = 0;
+  const auto escape = [&out](const std::string& literal) {
+    for (char c : literal) {
+      if (std::string_view(".^$|()[]*+?\\").find(c) != std::string_view::npos) out += '\\';
+      out += c;
+    }
+  };
+  for (auto it = std::sregex_iterator(path.begin(), path.end(), param);
+       it != std::sregex_iterator(); ++it) {
+    escape(path.substr(last, static_cast<std::size_t>(it->position()) - last));
+    out += "([^/]+)";
+    last = static_cast<std::size_t>(it->position() + it->length());
+  }
+  escape(path.substr(last));
+  return out;
 }
 
 }  // namespace
 
-struct Server::Impl {
-  explicit Impl(ServerConfig c)
-      : config(std::move(c)),
-        store(config.db),
-        missions(store, config.job_workers, config.queue_capacity) {}
+void send_error(httplib::Response& res, ErrorCode code, const std::string& message,
+                const std::string& field) {
+  res.status = http_status(code);
+  res.set_content(error_json(code, message, field).dump(), kJsonType);
+}
 
-  ServerConfig config;
-  Store store;
-  MissionService missions;
-  httplib::Server http;
-  std::thread thread;
-  int port = 0;
+void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
+  res.status = status;
+  // Replace, not throw, on invalid UTF-8 that came from a client (echoed ids and names).
+  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), kJsonType);
+}
 
-  void log(const std::string& line) {
-    if (config.log) {
-      config.log(line);
-    } else {
-      std::cerr << line << std::flush;
-    }
+const std::string& current_route() { return request_route.empty() ? kUnmatched : request_route; }
+
+ServerContext::ServerContext(ServerConfig c)
+    : config(std::move(c)),
+      store(config.db),
+      missions(store, config.job_workers, config.queue_capacity, config.limits, &events) {}
+
+void ServerContext::log(const std::string& line) {
+  if (config.log) {
+    config.log(line);
+  } else {
+    std::cerr << line << std::flush;
   }
+}
 
-  // True when the caller may go on; otherwise the 401/403 is already written. Operators may
-  // do everything; a vehicle token only what concerns its own vehicle (`vehicle`, when the
-  // endpoint is about one).
-  bool authorize(const httplib::Request& req, httplib::Response& res,
-                 const std::string* vehicle = nullptr) {
-    if (!config.tokens) return true;  // --insecure-no-auth
-    const auto who = config.tokens->authenticate(req.get_header_value("Authorization"));
-    if (!who) {
-      res.set_header("WWW-Authenticate", "Bearer");
-      send_error(res, ErrorCode::kUnauthorized, "a valid Bearer token is required");
-      return false;
-    }
-    if (who->role == Role::kOperator) return true;
-    if (vehicle && *vehicle == who->vehicle) return true;
-    send_error(
-        res, ErrorCode::kForbidden,
-        vehicle ? "this token is for another vehicle" : "this endpoint needs an operator token");
+bool ServerContext::authorize(const httplib::Request& req, httplib::Response& res,
+                              const std::string* vehicle) {
+  if (!config.tokens) return true;  // --insecure-no-auth
+  const auto who = config.tokens->authenticate(req.get_header_value("Authorization"));
+  if (!who) {
+    res.set_header("WWW-Authenticate", "Bearer");
+    send_error(res, ErrorCode::kUnauthorized, "a valid Bearer token is required");
     return false;
   }
-  bool require_operator(const httplib::Request& req, httplib::Response& res) {
-    return authorize(req, res);
-  }
+  if (who->role == Role::kOperator) return true;
+  if (vehicle && *vehicle == who->vehicle) return true;
+  send_error(
+      res, ErrorCode::kForbidden,
+      vehicle ? "this token is for another vehicle" : "this endpoint needs an operator token");
+  return false;
+}
 
-  void post_mission(const httplib::Request& req, httplib::Response& res) {
-    if (!require_operator(req, res)) return;
-    const std::string id = missions.create(req.body);
-    res.set_header("Location", "/v1/missions/" + id);
-    send_json(res, 201, {{"id", id}, {"status", "queued"}});
-  }
-
-  void get_mission(const httplib::Request& req, httplib::Response& res) {
-    if (!require_operator(req, res)) return;
-    const std::string id = req.matches[1];
-    double wait_s = 0.0;
-    if (req.has_param("wait")) {
-      const std::string text = req.get_param_value("wait");
-      try {
-        std::size_t used = 0;
-        wait_s = std::stod(text, &used);
-        if (used != text.size() || !std::isfinite(wait_s) || wait_s < 0) throw std::exception();
-      } catch (const std::exception&) {
-        throw Error(ErrorCode::kInvalidField, "wait: expected a number of seconds >= 0", "?wait");
-      }
-      wait_s = std::min(wait_s, kMaxWaitSeconds);
+void ServerContext::route(const std::string& path, const std::string& method, Handler handler) {
+  routes_.push_back({method, path});
+  handlers_[path][method] = [this, path, handler = std::move(handler)](const httplib::Request& req,
+                                                                       httplib::Response& res) {
+    request_route = path;
+    try {
+      handler(req, res);
+    } catch (const Error& e) {
+      send_error(res, e.code(), e.message(), e.field());
+    } catch (const std::exception& e) {
+      log("internal error on " + req.method + ' ' + path + ": " + e.what() + '\n');
+      send_error(res, ErrorCode::kInternal, "internal error");
     }
-    const auto status =
-        missions.status(id, std::chrono::milliseconds(static_cast<long>(wait_s * 1000.0)));
-    if (!status) throw Error(ErrorCode::kNotFound, "no mission " + id);
-    nlohmann::json body = {{"id", id},
-                           {"status", status->record.status},
-                           {"progress", status->progress},
-                           {"created", status->record.created},
-                           {"error", nullptr},
-                           {"plan_version", nullptr}};
-    if (!status->record.error.empty()) {
-      body["error"] = nlohmann::json::parse(status->record.error)["error"];
-    }
-    if (status->plan_version) body["plan_version"] = *status->plan_version;
-    send_json(res, 200, body);
-  }
+  };
+}
 
-  void get_plan(const httplib::Request& req, httplib::Response& res) {
-    if (!require_operator(req, res)) return;
-    const std::string id = req.matches[1];
-    const auto mission = store.mission(id);
-    if (!mission) throw Error(ErrorCode::kNotFound, "no mission " + id);
-    const auto plan = missions.latest_plan(id);
-    if (!plan) {
-      throw Error(ErrorCode::kNotFound,
-                  "mission " + id + " has no plan yet (status " + mission->status + ")");
-    }
-    nlohmann::json body = nlohmann::json::parse(plan->json);
-    body["plan_version"] = plan->version;
-    send_json(res, 200, body);
-  }
-
-  void get_vehicle_plan(const httplib::Request& req, httplib::Response& res) {
-    const std::string id = req.matches[1];
-    const std::string vehicle = req.matches[2];
-    // Checked before the lookup so that a vehicle learns nothing about other vehicles' missions.
-    if (!authorize(req, res, &vehicle)) return;
-    const auto plan = missions.latest_plan(id);
-    if (!plan) throw Error(ErrorCode::kNotFound, "no plan for mission " + id);
-    const nlohmann::json full = nlohmann::json::parse(plan->json);
-    for (const auto& v : full["vehicles"]) {
-      if (v["id"] == vehicle) {
-        send_json(res, 200,
-                  {{"mission", id},
-                   {"plan_version", plan->version},
-                   {"status", full["status"]},
-                   {"method", full["method"]},
-                   {"vehicle", v}});
-        return;
-      }
-    }
-    throw Error(ErrorCode::kNotFound, "mission " + id + " has no vehicle " + vehicle);
-  }
-
-  // Wraps a handler so that every waverley::Error becomes the one error shape.
-  httplib::Server::Handler guarded(void (Impl::*handler)(const httplib::Request&,
-                                                         httplib::Response&)) {
-    return [this, handler](const httplib::Request& req, httplib::Response& res) {
-      try {
-        (this->*handler)(req, res);
-      } catch (const Error& e) {
-        send_error(res, e.code(), e.message(), e.field());
-      } catch (const std::exception& e) {
-        log("internal error on " + req.method + ' ' + req.path + ": " + e.what() + '\n');
-        send_error(res, ErrorCode::kInternal, "internal error");
-      }
-    };
-  }
-
-  // Registers `handler` for `method` on `pattern` and 405 for every other method, so that a
-  // wrong method is told apart from an unknown path.
-  void route(const std::string& pattern, const std::string& method,
-             httplib::Server::Handler handler) {
-    const auto not_allowed = [method](const httplib::Request& req, httplib::Response& res) {
-      res.set_header("Allow", method);
+void ServerContext::install_routes() {
+  for (const auto& [path, methods] : handlers_) {
+    std::string allow;
+    for (const auto& [method, handler] : methods) allow += (allow.empty() ? "" : ", ") + method;
+    const auto not_allowed = [allow, path](const httplib::Request& req, httplib::Response& res) {
+      request_route = path;
+      res.set_header("Allow", allow);
       send_error(res, ErrorCode::kMethodNotAllowed,
-                 req.method + " is not allowed here; use " + method);
+                 req.method + " is not allowed here; use " + allow);
     };
     const auto pick = [&](const std::string& m) {
-      return m == method ? handler : httplib::Server::Handler(not_allowed);
+      const auto it = methods.find(m);
+      return it != methods.end() ? it->second : Handler(not_allowed);
     };
+    const std::string pattern = path_regex(path);
     http.Get(pattern, pick("GET"));
     http.Post(pattern, pick("POST"));
     http.Put(pattern, pick("PUT"));
     http.Patch(pattern, pick("PATCH"));
     http.Delete(pattern, pick("DELETE"));
   }
+}
+
+struct Server::Impl {
+  explicit Impl(ServerConfig c) : ctx(std::move(c)) {}
+
+  ServerContext ctx;
+  std::thread thread;
+  int port = 0;
+  std::atomic<int> in_flight{0};
 
   void setup() {
-    const std::size_t threads = config.http_threads;
+    httplib::Server& http = ctx.http;
+    const std::size_t threads = ctx.config.http_threads;
     http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    http.set_payload_max_length(config.max_body_bytes);
-    http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+    http.set_payload_max_length(ctx.config.max_body_bytes);
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       request_start = std::chrono::steady_clock::now();
+      request_route.clear();
+      ++in_flight;
+      // While draining only the health check answers (with 503 too), so that load balancers
+      // and vehicles see the state instead of a refused connection.
+      if (ctx.draining && req.path != "/healthz") {
+        res.set_header("Retry-After", "5");
+        send_error(res, ErrorCode::kDraining, "the server is shutting down; retry shortly");
+        return httplib::Server::HandlerResponse::Handled;
+      }
       return httplib::Server::HandlerResponse::Unhandled;
     });
     // Only method, path (no query string) and status: headers carry the tokens.
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                  request_start)
-                            .count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - request_start).count();
+      ctx.metrics.record_request(req.method, current_route(), res.status, seconds);
       std::ostringstream line;
       line << req.method << ' ' << req.path << ' ' << res.status << ' ' << std::fixed
-           << std::setprecision(1) << ms << "ms\n";
-      log(line.str());
+           << std::setprecision(1) << seconds * 1000.0 << "ms\n";
+      ctx.log(line.str());
+      --in_flight;
     });
     // httplib's own errors (no route, body too large) get the one error shape too.
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
@@ -220,26 +175,27 @@ struct Server::Impl {
       }
     });
 
-    route("/healthz", "GET", [](const httplib::Request&, httplib::Response& res) {
-      send_json(res, 200, {{"status", "ok"}});
-    });
-    route("/v1/missions", "POST", guarded(&Impl::post_mission));
-    route(R"(/v1/missions/([^/]+))", "GET", guarded(&Impl::get_mission));
-    route(R"(/v1/missions/([^/]+)/plan)", "GET", guarded(&Impl::get_plan));
-    route(R"(/v1/missions/([^/]+)/vehicles/([^/]+)/plan)", "GET", guarded(&Impl::get_vehicle_plan));
+    add_ops_routes(ctx);
+    add_mission_routes(ctx);
+    add_replan_routes(ctx);
+    add_telemetry_routes(ctx);
+    add_tool_routes(ctx);
+    add_export_routes(ctx);
+    ctx.install_routes();
 
-    port = config.port == 0 ? http.bind_to_any_port(config.host)
-                            : (http.bind_to_port(config.host, config.port) ? config.port : -1);
+    const ServerConfig& c = ctx.config;
+    port = c.port == 0 ? http.bind_to_any_port(c.host)
+                       : (http.bind_to_port(c.host, c.port) ? c.port : -1);
     if (port <= 0) {
       throw Error(ErrorCode::kInternal,
-                  "cannot listen on " + config.host + ":" + std::to_string(config.port));
+                  "cannot listen on " + c.host + ":" + std::to_string(c.port));
     }
   }
 };
 
 Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
   impl_->setup();
-  impl_->missions.resume_unfinished();
+  impl_->ctx.missions.resume_unfinished();
 }
 
 Server::~Server() { stop(); }
@@ -247,20 +203,31 @@ Server::~Server() { stop(); }
 int Server::port() const { return impl_->port; }
 
 void Server::start() {
-  impl_->thread = std::thread([this] { impl_->http.listen_after_bind(); });
+  impl_->thread = std::thread([this] { impl_->ctx.http.listen_after_bind(); });
   // httplib's stop() is a no-op until the listen loop runs, so wait for it; otherwise a quick
   // start()/stop() pair would leave the thread listening forever.
-  for (int i = 0; i < 5000 && !impl_->http.is_running(); ++i) {
+  for (int i = 0; i < 5000 && !impl_->ctx.http.is_running(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
-void Server::run() { impl_->http.listen_after_bind(); }
+void Server::run() { impl_->ctx.http.listen_after_bind(); }
+
+void Server::drain(std::chrono::milliseconds grace) {
+  impl_->ctx.draining = true;
+  impl_->ctx.events.close();  // ends event streams so that their threads come free
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (impl_->in_flight > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  stop();
+}
 
 void Server::stop() {
-  impl_->http.stop();
+  impl_->ctx.events.close();
+  impl_->ctx.http.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
-  impl_->missions.stop();
+  impl_->ctx.missions.stop();
 }
 
 }  // namespace waverley::server

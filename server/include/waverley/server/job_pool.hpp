@@ -24,12 +24,16 @@ class JobPool {
   bool try_submit(std::function<void()> job);
   void stop();
 
+  std::size_t queued() const;
+  std::size_t running() const;
+
  private:
   void run();
 
   std::size_t capacity_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
+  std::size_t running_ = 0;
   std::deque<std::function<void()>> queue_;
   bool stopping_ = false;
   std::vector<std::thread> workers_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "waverley/protocol/mission.hpp"
+#include "waverley/server/events.hpp"
 #include "waverley/server/job_pool.hpp"
 #include "waverley/server/store.hpp"
 
@@ -38,8 +39,9 @@ struct MissionStatus {
 
 class MissionService {
  public:
+  // `events`, when given, receives a "status" event on every status change of a mission.
   MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
-                 MissionLimits limits = {});
+                 MissionLimits limits = {}, EventBus* events = nullptr);
   ~MissionService();
   MissionService(const MissionService&) = delete;
   MissionService& operator=(const MissionService&) = delete;
@@ -61,13 +63,19 @@ class MissionService {
   // Running jobs finish; queued ones stay "queued" in the store for the next start.
   void stop();
 
+  std::size_t jobs_queued() const { return pool_.queued(); }
+  std::size_t jobs_running() const { return pool_.running(); }
+
  private:
   bool enqueue(const std::string& id, const std::string& body);
   void run_job(const std::string& id, const std::string& body);
   void finish(const std::string& id, const std::string& status, const std::string& error);
+  // Stores the status and announces it.
+  void set_status(const std::string& id, const std::string& status, const std::string& error = {});
 
   Store& store_;
   MissionLimits limits_;
+  EventBus* events_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, double> progress_;  // missions being planned by this process

@@ -3,7 +3,9 @@
 #pragma once
 
 #include "waverley/server/auth.hpp"
+#include "waverley/server/missions.hpp"
 
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -20,6 +22,7 @@ struct ServerConfig {
   std::size_t job_workers = 1;  // planning jobs at a time; each already uses every core
   std::size_t queue_capacity = 64;
   std::size_t max_body_bytes = 4u << 20;
+  MissionLimits limits;
   // Nothing means no authentication at all; only main.cpp's explicit --insecure-no-auth sets it.
   std::optional<TokenTable> tokens;
   // Receives each log line (one per request, with its newline), from HTTP threads
@@ -40,6 +43,11 @@ class Server {
   void start();
   // Blocks the calling thread serving requests until stop() from elsewhere.
   void run();
+  // Graceful shutdown (SIGTERM): new requests get 503 draining at once, requests in flight get
+  // up to `grace` to finish, then stop(). Queued planning jobs stay queued in the store and the
+  // next start resumes them.
+  void drain(std::chrono::milliseconds grace);
+  // Immediate: stops listening, lets the running planning job finish, keeps the queue stored.
   void stop();
 
  private:

@@ -1,17 +1,18 @@
 // The durable state: missions (raw body as posted, status, error) and plan versions, in one
 // SQLite file in WAL mode so that an acknowledged write survives a crash. One connection behind
 // a mutex: writes are rare and small next to planning, so contention is not a concern yet.
+// The other tables (replans, telemetry) live in their own store classes on the same Database.
 #pragma once
 
 #include <cstdint>
-#include <mutex>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-struct sqlite3;
-
 namespace waverley::server {
+
+class Database;  // src/sqlite.hpp
 
 struct MissionRecord {
   std::string id;
@@ -44,10 +45,10 @@ class Store {
   int add_plan(const std::string& mission_id, const std::string& json);
   std::optional<PlanRecord> latest_plan(const std::string& mission_id);
 
+  Database& database() { return *db_; }
+
  private:
-  void exec(const char* sql);
-  std::mutex mutex_;
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<Database> db_;
 };
 
 }  // namespace waverley::server

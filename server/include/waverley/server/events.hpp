@@ -1,0 +1,53 @@
+// Mission events for live subscribers (the operator page's server-sent events): status and plan
+// changes, replans, vehicle events. Kept in memory per mission, a bounded window of the latest
+// ones, each with an id increasing across the server's life so that a client reconnecting with
+// Last-Event-ID gets what it missed while the window still holds it. What must survive a
+// restart (plans, replans, telemetry) is in the store; events only announce it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace waverley::server {
+
+struct Event {
+  std::uint64_t id = 0;
+  std::string mission;
+  std::string type;  // e.g. "status", "plan", "replan", "vehicle_event"
+  nlohmann::json data;
+};
+
+class EventBus {
+ public:
+  explicit EventBus(std::size_t window_per_mission = 1000) : window_(window_per_mission) {}
+
+  // Thread-safe; returns the event's id.
+  std::uint64_t publish(const std::string& mission, const std::string& type, nlohmann::json data);
+
+  // The mission's events with id > after, oldest first. When there are none, waits up to
+  // `wait` for one; empty on timeout or once closed.
+  std::vector<Event> since(const std::string& mission, std::uint64_t after,
+                           std::chrono::milliseconds wait = {});
+
+  // Wakes every waiter and makes further waits return at once (server stopping or draining).
+  void close();
+  bool closed() const;
+
+ private:
+  std::size_t window_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, std::deque<Event>> events_;
+  std::uint64_t next_id_ = 1;
+  bool closed_ = false;
+};
+
+}  // namespace waverley::server

@@ -1,0 +1,87 @@
+// What every route file shares: the configuration, the store, the services, and the helpers
+// that give every endpoint the same authentication, error shape and method handling. Each
+// route file registers its endpoints through ServerContext::route in an add_*_routes function;
+// Server::Impl calls them all once and then installs the routes into httplib.
+#pragma once
+
+#include "waverley/protocol/error.hpp"
+#include "waverley/server/events.hpp"
+#include "waverley/server/metrics.hpp"
+#include "waverley/server/missions.hpp"
+#include "waverley/server/server.hpp"
+#include "waverley/server/store.hpp"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace waverley::server {
+
+inline constexpr const char* kJsonType = "application/json";
+
+void send_error(httplib::Response& res, ErrorCode code, const std::string& message,
+                const std::string& field = {});
+void send_json(httplib::Response& res, int status, const nlohmann::json& body);
+
+using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+
+// One served (method, path) pair; `path` in OpenAPI form, e.g. /v1/missions/{id}/plan.
+struct RouteInfo {
+  std::string method;
+  std::string path;
+};
+
+struct ServerContext {
+  explicit ServerContext(ServerConfig c);
+
+  ServerConfig config;
+  Store store;
+  EventBus events;
+  Metrics metrics;
+  MissionService missions;
+  httplib::Server http;
+  std::atomic<bool> draining{false};
+
+  void log(const std::string& line);
+
+  // True when the caller may go on; otherwise the 401/403 is already written. Operators may do
+  // everything; a vehicle token only what concerns its own vehicle (`vehicle`, when the
+  // endpoint is about one).
+  bool authorize(const httplib::Request& req, httplib::Response& res,
+                 const std::string* vehicle = nullptr);
+  bool require_operator(const httplib::Request& req, httplib::Response& res) {
+    return authorize(req, res);
+  }
+
+  // Registers `handler` for `method` on `path` (OpenAPI form: each {name} matches one path
+  // segment, captured in order into req.matches[1..]). Every waverley::Error the handler throws
+  // becomes the one error shape; methods a path does not serve get 405 with Allow.
+  void route(const std::string& path, const std::string& method, Handler handler);
+  // Every registered route, in registration order (for /openapi.json and its test).
+  const std::vector<RouteInfo>& routes() const { return routes_; }
+  // Hands the registered routes to httplib (once, after every add_*_routes).
+  void install_routes();
+
+ private:
+  std::vector<RouteInfo> routes_;
+  std::map<std::string, std::map<std::string, Handler>> handlers_;  // path -> method -> handler
+};
+
+// The route pattern of the request being served on this thread, for metrics labels
+// ("unmatched" when no route took it).
+const std::string& current_route();
+
+// One per route file.
+void add_mission_routes(ServerContext& ctx);    // routes_missions.cpp
+void add_replan_routes(ServerContext& ctx);     // routes_replan.cpp
+void add_telemetry_routes(ServerContext& ctx);  // routes_telemetry.cpp (telemetry, events)
+void add_tool_routes(ServerContext& ctx);       // routes_tools.cpp (/v1/energy, /v1/solve)
+void add_export_routes(ServerContext& ctx);     // routes_exports.cpp (plan.geojson, .plan)
+void add_ops_routes(ServerContext& ctx);        // routes_ops.cpp (healthz, metrics, openapi)
+
+}  // namespace waverley::server

@@ -1,0 +1,89 @@
+#include "sqlite.hpp"
+
+#include "waverley/protocol/error.hpp"
+
+#include <sqlite3.h>
+
+namespace waverley::server {
+
+Database::Database(const std::string& path) {
+  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw Error(ErrorCode::kInternal, "store: cannot open " + path + ": " + msg);
+  }
+  // Planning threads and HTTP threads share the connection through mutex_, but a second
+  // process (or a test restarting the server) may briefly hold the file.
+  sqlite3_busy_timeout(db_, 5000);
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=FULL");
+  exec("PRAGMA foreign_keys=ON");
+}
+
+Database::~Database() { sqlite3_close(db_); }
+
+void Database::fail(const std::string& what) const {
+  throw Error(ErrorCode::kInternal, "store: " + what + ": " + sqlite3_errmsg(db_));
+}
+
+void Database::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw Error(ErrorCode::kInternal, std::string("store: ") + sql + ": " + msg);
+  }
+}
+
+Statement::Statement(const Database& db, const char* sql) : db_(db) {
+  if (sqlite3_prepare_v2(db.handle(), sql, -1, &stmt_, nullptr) != SQLITE_OK) db.fail(sql);
+}
+
+Statement::~Statement() { sqlite3_finalize(stmt_); }
+
+Statement& Statement::bind(int i, const std::string& s) {
+  check(sqlite3_bind_text(stmt_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT));
+  return *this;
+}
+
+Statement& Statement::bind(int i, std::int64_t v) {
+  check(sqlite3_bind_int64(stmt_, i, v));
+  return *this;
+}
+
+Statement& Statement::bind(int i, double v) {
+  check(sqlite3_bind_double(stmt_, i, v));
+  return *this;
+}
+
+bool Statement::step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  db_.fail("step");
+}
+
+void Statement::finish() {
+  while (step()) {
+  }
+}
+
+std::string Statement::text(int col) const {
+  const auto* p = sqlite3_column_text(stmt_, col);
+  const int n = sqlite3_column_bytes(stmt_, col);
+  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(n)) : "";
+}
+
+std::int64_t Statement::integer(int col) const { return sqlite3_column_int64(stmt_, col); }
+
+double Statement::real(int col) const { return sqlite3_column_double(stmt_, col); }
+
+bool Statement::is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+
+int Statement::changes() const { return sqlite3_changes(db_.handle()); }
+
+void Statement::check(int rc) const {
+  if (rc != SQLITE_OK) db_.fail("bind");
+}
+
+}  // namespace waverley::server
