@@ -30,12 +30,6 @@ void send_json(httplib::Response& res, int status, const nlohmann::json& body);
 
 using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
 
-// One served (method, path) pair; `path` in OpenAPI form, e.g. /v1/missions/{id}/plan.
-struct RouteInfo {
-  std::string method;
-  std::string path;
-};
-
 struct ServerContext {
   explicit ServerContext(ServerConfig c);
 

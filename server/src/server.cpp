@@ -202,6 +202,8 @@ Server::~Server() { stop(); }
 
 int Server::port() const { return impl_->port; }
 
+std::vector<RouteInfo> Server::routes() const { return impl_->ctx.routes(); }
+
 void Server::start() {
   impl_->thread = std::thread([this] { impl_->ctx.http.listen_after_bind(); });
   // httplib's stop() is a no-op until the listen loop runs, so wait for it; otherwise a quick

@@ -11,8 +11,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace waverley::server {
+
+// One served (method, path) pair; `path` in OpenAPI form, e.g. /v1/missions/{id}/plan.
+struct RouteInfo {
+  std::string method;
+  std::string path;
+};
 
 struct ServerConfig {
   std::string host = "127.0.0.1";
@@ -39,6 +46,8 @@ class Server {
   Server& operator=(const Server&) = delete;
 
   int port() const;
+  // Every route the server serves, in registration order (/openapi.json must list exactly these).
+  std::vector<RouteInfo> routes() const;
   // Serves on a background thread until stop().
   void start();
   // Blocks the calling thread serving requests until stop() from elsewhere.
