@@ -20,16 +20,19 @@ namespace {
 // rejects a key seen twice in one object.
 class DuplicateKeyCheck {
  public:
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+  explicit DuplicateKeyCheck(int max_depth) : max_depth_(max_depth) {}
+
+  bool operator()(int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
     switch (event) {
       case Event::object_start:
-        begin_value();
-        frames_.push_back({false, 0, {}, {}});
-        break;
       case Event::array_start:
         begin_value();
-        frames_.push_back({true, 0, {}, {}});
+        // `depth` counts the containers around this one. Stops at the first level too deep,
+        // before the document is built: deep nesting costs recursion later (serialisation,
+        // destruction) that a hostile body must not trigger.
+        if (depth + 1 > max_depth_) throw TooDeep{pointer()};
+        frames_.push_back({event == Event::array_start, 0, {}, {}});
         break;
       case Event::object_end:
       case Event::array_end:
@@ -51,6 +54,10 @@ class DuplicateKeyCheck {
   // The pointer of the first repeated key, if any.
   const std::optional<std::string>& duplicate() const { return duplicate_; }
 
+  struct TooDeep {
+    std::string pointer;
+  };
+
  private:
   struct Frame {
     bool array;
@@ -71,11 +78,42 @@ class DuplicateKeyCheck {
     return out;
   }
 
+  int max_depth_;
   std::vector<Frame> frames_;
   std::optional<std::string> duplicate_;
 };
 
+// what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."; the
+// bracketed id means nothing to a user, the line and column do.
+std::string parse_error_detail(const nlohmann::json::parse_error& e) {
+  std::string detail = e.what();
+  if (const auto close = detail.find("] ");
+      detail.starts_with("[json.") && close != std::string::npos) {
+    detail.erase(0, close + 2);
+  }
+  return detail;
+}
+
 }  // namespace
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source, int max_depth) {
+  DuplicateKeyCheck check(max_depth);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.begin(), text.end(), std::ref(check));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(ErrorCode::kParseError, source + " is not valid JSON: " + parse_error_detail(e));
+  } catch (const DuplicateKeyCheck::TooDeep& e) {
+    throw Error(ErrorCode::kParseError,
+                source + " nests deeper than " + std::to_string(max_depth) + " levels", e.pointer);
+  }
+  if (check.duplicate()) {
+    throw Error(ErrorCode::kParseError,
+                source + ": key given twice in one object (only the last would count)",
+                *check.duplicate());
+  }
+  return j;
+}
 
 nlohmann::json read_json_file(const std::string& path) {
   std::error_code ec;
@@ -85,26 +123,7 @@ nlohmann::json read_json_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::kNotFound, "cannot open \"" + path + "\"");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  DuplicateKeyCheck check;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text, std::ref(check));
-  } catch (const nlohmann::json::parse_error& e) {
-    // what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."; the
-    // bracketed id means nothing to a user, the line and column do.
-    std::string detail = e.what();
-    if (const auto close = detail.find("] ");
-        detail.starts_with("[json.") && close != std::string::npos) {
-      detail.erase(0, close + 2);
-    }
-    throw Error(ErrorCode::kParseError, "\"" + path + "\" is not valid JSON: " + detail);
-  }
-  if (check.duplicate()) {
-    throw Error(ErrorCode::kParseError,
-                "\"" + path + "\": key given twice in one object (only the last would count)",
-                *check.duplicate());
-  }
-  return j;
+  return parse_json_text(text, "\"" + path + "\"");
 }
 
 }  // namespace waverley::protocol

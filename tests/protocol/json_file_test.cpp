@@ -89,3 +89,32 @@ TEST(ReadJsonFile, DuplicateKeyNamedByPointer) {
 
 }  // namespace
 }  // namespace waverley::protocol::test
+
+namespace waverley::protocol::test {
+namespace {
+
+TEST(ParseJsonText, NamesTheSourceAndRejectsWhatJsonParsersLetThrough) {
+  EXPECT_TRUE(fails_with([] { parse_json_text(R"({"a": 1, "a": 2})", "request body"); },
+                         ErrorCode::kParseError, "/a", "request body: key given twice"));
+  EXPECT_TRUE(fails_with([] { parse_json_text("{\"id\": \"\xff\xfe\"}", "request body"); },
+                         ErrorCode::kParseError, "", "request body is not valid JSON"));
+  EXPECT_TRUE(fails_with([] { parse_json_text(R"({"x": NaN})", "request body"); },
+                         ErrorCode::kParseError, "", "line 1, column"));
+  EXPECT_TRUE(fails_with([] { parse_json_text(R"({"x": Infinity})", "request body"); },
+                         ErrorCode::kParseError, "", "not valid JSON"));
+}
+
+TEST(ParseJsonText, DepthLimitStopsBeforeBuilding) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::string sixty_fifth;  // the pointer of the first array too deep: /0 64 times
+  for (int level = 0; level < 64; ++level) sixty_fifth += "/0";
+  EXPECT_TRUE(fails_with([&] { parse_json_text(deep, "request body"); }, ErrorCode::kParseError,
+                         sixty_fifth, "nests deeper than 64 levels"));
+  // The pointer says where: three objects down, the limit is 2.
+  EXPECT_TRUE(fails_with([] { parse_json_text(R"({"a": {"b": {"c": 1}}})", "body", 2); },
+                         ErrorCode::kParseError, "/a/b", "deeper than 2"));
+  EXPECT_NO_THROW(parse_json_text(std::string(64, '[') + std::string(64, ']'), "body"));
+}
+
+}  // namespace
+}  // namespace waverley::protocol::test

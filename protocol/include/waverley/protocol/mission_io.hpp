@@ -64,6 +64,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace waverley::protocol {
@@ -101,9 +102,17 @@ nlohmann::json to_json(const Mission& m);
 // for map display; parse_mission reads it back to the same mission.
 nlohmann::json to_geojson(const Mission& m);
 
-// Reads a file and parses it as JSON; errors (kNotFound, kParseError) name the file, and a
-// parse error its line and column. A key repeated within one object is a kParseError whose
-// field() is its pointer (JSON parsers silently keep one of the two values).
+// Parses a JSON document (a request body, a file's text). Errors are kParseError: `source`
+// (e.g. "request body", a quoted file name) starts the message, a syntax error gives its line
+// and column, invalid UTF-8 is a syntax error, a key repeated within one object names its
+// pointer in field(), and nesting deeper than `max_depth` is refused before it is built.
+inline constexpr int kMaxJsonDepth = 64;
+nlohmann::json parse_json_text(std::string_view text, const std::string& source,
+                               int max_depth = kMaxJsonDepth);
+
+// Reads a file and parses it as JSON (parse_json_text); errors (kNotFound, kParseError) name the
+// file, and a parse error its line and column. A key repeated within one object is a kParseError
+// whose field() is its pointer (JSON parsers silently keep one of the two values).
 nlohmann::json read_json_file(const std::string& path);
 
 // read_json_file + parse_mission; without a resolver in `options`, vessel files are looked up
