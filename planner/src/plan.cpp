@@ -1,6 +1,7 @@
 #include "waverley/planner/plan.hpp"
 
 #include "waverley/energy_model/mission_matrix.hpp"
+#include "waverley/planner/replan.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/solver/risk.hpp"
@@ -37,13 +38,6 @@ solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
   }
   return r;
 }
-
-// One solve: some vehicles that share a vessel and speed, on the matrix of home, the given tasks
-// and those vehicles' start points.
-struct Group {
-  std::vector<std::size_t> vehicles;  // indices into mission.vehicles
-  std::vector<std::size_t> tasks;     // indices into mission.tasks
-};
 
 struct GroupResult {
   std::vector<VehiclePlan> plans;
@@ -82,44 +76,44 @@ std::vector<int> ordered_route(const solver::Problem& p, int start, int task_end
   return route;
 }
 
-GroupResult solve_group(const protocol::Mission& mission, const Group& group,
-                        const PlanProgress& progress) {
-  const protocol::Vehicle& lead = mission.vehicles[group.vehicles.front()];
+std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
+                                              const std::vector<std::size_t>& vehicles,
+                                              const std::vector<std::size_t>& tasks,
+                                              const PlanProgress& progress) {
+  auto state = std::make_shared<GroupState>();
+  GroupState& g = *state;
+  g.vehicles = vehicles;
+  const protocol::Vehicle& lead = mission.vehicles[vehicles.front()];
   // Nodes: home, the tasks, then each vehicle's start when it is not home.
-  std::vector<energy::MatrixNode> nodes{{"home", {0.0, 0.0}, 0.0}};
-  std::vector<std::size_t> task_of_node{0};
-  for (std::size_t t : group.tasks) {
+  std::vector<energy::MatrixNode>& nodes = g.nodes;
+  nodes.push_back({"home", {0.0, 0.0}, 0.0});
+  g.task_of_node.push_back(-1);
+  for (std::size_t t : tasks) {
     const protocol::Task& task = mission.tasks[t];
     const double hold = task.kind == protocol::TaskKind::kHold ? task.hold_s : 0.0;
     nodes.push_back({task.id, task.position.local, hold});
-    task_of_node.push_back(t);
+    g.task_of_node.push_back(static_cast<int>(t));
   }
-  const int first_start = static_cast<int>(nodes.size());
-  std::vector<int> start_node;
-  for (std::size_t v : group.vehicles) {
+  g.first_start = static_cast<int>(nodes.size());
+  for (std::size_t v : vehicles) {
     const protocol::Vehicle& vehicle = mission.vehicles[v];
     if (protocol::distance_m(vehicle.start.local, {0.0, 0.0}) < kSameStartM) {
-      start_node.push_back(0);
+      g.start_node.push_back(0);
     } else {
-      start_node.push_back(static_cast<int>(nodes.size()));
+      g.start_node.push_back(static_cast<int>(nodes.size()));
       nodes.push_back({"start:" + vehicle.id, vehicle.start.local, 0.0});
+      g.task_of_node.push_back(-1);
     }
   }
 
-  const auto matrix_start = std::chrono::steady_clock::now();
-  const energy::TrajectoryOptions trajectory =
-      energy::TrajectoryOptions::from(lead.vessel, lead.speed_mps(), mission.planner);
-  const energy::ScenarioMatrix m =
-      energy::build_scenario_matrix(nodes, lead.vessel, mission.environment, trajectory,
-                                    energy::matrix_options(mission.planner), progress);
-  GroupResult out;
-  out.timings.matrix_s = seconds_since(matrix_start);
-  out.samples = m.samples();
-  out.scenarios = m.scenarios();
-  out.rejected = m.normality().fraction_rejected;
+  g.trajectory = energy::TrajectoryOptions::from(lead.vessel, lead.speed_mps(), mission.planner);
+  g.matrix_options = energy::matrix_options(mission.planner);
+  g.matrix = energy::build_scenario_matrix(nodes, lead.vessel, mission.environment, g.trajectory,
+                                           g.matrix_options, progress);
+  const energy::ScenarioMatrix& m = g.matrix;
 
   const int n = m.size();
-  solver::Problem problem;
+  solver::Problem& problem = g.problem;
   problem.num_nodes = n;
   std::vector<double> stddev(static_cast<std::size_t>(n) * n);
   problem.cost.resize(stddev.size());
@@ -130,32 +124,69 @@ GroupResult solve_group(const protocol::Mission& mission, const Group& group,
     }
   }
   problem.rewards.assign(n, 0.0);
-  for (int node = 1; node < first_start; ++node) {
-    problem.rewards[node] = mission.tasks[task_of_node[node]].reward;
+  for (int node = 1; node < g.first_start; ++node) {
+    problem.rewards[node] = mission.tasks[g.task_of_node[node]].reward;
   }
-  for (std::size_t k = 0; k < group.vehicles.size(); ++k) {
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
     solver::VehicleSpec spec;
-    spec.budget = mission.vehicles[group.vehicles[k]].budget_j;
-    spec.start = start_node[k];
+    spec.budget = mission.vehicles[vehicles[k]].budget_j;
+    spec.start = g.start_node[k];
     spec.end = 0;
     problem.vehicles.push_back(spec);
   }
   const solver::RiskOptions risk = risk_options(mission.planner.risk);
-  std::shared_ptr<const solver::ScenarioMatrix> scenarios;
   if (m.scenarios() > 0) {
-    scenarios = std::make_shared<const solver::ScenarioMatrix>(
+    problem.scenarios = std::make_shared<const solver::ScenarioMatrix>(
         solver::ScenarioMatrix::View(n, m.scenarios(), m.scenario_row(0, 0), problem.cost, stddev));
-    problem.scenarios = scenarios;
   } else if (risk.mode == solver::RiskMode::kScenarios) {
     throw Error(ErrorCode::kInvalidField, "risk mode \"scenarios\" needs scenarios > 0",
                 "/planner/scenarios");
   }
+  g.rows = std::make_unique<energy::LegRowBuilder>(nodes, lead.vessel, mission.environment,
+                                                   g.trajectory, g.matrix_options);
+  return state;
+}
+
+PlannedTask planned_task(const protocol::Task& task) {
+  return {task.id, task.position, task.reward, task.kind,
+          task.kind == protocol::TaskKind::kHold ? task.hold_s : 0.0};
+}
+
+protocol::Position home_position(const protocol::Mission& mission) {
+  return {mission.home_geo, {0.0, 0.0}};
+}
+
+SupervisorSettings supervisor_settings(const protocol::Mission& mission,
+                                       const protocol::Vehicle& vehicle) {
+  SupervisorSettings s;
+  s.battery_capacity_j = vehicle.vessel.battery.capacity_j;
+  s.battery_capacity_std_j = vehicle.vessel.battery.capacity_std_j;
+  s.limit_voltage_v = vehicle.vessel.battery.limit_voltage_v;
+  s.delta_b = mission.planner.delta_b;
+  s.delta_p = mission.planner.delta_p;
+  s.delta_t = mission.planner.delta_t;
+  return s;
+}
+
+GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
+  const energy::ScenarioMatrix& m = g.matrix;
+  const solver::Problem& problem = g.problem;
+  const std::vector<energy::MatrixNode>& nodes = g.nodes;
+  const std::vector<int>& start_node = g.start_node;
+  const int first_start = g.first_start;
+  const std::shared_ptr<const solver::ScenarioMatrix>& scenarios = problem.scenarios;
+  const solver::RiskOptions risk = risk_options(mission.planner.risk);
+  GroupResult out;
+  out.timings.matrix_s = m.timings().total_s;
+  out.samples = m.samples();
+  out.scenarios = m.scenarios();
+  out.rejected = m.normality().fraction_rejected;
 
   const auto solve_start = std::chrono::steady_clock::now();
   std::vector<std::vector<int>> routes;
   if (mission.ordered) {
     // The survey order is the operator's: only the first vehicle flies it.
-    routes.assign(group.vehicles.size(), {});
+    routes.assign(g.vehicles.size(), {});
     routes[0] = ordered_route(problem, start_node[0], first_start, problem.vehicles[0].budget);
     out.status = "feasible";
   } else {
@@ -175,11 +206,14 @@ GroupResult solve_group(const protocol::Mission& mission, const Group& group,
   }
   out.timings.solve_s = seconds_since(solve_start);
 
-  for (std::size_t k = 0; k < group.vehicles.size(); ++k) {
-    const protocol::Vehicle& vehicle = mission.vehicles[group.vehicles[k]];
+  for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
+    const protocol::Vehicle& vehicle = mission.vehicles[g.vehicles[k]];
     VehiclePlan plan;
     plan.vehicle = vehicle.id;
     plan.budget_j = vehicle.budget_j;
+    plan.start = vehicle.start;
+    plan.home = home_position(mission);
+    plan.supervisor = supervisor_settings(mission, vehicle);
     const std::vector<int>& route = routes[k];
     double variance = 0.0;
     for (std::size_t r = 0; r + 1 < route.size(); ++r) {
@@ -188,12 +222,15 @@ GroupResult solve_group(const protocol::Mission& mission, const Group& group,
       plan.energy_mean_j += m.mean(a, b);
       variance += m.stddev(a, b) * m.stddev(a, b);
       if (b > 0 && b < first_start) {
+        const auto task = static_cast<std::size_t>(g.task_of_node[b]);
         plan.tasks.push_back(nodes[b].id);
+        plan.stops.push_back(planned_task(mission.tasks[task]));
         plan.reward += problem.rewards[b];
-        out.visited_tasks.push_back(task_of_node[b]);
+        out.visited_tasks.push_back(task);
       }
     }
     plan.energy_std_j = std::sqrt(variance);
+    plan.replan_basis_j = plan.energy_mean_j;
     if (!route.empty()) {
       if (scenarios) {
         const solver::RouteRisk r = solver::EvaluateRouteRisk(*scenarios, route, plan.budget_j);
@@ -219,38 +256,83 @@ bool same_vessel(const protocol::Vehicle& a, const protocol::Vehicle& b) {
 
 }  // namespace
 
-Plan plan_mission(const protocol::Mission& mission, const PlanProgress& progress) {
+std::shared_ptr<PlanState> plan_state_layout(const protocol::Mission& mission) {
   if (mission.vehicles.empty()) {
     throw Error(ErrorCode::kInvalidField, "expected at least one vehicle", "/vehicles");
   }
-  Plan plan;
-  plan.mission = mission.name;
-  for (const protocol::Task& task : mission.tasks) plan.reward_available += task.reward;
-
-  std::vector<std::size_t> all_tasks(mission.tasks.size());
-  for (std::size_t t = 0; t < all_tasks.size(); ++t) all_tasks[t] = t;
+  auto state = std::make_shared<PlanState>();
   bool uniform = true;
   for (const auto& v : mission.vehicles) uniform = uniform && same_vessel(v, mission.vehicles[0]);
-
-  std::vector<Group> groups;
+  state->group_of_vehicle.assign(mission.vehicles.size(), 0);
   if (uniform || mission.ordered) {
-    Group g{{}, all_tasks};
-    for (std::size_t v = 0; v < mission.vehicles.size(); ++v) g.vehicles.push_back(v);
-    groups.push_back(g);
-    plan.method = mission.ordered ? "ordered" : "top";
+    state->group_vehicles.emplace_back();
+    for (std::size_t v = 0; v < mission.vehicles.size(); ++v) {
+      state->group_vehicles[0].push_back(v);
+    }
+    state->method = mission.ordered ? "ordered" : "top";
   } else {
-    for (std::size_t v = 0; v < mission.vehicles.size(); ++v) groups.push_back({{v}, {}});
-    plan.method = "sequential";
+    for (std::size_t v = 0; v < mission.vehicles.size(); ++v) {
+      state->group_vehicles.push_back({v});
+      state->group_of_vehicle[v] = static_cast<int>(v);
+    }
+    state->method = "sequential";
   }
+  state->groups.resize(state->group_vehicles.size());
+  return state;
+}
+
+namespace {
+
+std::vector<std::size_t> all_tasks(const protocol::Mission& mission) {
+  std::vector<std::size_t> tasks(mission.tasks.size());
+  for (std::size_t t = 0; t < tasks.size(); ++t) tasks[t] = t;
+  return tasks;
+}
+
+}  // namespace
+
+const GroupState& ensure_group(const protocol::Mission& mission, PlanState& state,
+                               std::size_t vehicle, const PlanProgress& progress) {
+  if (vehicle >= state.group_of_vehicle.size()) {
+    throw Error(ErrorCode::kNotFound, "no vehicle " + std::to_string(vehicle) + " in the plan");
+  }
+  auto& slot = state.groups[static_cast<std::size_t>(state.group_of_vehicle[vehicle])];
+  if (!slot) {
+    slot = build_group_state(
+        mission, state.group_vehicles[static_cast<std::size_t>(state.group_of_vehicle[vehicle])],
+        all_tasks(mission), progress);
+  }
+  return *slot;
+}
+
+std::shared_ptr<PlanState> build_plan_state(const protocol::Mission& mission,
+                                            const PlanProgress& progress) {
+  auto state = plan_state_layout(mission);
+  for (std::size_t g = 0; g < state->groups.size(); ++g) {
+    ensure_group(mission, *state, state->group_vehicles[g].front(), progress);
+  }
+  return state;
+}
+
+PlannedMission plan_mission_with_state(const protocol::Mission& mission,
+                                       const PlanProgress& progress) {
+  PlannedMission out;
+  out.state = plan_state_layout(mission);
+  PlanState& state = *out.state;
+  Plan& plan = out.plan;
+  plan.mission = mission.name;
+  plan.method = state.method;
+  for (const protocol::Task& task : mission.tasks) plan.reward_available += task.reward;
 
   std::vector<bool> visited(mission.tasks.size(), false);
-  for (Group& group : groups) {
-    if (plan.method == "sequential") {
-      for (std::size_t t : all_tasks) {
-        if (!visited[t]) group.tasks.push_back(t);
-      }
+  for (std::size_t g = 0; g < state.groups.size(); ++g) {
+    std::vector<std::size_t> tasks;
+    for (std::size_t t = 0; t < mission.tasks.size(); ++t) {
+      // Sequential: each vehicle plans on what the ones before it left.
+      if (!visited[t]) tasks.push_back(t);
     }
-    GroupResult r = solve_group(mission, group, progress);
+    state.groups[g] = build_group_state(mission, state.group_vehicles[g], tasks, progress);
+    GroupResult r = solve_group(mission, *state.groups[g]);
     for (std::size_t t : r.visited_tasks) visited[t] = true;
     plan.status = plan.status.empty() || plan.status == r.status ? r.status : "feasible";
     plan.samples = r.samples;
@@ -263,34 +345,93 @@ Plan plan_mission(const protocol::Mission& mission, const PlanProgress& progress
       plan.vehicles.push_back(std::move(v));
     }
   }
+  // Vehicles in mission order whatever the grouping.
+  std::vector<VehiclePlan> ordered;
+  for (const protocol::Vehicle& v : mission.vehicles) {
+    for (VehiclePlan& p : plan.vehicles) {
+      if (p.vehicle == v.id) ordered.push_back(std::move(p));
+    }
+  }
+  plan.vehicles = std::move(ordered);
   for (std::size_t t = 0; t < mission.tasks.size(); ++t) {
     if (!visited[t]) plan.unassigned.push_back(mission.tasks[t].id);
   }
-  return plan;
+  return out;
+}
+
+Plan plan_mission(const protocol::Mission& mission, const PlanProgress& progress) {
+  return plan_mission_with_state(mission, progress).plan;
+}
+
+int GroupState::node_of_task(const std::string& id) const {
+  for (int node = 1; node < first_start; ++node) {
+    if (nodes[static_cast<std::size_t>(node)].id == id) return node;
+  }
+  return -1;
+}
+
+std::size_t GroupState::bytes() const {
+  const auto legs = static_cast<std::size_t>(matrix.size()) * matrix.size();
+  return matrix.scenario_bytes() + legs * sizeof(double) * 6 +
+         (rows ? static_cast<std::size_t>(rows->samples()) * sizeof(energy::SampleModel) : 0);
+}
+
+std::size_t PlanState::bytes() const {
+  std::size_t total = 0;
+  for (const auto& g : groups) total += g ? g->bytes() : 0;
+  return total;
 }
 
 namespace {
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
 }  // namespace
 
+nlohmann::json to_json(const protocol::Position& p) {
+  return {{"lat", p.geo.lat_deg},
+          {"lon", p.geo.lon_deg},
+          {"x_m", p.local.east_m},
+          {"y_m", p.local.north_m}};
+}
+
+nlohmann::json to_json(const VehiclePlan& v) {
+  nlohmann::json legs = nlohmann::json::array();
+  for (const PlannedLeg& leg : v.legs) {
+    legs.push_back(
+        {{"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}});
+  }
+  nlohmann::json stops = nlohmann::json::array();
+  for (const PlannedTask& t : v.stops) {
+    nlohmann::json stop = to_json(t.position);
+    stop["id"] = t.id;
+    stop["reward"] = t.reward;
+    stop["kind"] = std::string(protocol::to_string(t.kind));
+    stop["hold_s"] = t.hold_s;
+    stops.push_back(std::move(stop));
+  }
+  const SupervisorSettings& s = v.supervisor;
+  return {{"id", v.vehicle},
+          {"budget_j", v.budget_j},
+          {"tasks", v.tasks},
+          {"ordered_tasks", stops},
+          {"reward", v.reward},
+          {"energy_mean_j", v.energy_mean_j},
+          {"energy_std_j", v.energy_std_j},
+          {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
+          {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
+          {"legs", legs},
+          {"start", to_json(v.start)},
+          {"home", to_json(v.home)},
+          {"battery",
+           {{"capacity_j", s.battery_capacity_j},
+            {"capacity_std_j", s.battery_capacity_std_j},
+            {"limit_voltage_v", s.limit_voltage_v}}},
+          {"thresholds", {{"delta_b", s.delta_b}, {"delta_p", s.delta_p}, {"delta_t", s.delta_t}}},
+          {"replan_basis_j", v.replan_basis_j}};
+}
+
 nlohmann::json to_json(const Plan& plan) {
   nlohmann::json vehicles = nlohmann::json::array();
-  for (const VehiclePlan& v : plan.vehicles) {
-    nlohmann::json legs = nlohmann::json::array();
-    for (const PlannedLeg& leg : v.legs) {
-      legs.push_back(
-          {{"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}});
-    }
-    vehicles.push_back({{"id", v.vehicle},
-                        {"budget_j", v.budget_j},
-                        {"tasks", v.tasks},
-                        {"reward", v.reward},
-                        {"energy_mean_j", v.energy_mean_j},
-                        {"energy_std_j", v.energy_std_j},
-                        {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
-                        {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
-                        {"legs", legs}});
-  }
+  for (const VehiclePlan& v : plan.vehicles) vehicles.push_back(to_json(v));
   return {{"mission", plan.mission},
           {"status", plan.status},
           {"method", plan.method},

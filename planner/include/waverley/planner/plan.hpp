@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,37 @@ struct PlannedLeg {
   double mean_j = 0.0, std_j = 0.0;
 };
 
+// A task on a route, with what the vehicle needs to fly it.
+struct PlannedTask {
+  std::string id;
+  protocol::Position position;
+  double reward = 0.0;
+  protocol::TaskKind kind = protocol::TaskKind::kWaypoint;
+  double hold_s = 0.0;
+};
+
+// What the onboard supervisor (SPEC §3) needs besides the route: H_b and the thresholds.
+struct SupervisorSettings {
+  double battery_capacity_j = 0.0;      // mu_eb
+  double battery_capacity_std_j = 0.0;  // sigma_eb
+  double limit_voltage_v = 0.0;         // V_lim
+  double delta_b = 0.0, delta_p = 0.0, delta_t = 0.0;
+};
+
 struct VehiclePlan {
   std::string vehicle;
+  // The budget the route was planned against: the vehicle's budget, or after a replan the
+  // energy left (replan_basis_j - energy consumed).
   double budget_j = 0.0;
   std::vector<std::string> tasks;  // in visiting order, without home
+  std::vector<PlannedTask> stops;  // the same tasks with positions, rewards, kinds
   std::vector<PlannedLeg> legs;    // start -> ... -> home
+  protocol::Position start;        // where the route begins (the start, or a replan location)
+  protocol::Position home;
+  SupervisorSettings supervisor;
+  // The mu_Hp that a replan request's energy_consumed_j (energy used since the mission start)
+  // is measured against: energy_mean_j of the vehicle's initial route, kept by every replan.
+  double replan_basis_j = 0.0;
   double reward = 0.0;
   double energy_mean_j = 0.0;
   double energy_std_j = 0.0;  // sqrt of the sum of leg variances
@@ -53,9 +80,27 @@ struct Plan {
 
 using PlanProgress = energy::ProgressCallback;
 
+struct PlanState;  // replan.hpp: the matrices and problems behind a plan, kept for replans
+
 // Throws waverley::Error for missions that cannot be planned (no vehicles, invalid options).
 Plan plan_mission(const protocol::Mission& mission, const PlanProgress& progress = {});
 
+// The same, also handing back the planning state (matrix, solver problem, node mapping per
+// group of vehicles) that replan_vehicle() works on. The state is a function of the mission
+// alone (see build_plan_state), so a restarted process can rebuild it instead of keeping it.
+struct PlannedMission {
+  Plan plan;
+  std::shared_ptr<PlanState> state;
+};
+PlannedMission plan_mission_with_state(const protocol::Mission& mission,
+                                       const PlanProgress& progress = {});
+
+// Per vehicle: id, budget_j, tasks (ids, visiting order), ordered_tasks (objects: id, lat, lon,
+// x_m, y_m, reward, kind, hold_s), reward, energy_mean_j / energy_std_j (mu_Hp, sigma_Hp),
+// both risk figures, legs, start and home ({lat, lon, x_m, y_m}), battery {capacity_j,
+// capacity_std_j, limit_voltage_v}, thresholds {delta_b, delta_p, delta_t}, replan_basis_j.
+nlohmann::json to_json(const VehiclePlan& vehicle);
 nlohmann::json to_json(const Plan& plan);
+nlohmann::json to_json(const protocol::Position& position);
 
 }  // namespace waverley::planner
