@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
   libcpp-httplib-dev nlohmann-json3-dev libgeographiclib-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
+  openssl  # the TLS test makes a self-signed certificate
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -32,7 +32,10 @@ waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
 waverley_test_suite(planner_tests planner waverley_planner)
 waverley_test_suite(cli_tests cli waverley_protocol)
 waverley_test_suite(server_tests server waverley_server)
-# The CLI tests run the real binary.
+# The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)
+endif()
+if(TARGET server_tests)
+  add_dependencies(server_tests waverley-server)
 endif()

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,12 @@ struct ServerContext {
   EventBus events;
   Metrics metrics;
   MissionService missions;
-  httplib::Server http;
+
+ private:
+  std::unique_ptr<httplib::Server> http_owner_;  // an SSLServer when a certificate is given
+
+ public:
+  httplib::Server& http;
   std::atomic<bool> draining{false};
 
   void log(const std::string& line);

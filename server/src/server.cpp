@@ -57,10 +57,32 @@ void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
 
 const std::string& current_route() { return request_route.empty() ? kUnmatched : request_route; }
 
+namespace {
+
+std::unique_ptr<httplib::Server> make_http_server(const ServerConfig& c) {
+  if (c.tls_cert.empty() != c.tls_key.empty()) {
+    throw Error(ErrorCode::kInvalidField, "TLS needs both a certificate and a key",
+                c.tls_cert.empty() ? "--tls-cert" : "--tls-key");
+  }
+  if (c.tls_cert.empty()) return std::make_unique<httplib::Server>();
+  auto server = std::make_unique<httplib::SSLServer>(c.tls_cert.c_str(), c.tls_key.c_str());
+  // httplib reports a bad certificate or key only through is_valid().
+  if (!server->is_valid()) {
+    throw Error(ErrorCode::kInvalidField,
+                "cannot load the TLS certificate " + c.tls_cert + " with the key " + c.tls_key,
+                "--tls-cert");
+  }
+  return server;
+}
+
+}  // namespace
+
 ServerContext::ServerContext(ServerConfig c)
     : config(std::move(c)),
       store(config.db),
-      missions(store, config.job_workers, config.queue_capacity, config.limits, &events) {}
+      missions(store, config.job_workers, config.queue_capacity, config.limits, &events),
+      http_owner_(make_http_server(config)),
+      http(*http_owner_) {}
 
 void ServerContext::log(const std::string& line) {
   if (config.log) {
@@ -182,6 +204,11 @@ struct Server::Impl {
     add_tool_routes(ctx);
     add_export_routes(ctx);
     ctx.install_routes();
+    // The operator page's static files, public (the page itself asks for a token). httplib
+    // looks for a file before the routes, so the directory should hold only the page.
+    if (!ctx.config.web_dir.empty() && !http.set_mount_point("/", ctx.config.web_dir)) {
+      throw Error(ErrorCode::kNotFound, "no web directory " + ctx.config.web_dir, "--web");
+    }
 
     const ServerConfig& c = ctx.config;
     port = c.port == 0 ? http.bind_to_any_port(c.host)

@@ -30,6 +30,10 @@ struct ServerConfig {
   std::size_t queue_capacity = 64;
   std::size_t max_body_bytes = 4u << 20;
   MissionLimits limits;
+  // TLS when both are given (PEM files); plain HTTP otherwise.
+  std::string tls_cert, tls_key;
+  // Static files served at / (the operator page); empty: none.
+  std::string web_dir;
   // Nothing means no authentication at all; only main.cpp's explicit --insecure-no-auth sets it.
   std::optional<TokenTable> tokens;
   // Receives each log line (one per request, with its newline), from HTTP threads

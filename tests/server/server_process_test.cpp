@@ -1,0 +1,195 @@
+// The waverley-server binary itself: options from a config file, no start without tokens, HTTPS
+// with a certificate, and SIGTERM draining to a clean exit. Each test runs the real executable.
+#include "test_server.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <regex>
+#include <vector>
+
+namespace waverley::server::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scratch folder with a tokens file, removed at the end.
+class Scratch {
+ public:
+  Scratch()
+      : dir_(fs::temp_directory_path() /
+             ("waverley-process-" + std::to_string(getpid()) + "-" + std::to_string(counter()++))) {
+    fs::create_directories(dir_);
+    std::ofstream(path("tokens.json"))
+        << nlohmann::json{{"tokens", {{{"token", kOperatorToken}, {"role", "operator"}}}}}.dump();
+  }
+  ~Scratch() { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+  fs::path dir_;
+};
+
+// The binary running with `args`; stderr is read until it says which port it listens on.
+class ServerProcess {
+ public:
+  explicit ServerProcess(std::vector<std::string> args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(fds[1], STDERR_FILENO);
+      close(fds[0]);
+      close(fds[1]);
+      const std::string exe = std::string(WAVERLEY_BIN_DIR) + "/waverley-server";
+      std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(exe.c_str(), argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    err_ = fdopen(fds[0], "r");
+    static const std::regex listening(R"(listening on port (\d+))");
+    char line[4096];
+    while (std::fgets(line, sizeof line, err_)) {
+      stderr_ += line;
+      std::smatch m;
+      const std::string text = line;
+      if (std::regex_search(text, m, listening)) {
+        port_ = std::stoi(m[1]);
+        break;
+      }
+    }
+  }
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (err_) std::fclose(err_);
+  }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  int port() const { return port_; }
+  // Sends `signal` (if any) and waits for the exit; returns the exit code, -1 if killed.
+  int wait_exit(int signal = 0) {
+    if (signal) kill(pid_, signal);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    char line[4096];
+    while (std::fgets(line, sizeof line, err_)) stderr_ += line;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  const std::string& stderr_text() const { return stderr_; }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* err_ = nullptr;
+  int port_ = 0;
+  std::string stderr_;
+};
+
+TEST(ServerProcess, RefusesToStartWithoutTokens) {
+  Scratch scratch;
+  ServerProcess server({"--port", "0", "--db", scratch.path("w.db")});
+  EXPECT_EQ(server.port(), 0);
+  EXPECT_EQ(server.wait_exit(), 2);
+  EXPECT_NE(server.stderr_text().find("refusing to start without --tokens"), std::string::npos)
+      << server.stderr_text();
+}
+
+TEST(ServerProcess, ReadsItsOptionsFromAConfigFile) {
+  Scratch scratch;
+  std::ofstream(scratch.path("server.toml"))
+      << "port = 0\ndb = \"" << scratch.path("w.db") << "\"\ntokens = \""
+      << scratch.path("tokens.json") << "\"\nmax-tasks = 3\n";
+  ServerProcess server({"--config", scratch.path("server.toml")});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  httplib::Client cli("127.0.0.1", server.port());
+  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  // The limit from the file applies: the 30-task example is over 3 tasks.
+  auto r = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413) << r->body;
+  EXPECT_EQ(body_json(r)["error"]["field"], "/features");
+  EXPECT_EQ(server.wait_exit(SIGTERM), 0) << server.stderr_text();
+}
+
+TEST(ServerProcess, SigtermDrainsAndExitsCleanly) {
+  Scratch scratch;
+  ServerProcess server({"--port", "0", "--db", scratch.path("w.db"), "--tokens",
+                        scratch.path("tokens.json"), "--drain", "5"});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  httplib::Client cli("127.0.0.1", server.port());
+  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(created);
+  ASSERT_EQ(created->status, 201);
+  EXPECT_EQ(server.wait_exit(SIGTERM), 0) << server.stderr_text();
+  EXPECT_NE(server.stderr_text().find("draining"), std::string::npos);
+
+  // Whatever state the job was in, the mission is there after a restart and gets planned.
+  ServerProcess again(
+      {"--port", "0", "--db", scratch.path("w.db"), "--tokens", scratch.path("tokens.json")});
+  ASSERT_GT(again.port(), 0) << again.stderr_text();
+  httplib::Client cli2("127.0.0.1", again.port());
+  cli2.set_bearer_token_auth(kOperatorToken.c_str());
+  cli2.set_read_timeout(60, 0);
+  auto status =
+      cli2.Get("/v1/missions/" + body_json(created)["id"].get<std::string>() + "?wait=30");
+  ASSERT_TRUE(status);
+  EXPECT_EQ(body_json(status)["status"], "ready") << status->body;
+}
+
+TEST(ServerProcess, ServesHttpsWithACertificate) {
+  Scratch scratch;
+  const std::string cert = scratch.path("cert.pem"), key = scratch.path("key.pem");
+  const std::string openssl =
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost"
+      " -addext subjectAltName=IP:127.0.0.1 -keyout " +
+      key + " -out " + cert + " 2>/dev/null";
+  ASSERT_EQ(std::system(openssl.c_str()), 0)
+      << "needs the openssl command (scripts/install-deps.sh)";
+  ServerProcess server({"--port", "0", "--db", scratch.path("w.db"), "--tokens",
+                        scratch.path("tokens.json"), "--tls-cert", cert, "--tls-key", key});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+
+  httplib::SSLClient tls("127.0.0.1", server.port());
+  tls.set_ca_cert_path(cert.c_str());
+  tls.enable_server_certificate_verification(true);
+  tls.set_bearer_token_auth(kOperatorToken.c_str());
+  auto r = tls.Get("/v1/missions/none");
+  ASSERT_TRUE(r) << httplib::to_string(r.error());
+  EXPECT_EQ(r->status, 404);  // authenticated over TLS, then a clean not-found
+  // Plain HTTP on the TLS port gets no HTTP answer.
+  httplib::Client plain("127.0.0.1", server.port());
+  plain.set_read_timeout(2, 0);
+  auto p = plain.Get("/healthz");
+  EXPECT_TRUE(!p || p->status != 200);
+  EXPECT_EQ(server.wait_exit(SIGTERM), 0);
+}
+
+TEST(ServerProcess, BadTlsFilesAreAClearError) {
+  Scratch scratch;
+  std::ofstream(scratch.path("junk.pem")) << "not a certificate\n";
+  ServerProcess server({"--port", "0", "--db", scratch.path("w.db"), "--tokens",
+                        scratch.path("tokens.json"), "--tls-cert", scratch.path("junk.pem"),
+                        "--tls-key", scratch.path("junk.pem")});
+  EXPECT_EQ(server.wait_exit(), 2);
+  EXPECT_NE(server.stderr_text().find("cannot load the TLS certificate"), std::string::npos)
+      << server.stderr_text();
+}
+
+}  // namespace
+}  // namespace waverley::server::testing
