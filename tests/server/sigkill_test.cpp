@@ -4,49 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-#include <csignal>
-
 namespace waverley::server::testing {
 namespace {
-
-// Forks a child serving on an ephemeral port; returns its pid and port. The test process is
-// single-threaded here (earlier tests join their servers), which is what makes fork safe.
-std::pair<pid_t, int> fork_server(const std::string& db) {
-  int fds[2];
-  if (pipe(fds) != 0) return {-1, 0};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    ServerConfig c;
-    c.port = 0;
-    c.db = db;
-    c.tokens = test_tokens();
-    c.log = [](const std::string&) {};
-    Server server(std::move(c));
-    server.start();
-    const int port = server.port();
-    if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);
-    for (;;) pause();  // until SIGKILL
-  }
-  close(fds[1]);
-  int port = 0;
-  if (read(fds[0], &port, sizeof port) != sizeof port) port = 0;
-  close(fds[0]);
-  return {pid, port};
-}
-
-// Kills the child however the test ends, so a failed assertion leaves no stray server.
-struct ChildGuard {
-  pid_t pid;
-  ~ChildGuard() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-};
 
 TEST(ServerSigkill, RestartServesEverythingAcknowledged) {
   TempDb db;

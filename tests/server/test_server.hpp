@@ -7,7 +7,10 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -67,6 +70,10 @@ class TestServer {
   }
   ~TestServer() { server_->stop(); }
 
+  int port() const { return server_->port(); }
+  // Stops serving now (the destructor would too): ends event streams, joins the HTTP threads.
+  void stop() { server_->stop(); }
+
   httplib::Client client(const std::string& token = kOperatorToken) const {
     httplib::Client cli("127.0.0.1", server_->port());
     cli.set_read_timeout(30, 0);
@@ -102,5 +109,43 @@ inline nlohmann::json medium_mission() {
 }
 
 inline nlohmann::json body_json(const httplib::Result& r) { return nlohmann::json::parse(r->body); }
+
+// Forks a child serving `db` on an ephemeral port (so that a SIGKILL is a real one); returns its
+// pid and port. Fork only while the test process is single-threaded (earlier tests have joined
+// their servers).
+inline std::pair<pid_t, int> fork_server(const std::string& db) {
+  int fds[2];
+  if (pipe(fds) != 0) return {-1, 0};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    ServerConfig c;
+    c.port = 0;
+    c.db = db;
+    c.tokens = test_tokens();
+    c.log = [](const std::string&) {};
+    Server server(std::move(c));
+    server.start();
+    const int port = server.port();
+    if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);
+    for (;;) pause();  // until SIGKILL
+  }
+  close(fds[1]);
+  int port = 0;
+  if (read(fds[0], &port, sizeof port) != sizeof port) port = 0;
+  close(fds[0]);
+  return {pid, port};
+}
+
+// Kills the child however the test ends, so a failed assertion leaves no stray server.
+struct ChildGuard {
+  pid_t pid;
+  ~ChildGuard() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
 
 }  // namespace waverley::server::testing

@@ -1,0 +1,128 @@
+#include "telemetry.hpp"
+
+#include "waverley/protocol/error.hpp"
+#include "waverley/protocol/json_reader.hpp"
+
+#include <optional>
+
+namespace waverley::server {
+namespace {
+
+using protocol::Bound;
+using protocol::JsonReader;
+using protocol::ObjectReader;
+
+std::string bounded_string(const JsonReader& r, std::size_t max_length) {
+  std::string s = r.non_empty_string();
+  if (s.size() > max_length) {
+    r.fail("expected a string of at most " + std::to_string(max_length) + " characters");
+  }
+  return s;
+}
+
+// Both keys of a pair, or neither: a latitude without its longitude is no position.
+void pair(ObjectReader& o, nlohmann::json& out, const char* a, const char* b, const Bound& bound_a,
+          const Bound& bound_b) {
+  const bool has_a = o.has(a);
+  const bool has_b = o.has(b);
+  if (has_a != has_b) {
+    throw_missing(o.field_path(has_a ? b : a));
+  }
+  if (has_a) {
+    out[a] = o.number(a, bound_a);
+    out[b] = o.number(b, bound_b);
+  }
+}
+
+void optional_number(ObjectReader& o, nlohmann::json& out, const char* key, const Bound& bound) {
+  if (auto r = o.optional(key)) out[key] = r->number(bound);
+}
+
+nlohmann::json parse_survival(const JsonReader& r) {
+  if (r.json().is_null()) return nullptr;
+  ObjectReader o = r.object();
+  nlohmann::json out = nlohmann::json::object();
+  for (const char* key : {"b", "p", "t"}) {
+    if (auto v = o.optional(key)) {
+      out[key] =
+          v->json().is_null() ? nlohmann::json() : nlohmann::json(v->number(Bound::closed(0, 1)));
+    }
+  }
+  o.finish();
+  return out;
+}
+
+nlohmann::json parse_events(const JsonReader& r) {
+  const std::size_t n = r.array_size();
+  if (n > kMaxEventsPerSample) {
+    throw Error(ErrorCode::kTooLarge,
+                "at most " + std::to_string(kMaxEventsPerSample) + " events per sample", r.path());
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    const JsonReader e = r.element(i);
+    ObjectReader o = e.object();
+    bounded_string(o.required("kind"), 64);
+    for (const char* reserved : {"vehicle", "t"}) {
+      if (o.has(reserved)) {
+        throw_invalid(o.field_path(reserved),
+                      "reserved: the server adds the vehicle and the sample's t");
+      }
+    }
+    out.push_back(e.json());  // free fields kept as sent
+  }
+  return out;
+}
+
+TelemetrySample parse_sample(const JsonReader& r) {
+  ObjectReader o = r.object();
+  TelemetrySample s;
+  nlohmann::json& j = s.json;
+  s.t = o.number("t", Bound::closed_open(0, 1e11));
+  j["t"] = s.t;
+  pair(o, j, "lat", "lon", Bound::closed(-90, 90), Bound::closed(-180, 180));
+  pair(o, j, "x", "y", Bound::closed(-1e6, 1e6), Bound::closed(-1e6, 1e6));
+  if (o.has("psi_rad")) {
+    throw_invalid(o.field_path("psi_rad"),
+                  "not accepted: send heading_deg (compass degrees, clockwise from north)");
+  }
+  optional_number(o, j, "heading_deg", Bound::closed(0, 360));
+  optional_number(o, j, "speed_mps", Bound::closed(0, 100));
+  optional_number(o, j, "power_w", Bound::closed(-1e6, 1e6));
+  optional_number(o, j, "energy_j", Bound::non_negative());
+  if (auto v = o.optional("survival")) j["survival"] = parse_survival(*v);
+  if (auto v = o.optional("mode")) j["mode"] = bounded_string(*v, 64);
+  if (auto v = o.optional("task")) {
+    j["task"] = v->json().is_null() ? nlohmann::json() : nlohmann::json(bounded_string(*v, 128));
+  }
+  s.events = nlohmann::json::array();
+  if (auto v = o.optional("events")) {
+    s.events = parse_events(*v);
+    if (!s.events.empty()) j["events"] = s.events;
+  }
+  o.finish();
+  return s;
+}
+
+}  // namespace
+
+std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body) {
+  const JsonReader root(body, "");
+  ObjectReader top = root.object();
+  const JsonReader samples = top.required("samples");
+  const std::size_t n = samples.array_size();
+  // Size first: an oversized batch costs no validation work.
+  if (n > kMaxTelemetryBatch) {
+    throw Error(ErrorCode::kTooLarge,
+                std::to_string(n) + " samples: at most " + std::to_string(kMaxTelemetryBatch) +
+                    " per batch; split the batch",
+                "/samples");
+  }
+  top.finish();
+  std::vector<TelemetrySample> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(parse_sample(samples.element(i)));
+  return out;
+}
+
+}  // namespace waverley::server

@@ -1,0 +1,93 @@
+#include "telemetry_store.hpp"
+
+#include "sqlite.hpp"
+
+#include <limits>
+#include <mutex>
+
+namespace waverley::server {
+namespace {
+
+// Rolls the open transaction back unless commit() ran, so a throw mid-batch leaves nothing.
+class Transaction {
+ public:
+  explicit Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (open_) {
+      try {
+        db_.exec("ROLLBACK");
+      } catch (...) {  // NOLINT(bugprone-empty-catch): nothing better to do in a destructor
+      }
+    }
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit() {
+    db_.exec("COMMIT");
+    open_ = false;
+  }
+
+ private:
+  Database& db_;
+  bool open_ = true;
+};
+
+}  // namespace
+
+TelemetryStore::TelemetryStore(Database& db) : db_(db) {
+  std::lock_guard lock(db_.mutex());
+  db_.exec(
+      "CREATE TABLE IF NOT EXISTS telemetry ("
+      " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
+      " t REAL NOT NULL, sample TEXT NOT NULL,"
+      " PRIMARY KEY (mission_id, vehicle, t)) WITHOUT ROWID");
+}
+
+TelemetryInsert TelemetryStore::insert(const std::string& mission, const std::string& vehicle,
+                                       const std::vector<TelemetryRow>& rows) {
+  TelemetryInsert out;
+  out.inserted.reserve(rows.size());
+  std::lock_guard lock(db_.mutex());
+  Transaction tx(db_);
+  {
+    Statement last(db_, "SELECT MAX(t) FROM telemetry WHERE mission_id = ? AND vehicle = ?");
+    last.bind(1, mission).bind(2, vehicle);
+    if (last.step() && !last.is_null(0)) out.previous_last_t = last.real(0);
+  }
+  for (const TelemetryRow& row : rows) {
+    Statement s(db_,
+                "INSERT OR IGNORE INTO telemetry (mission_id, vehicle, t, sample)"
+                " VALUES (?, ?, ?, ?)");
+    s.bind(1, mission).bind(2, vehicle).bind(3, row.t).bind(4, row.json);
+    s.step();
+    const bool added = s.changes() > 0;
+    out.inserted.push_back(added);
+    ++(added ? out.accepted : out.duplicates);
+  }
+  tx.commit();
+  return out;
+}
+
+TelemetryPage TelemetryStore::since(const std::string& mission, const std::string& vehicle,
+                                    std::optional<double> after, std::size_t limit) {
+  TelemetryPage page;
+  std::lock_guard lock(db_.mutex());
+  Statement s(db_,
+              "SELECT sample FROM telemetry WHERE mission_id = ? AND vehicle = ? AND t > ?"
+              " ORDER BY t LIMIT ?");
+  // Samples have t >= 0, so the lowest double stands for "from the start".
+  s.bind(1, mission)
+      .bind(2, vehicle)
+      .bind(3, after.value_or(std::numeric_limits<double>::lowest()))
+      .bind(4, static_cast<std::int64_t>(limit) + 1);
+  while (s.step()) {
+    if (page.samples.size() == limit) {
+      page.more = true;
+      break;
+    }
+    page.samples.push_back(s.text(0));
+  }
+  return page;
+}
+
+}  // namespace waverley::server
