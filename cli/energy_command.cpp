@@ -2,9 +2,8 @@
 #include "commands.hpp"
 #include "mission_loading.hpp"
 #include "progress.hpp"
-#include "waverley/energy_model/cruise_speed.hpp"
+#include "waverley/energy_model/energy_document.hpp"
 #include "waverley/energy_model/mission_matrix.hpp"
-#include "waverley/protocol/error.hpp"
 
 #include <iostream>
 #include <memory>
@@ -19,18 +18,9 @@ struct EnergyArguments {
   bool include_scenarios = false;
 };
 
-std::size_t vehicle_index(const protocol::Mission& m, const std::string& id) {
-  if (id.empty()) return 0;
-  for (std::size_t i = 0; i < m.vehicles.size(); ++i) {
-    if (m.vehicles[i].id == id) return i;
-  }
-  throw Error(ErrorCode::kNotFound, "no vehicle \"" + id + "\" in the mission", "--vehicle");
-}
-
 void run_energy(const EnergyArguments& a) {
   const protocol::Mission mission = a.mission.load();
-  const std::size_t v = vehicle_index(mission, a.vehicle);
-  const protocol::Vehicle& vehicle = mission.vehicles[v];
+  const std::size_t v = energy::vehicle_index(mission, a.vehicle, "--vehicle");
 
   energy::ScenarioMatrix matrix;
   {
@@ -38,16 +28,8 @@ void run_energy(const EnergyArguments& a) {
     matrix = energy::build_mission_matrix(
         mission, v, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   }
-  nlohmann::json out = energy::to_json(matrix, a.include_scenarios);
-  const energy::CruiseSpeed cruise = energy::optimal_cruise_speed(vehicle.vessel);
-  out["vehicle"] = vehicle.id;
-  out["vessel"] = vehicle.vessel.name;
-  out["mode"] = protocol::to_string(mission.planner.mode);
-  out["seed"] = mission.planner.seed;
-  out["cruise_speed_mps"] = vehicle.speed_mps();
-  out["optimal_cruise_speed"] = {{"speed_mps", cruise.speed_mps},
-                                 {"energy_per_m_j", cruise.energy_per_m_j},
-                                 {"at_bound", cruise.at_bound}};
+  // The same document POST /v1/energy answers.
+  const nlohmann::json out = energy::energy_document(mission, v, matrix, a.include_scenarios);
   write_document(out.dump(1) + "\n", a.out);
   if (a.out.empty()) return;
   std::cerr << "wrote " << a.out << " (" << matrix.size() << " nodes, " << matrix.samples()

@@ -3,14 +3,11 @@
 // {"reward": R, "routes": [[...], ...], "seconds": S, "status": "..."}.
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <iostream>
-#include <stdexcept>
 
 #include "commands.hpp"
 #include "solve_instance.hpp"
-#include "waverley/protocol/error.hpp"
-#include "waverley/solver/solver.hpp"
+#include "waverley/planner/solve_json.hpp"
 
 namespace waverley::cli {
 namespace {
@@ -22,29 +19,14 @@ struct SolveArgs {
   int threads = 0;
 };
 
-nlohmann::ordered_json number_json(double x) {
-  if (std::floor(x) == x && std::abs(x) < 9e15) return static_cast<long long>(x);
-  return x;
-}
-
 void run_solve(const SolveArgs& args) {
   solver::Problem problem = load_solve_instance(args.instance);
   solver::SolverOptions options;
   options.time_limit_seconds = args.time_limit;
   options.seed = args.seed;
   options.threads = args.threads;
-  solver::SolveResult result;
-  try {
-    result = solver::Solve(problem, options);
-  } catch (const std::invalid_argument& e) {
-    throw Error(ErrorCode::kInvalidField, e.what());
-  }
-  nlohmann::ordered_json out;
-  out["reward"] = number_json(result.reward);
-  out["routes"] = nlohmann::ordered_json::array();
-  for (const auto& route : result.routes) out["routes"].push_back(route.nodes);
-  out["seconds"] = std::round(result.seconds * 1e4) / 1e4;
-  out["status"] = solver::StatusName(result.status);
+  // The same document POST /v1/solve answers.
+  const nlohmann::ordered_json out = planner::to_json(planner::solve_instance(problem, options));
   const std::string text = out.dump();  // complete before the first byte goes out
   std::cout << text << "\n";
 }

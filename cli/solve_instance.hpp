@@ -8,9 +8,7 @@
 
 namespace waverley::cli {
 
+// A .json path is read by planner::parse_matrix_instance (the format POST /v1/solve takes too).
 solver::Problem load_solve_instance(const std::string& path);
-
-// {"start": 0, "end": 0, "rewards": [...], "budgets": [...], "cost": [[...], ...]}
-solver::Problem parse_matrix_instance(const std::string& text);
 
 }  // namespace waverley::cli
