@@ -7,8 +7,10 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(waverley_server STATIC ${SERVER_SOURCES})
 target_include_directories(waverley_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(waverley_server PUBLIC waverley_planner waverley_protocol PkgConfig::HTTPLIB
-                      SQLite::SQLite3 Threads::Threads PRIVATE waverley_flags)
+# waverley_optimisation: POST /v1/energy reports the energy-optimal cruise speed as the CLI does.
+target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisation
+                      waverley_protocol PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
+                      PRIVATE waverley_flags)
 
 add_executable(waverley-server main.cpp)
 target_link_libraries(waverley-server PRIVATE waverley_server CLI11::CLI11 waverley_flags)

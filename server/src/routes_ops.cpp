@@ -1,5 +1,6 @@
 // Operations endpoints: health check, metrics, the API description.
 #include "context.hpp"
+#include "waverley/server/openapi.hpp"
 
 namespace waverley::server {
 
@@ -12,6 +13,22 @@ void add_ops_routes(ServerContext& ctx) {
     }
     send_json(res, 200, {{"status", "ok"}});
   });
+
+  // Prometheus scrapes with the operator token (scrape_config authorization: type Bearer).
+  ctx.route("/metrics", "GET", [&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (!ctx.require_operator(req, res)) return;
+    res.status = 200;
+    res.set_content(
+        ctx.metrics.prometheus_text(ctx.missions.jobs_queued(), ctx.missions.jobs_running()),
+        "text/plain; version=0.0.4; charset=utf-8");
+  });
+
+  // No token: it describes the API and reveals no data. Built once.
+  ctx.route("/openapi.json", "GET",
+            [text = openapi_document().dump(1)](const httplib::Request&, httplib::Response& res) {
+              res.status = 200;
+              res.set_content(text, kJsonType);
+            });
 }
 
 }  // namespace waverley::server

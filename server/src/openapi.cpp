@@ -1,0 +1,557 @@
+// The API description, written by hand from issue 4 and the handlers: paths exactly as
+// registered (ServerContext::route), parameters, bodies, responses and the security of each
+// operation. Adding a route without an entry here fails tests/server/openapi_test.cpp.
+#include "waverley/server/openapi.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace waverley::server {
+namespace {
+
+using J = nlohmann::ordered_json;
+
+J ref(const std::string& schema) { return {{"$ref", "#/components/schemas/" + schema}}; }
+J response_ref(const std::string& name) { return {{"$ref", "#/components/responses/" + name}}; }
+J array_of(J items) { return {{"type", "array"}, {"items", std::move(items)}}; }
+J number(const std::string& description) {
+  return {{"type", "number"}, {"description", description}};
+}
+J integer(const std::string& description) {
+  return {{"type", "integer"}, {"description", description}};
+}
+J string(const std::string& description) {
+  return {{"type", "string"}, {"description", description}};
+}
+J nullable(J schema) {
+  J s = std::move(schema);
+  s["type"] = J::array({s["type"], "null"});
+  return s;
+}
+J matrix_of(J item) { return array_of(array_of(std::move(item))); }
+
+J json_body(J schema, const std::string& description) {
+  return {{"required", true},
+          {"description", description},
+          {"content", {{"application/json", {{"schema", std::move(schema)}}}}}};
+}
+J json_response(const std::string& description, J schema,
+                const std::string& type = "application/json") {
+  return {{"description", description}, {"content", {{type, {{"schema", std::move(schema)}}}}}};
+}
+
+J path_param(const std::string& name, const std::string& description) {
+  return {{"name", name},
+          {"in", "path"},
+          {"required", true},
+          {"description", description},
+          {"schema", {{"type", "string"}}}};
+}
+J query_param(const std::string& name, const std::string& description, J schema) {
+  return {{"name", name},
+          {"in", "query"},
+          {"required", false},
+          {"description", description},
+          {"schema", std::move(schema)}};
+}
+const J kMissionId = path_param("id", "Mission id (as returned by POST /v1/missions).");
+const J kVehicleId = path_param("vehicle", "Vehicle id within the mission.");
+const J kVersionQuery = query_param("version", "Plan version to export (default: the latest).",
+                                    {{"type", "integer"}, {"minimum", 1}});
+
+const J kOperator = J::array({{{"bearerAuth", J::array()}}});
+const J kNoAuth = J::array();
+
+struct Operation {
+  std::string path, method;
+  J spec;
+};
+
+// The standard error responses an operation may give, by HTTP status.
+J with_errors(J responses, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    const std::string n = name;
+    const std::string status = n == "BadRequest"     ? "400"
+                               : n == "Unauthorized" ? "401"
+                               : n == "Forbidden"    ? "403"
+                               : n == "NotFound"     ? "404"
+                               : n == "Conflict"     ? "409"
+                               : n == "TooLarge"     ? "413"
+                               : n == "Infeasible"   ? "422"
+                                                     : "503";
+    responses[status] = response_ref(n);
+  }
+  return responses;
+}
+
+J operation(const std::string& id, const std::string& tag, const std::string& summary,
+            const std::string& description, J security, J responses, J parameters = J::array(),
+            J body = nullptr) {
+  J op = {{"operationId", id},
+          {"tags", J::array({tag})},
+          {"summary", summary},
+          {"description", description},
+          {"security", std::move(security)}};
+  if (!parameters.empty()) op["parameters"] = std::move(parameters);
+  if (!body.is_null()) op["requestBody"] = std::move(body);
+  op["responses"] = std::move(responses);
+  return op;
+}
+
+std::vector<Operation> operations() {
+  std::vector<Operation> ops;
+  const auto add = [&ops](std::string path, std::string method, J spec) {
+    ops.push_back({std::move(path), std::move(method), std::move(spec)});
+  };
+
+  // --- operations -----------------------------------------------------------------------------
+  add("/healthz", "get",
+      operation("getHealth", "operations", "Health check",
+                "Cheap liveness check for load balancers: no store access, no computation. "
+                "No token. 503 `draining` while the server shuts down.",
+                kNoAuth,
+                with_errors({{"200", json_response("Serving.", ref("Health"))}}, {"Draining"})));
+  add("/metrics", "get",
+      operation(
+          "getMetrics", "operations", "Prometheus metrics",
+          "Prometheus text exposition format 0.0.4: `waverley_http_requests_total{method, route, "
+          "status}`, `waverley_http_request_duration_seconds{route}` (histogram), "
+          "`waverley_jobs_queued`, `waverley_jobs_running`, `waverley_replan_duration_seconds` "
+          "(histogram), `waverley_process_uptime_seconds`, `process_start_time_seconds`. Routes "
+          "are the patterns of this document, never raw ids. Operator token (Prometheus: "
+          "`authorization: {type: Bearer, credentials_file: ...}`).",
+          kOperator,
+          with_errors({{"200", json_response("Metrics.", {{"type", "string"}},
+                                             "text/plain; version=0.0.4")}},
+                      {"Unauthorized", "Forbidden"})));
+  add("/openapi.json", "get",
+      operation("getOpenApi", "operations", "This document",
+                "The OpenAPI 3.1 description of every endpoint. No token: it describes the API "
+                "and reveals no data.",
+                kNoAuth, {{"200", json_response("OpenAPI 3.1 document.", {{"type", "object"}})}}));
+
+  // --- missions -------------------------------------------------------------------------------
+  add("/v1/missions", "post",
+      operation(
+          "createMission", "missions", "Create a mission and queue its planning",
+          "Validates the mission (native JSON or GeoJSON) and the server limits before anything "
+          "is stored, then queues a planning job. Vessels must be built-in presets or inline "
+          "objects.",
+          kOperator,
+          with_errors(
+              {{"201",
+                {{"description",
+                  "Stored and queued; Location: /v1/missions/{id}.",
+                  {"content", {{"application/json", {{"schema", ref("MissionCreated")}}}}}}}}},
+              {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge", "QueueFull"}),
+          J::array(), json_body(ref("Mission"), "The mission.")));
+  add("/v1/missions/{id}", "get",
+      operation(
+          "getMission", "missions", "Mission status",
+          "Status, progress 0-1, the error of a failed mission and the current plan "
+          "version. `?wait=S` (at most 60) blocks until ready or failed.",
+          kOperator,
+          with_errors({{"200", json_response("The status.", ref("MissionStatus"))}},
+                      {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
+          J::array({kMissionId, query_param("wait", "Seconds to wait for ready/failed (<= 60).",
+                                            {{"type", "number"}, {"minimum", 0}})})));
+  add("/v1/missions/{id}/plan", "get",
+      operation("getPlan", "missions", "The latest plan",
+                "The latest plan version of the mission; 404 until it is planned.", kOperator,
+                with_errors({{"200", json_response("The plan.", ref("Plan"))}},
+                            {"Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId})));
+  add("/v1/missions/{id}/vehicles/{vehicle}/plan", "get",
+      operation(
+          "getVehiclePlan", "missions", "One vehicle's plan",
+          "The vehicle's part of the latest plan. Operators, and the vehicle token of "
+          "`vehicle` (403 for any other vehicle).",
+          kOperator,
+          with_errors({{"200", json_response("The vehicle's plan.", ref("VehiclePlanResponse"))}},
+                      {"Unauthorized", "Forbidden", "NotFound"}),
+          J::array({kMissionId, kVehicleId})));
+
+  // --- exports --------------------------------------------------------------------------------
+  add("/v1/missions/{id}/plan.geojson", "get",
+      operation("getPlanGeoJson", "exports", "The plan as GeoJSON",
+                "RFC 7946 FeatureCollection ([lon, lat]): the home point, every task point "
+                "(properties id, reward, kind, hold_s, vehicle and 1-based order, both null when "
+                "unassigned) and one LineString per vehicle route, start -> tasks -> home "
+                "(properties vehicle, tasks, reward, energy_mean_j, energy_std_j, budget_j, "
+                "p_exceed_gaussian, p_exceed_scenarios). Foreign members mission and "
+                "plan_version.",
+                kOperator,
+                with_errors({{"200", json_response("GeoJSON.", ref("GeoJsonFeatureCollection"),
+                                                   "application/geo+json")}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId, kVersionQuery})));
+  add("/v1/missions/{id}/vehicles/{vehicle}/mission.plan", "get",
+      operation("getVehicleQgcPlan", "exports", "The vehicle's route as a QGroundControl .plan",
+                "QGroundControl plan file (fileType Plan, version 1; mission version 2, "
+                "firmwareType 3 ArduPilot, vehicleType 11 surface boat): one "
+                "MAV_CMD_NAV_WAYPOINT (16) per task in order, frame 3, params [hold s, "
+                "acceptance radius m, 0, null, lat, lon, 0], then a waypoint at the mission home. "
+                "Operators and the vehicle token of `vehicle`.",
+                kOperator,
+                with_errors({{"200", json_response("QGC plan.", ref("QgcPlan"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId, kVehicleId, kVersionQuery})));
+
+  // --- replan ---------------------------------------------------------------------------------
+  add("/v1/missions/{id}/vehicles/{vehicle}/replan", "post",
+      operation(
+          "replanVehicle", "vehicles", "Replan a vehicle's remaining route",
+          "The vehicle reports what it has done (request ℛ) and gets a new plan version "
+          "for the rest. Idempotent on request_id: a retried request gets the same answer, "
+          "not a second replan. A plan_version older than the current one gets 409. "
+          "Operators and the vehicle token of `vehicle`.",
+          kOperator,
+          with_errors({{"200", json_response("The new plan version.", ref("ReplanResponse"))}},
+                      {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "Conflict",
+                       "TooLarge", "Infeasible", "QueueFull"}),
+          J::array({kMissionId, kVehicleId}),
+          json_body(ref("ReplanRequest"), "The replan request ℛ.")));
+
+  // --- telemetry and events -------------------------------------------------------------------
+  add("/v1/missions/{id}/vehicles/{vehicle}/telemetry", "post",
+      operation("postTelemetry", "vehicles", "Post a batch of telemetry samples",
+                "Stored before the acknowledgement. Operators (as a ground-station relay) and the "
+                "vehicle token of `vehicle`.",
+                kOperator,
+                with_errors({{"200", json_response("Acknowledged.", ref("TelemetryAck"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge"}),
+                J::array({kMissionId, kVehicleId}),
+                json_body(ref("TelemetryBatch"), "The samples.")));
+  add("/v1/missions/{id}/vehicles/{vehicle}/telemetry", "get",
+      operation("getTelemetry", "vehicles", "Read telemetry samples",
+                "The vehicle's acknowledged samples, oldest first; `?since=T` only those after "
+                "time T. Operators and the vehicle token of `vehicle`.",
+                kOperator,
+                with_errors({{"200", json_response("Samples.", ref("TelemetryBatch"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId, kVehicleId,
+                          query_param("since", "Only samples with time > since (s).",
+                                      {{"type", "number"}})})));
+  add("/v1/missions/{id}/events", "get",
+      operation("getMissionEvents", "missions", "Mission events (server-sent events)",
+                "text/event-stream: plan changes, replans and vehicle events of the mission, as "
+                "`event: NAME` / `data: JSON` records (e.g. status, plan, replan). Operator "
+                "token.",
+                kOperator,
+                with_errors({{"200", json_response("An event stream.", {{"type", "string"}},
+                                                   "text/event-stream")}},
+                            {"Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId})));
+
+  // --- stateless tools ------------------------------------------------------------------------
+  add("/v1/energy", "post",
+      operation("computeEnergyMatrix", "tools", "Scenario matrix of a mission's vehicle",
+                "The document `waverley energy` prints for the same mission: mean, std and "
+                "skewness of every leg between home and the tasks, normality summary, timings, "
+                "cruise speeds. Nothing is stored. Same limits as POST /v1/missions; one "
+                "computation at a time per server (503 queue_full, Retry-After, when busy).",
+                kOperator,
+                with_errors({{"200", json_response("The matrix.", ref("EnergyMatrix"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge",
+                             "QueueFull"}),
+                J::array({query_param("vehicle", "Vehicle id or 0-based index (default 0).",
+                                      {{"type", "string"}}),
+                          query_param(
+                              "scenarios", "1: include the scenario vectors scenarios_j[i][j][s].",
+                              {{"type", "string"}, {"enum", {"0", "1", "true", "false"}}})}),
+                json_body(ref("Mission"), "The mission.")));
+  add("/v1/solve", "post",
+      operation("solveInstance", "tools", "Team orienteering on a cost matrix",
+                "The document `waverley solve INSTANCE.json` prints for the same instance. "
+                "Nothing is stored. At most max_tasks + 1 nodes and max_vehicles budgets; "
+                "time_limit at most the server's solver cap (413 above); one computation at a "
+                "time per server (503 queue_full when busy).",
+                kOperator,
+                with_errors({{"200", json_response("The routes.", ref("SolveResult"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "TooLarge", "Infeasible",
+                             "QueueFull"}),
+                J::array({query_param("time_limit", "Wall-clock limit, s (default 2).",
+                                      {{"type", "number"}, {"exclusiveMinimum", 0}}),
+                          query_param("seed", "Random seed (default 1).",
+                                      {{"type", "integer"}, {"minimum", 0}})}),
+                json_body(ref("MatrixInstance"), "The instance.")));
+  return ops;
+}
+
+J schemas() {
+  J s;
+  s["ErrorDetail"] = {
+      {"type", "object"},
+      {"required", {"code", "message"}},
+      {"properties",
+       {{"code",
+         {{"type", "string"},
+          {"enum",
+           {"invalid_field", "missing_field", "parse_error", "unsupported", "not_found", "conflict",
+            "too_large", "infeasible", "unauthorized", "forbidden", "method_not_allowed",
+            "queue_full", "draining", "internal"}}}},
+        {"message", string("Human-readable.")},
+        {"field", string("JSON pointer (or ?param) of the offending input; may be empty.")}}}};
+  s["Error"] = {{"type", "object"},
+                {"description", "The one error shape; codes and statuses from protocol/error.hpp."},
+                {"required", J::array({"error"})},
+                {"properties", {{"error", ref("ErrorDetail")}}}};
+  s["Health"] = {{"type", "object"}, {"properties", {{"status", {{"const", "ok"}}}}}};
+  s["LatLon"] = {
+      {"type", "object"},
+      {"required", {"lat", "lon"}},
+      {"properties", {{"lat", number("WGS-84 degrees.")}, {"lon", number("WGS-84 degrees.")}}}};
+  s["Mission"] = {
+      {"description",
+       "A mission, native JSON or a GeoJSON FeatureCollection, in the format documented in "
+       "protocol/include/waverley/protocol/mission_io.hpp and examples/missions/: home, "
+       "vehicles (id, vessel preset or inline object, budget_j or reserve_fraction), tasks (id, "
+       "position, reward, kind waypoint|hold, hold_s), environment, planner options."},
+      {"type", "object"},
+      {"properties",
+       {{"version", integer("Protocol version (1).")},
+        {"name", {{"type", "string"}}},
+        {"type", {{"const", "FeatureCollection"}, {"description", "GeoJSON form only."}}},
+        {"features", array_of({{"type", "object"}})},
+        {"home", ref("LatLon")},
+        {"vehicles", array_of({{"type", "object"},
+                               {"required", J::array({"id"})},
+                               {"properties",
+                                {{"id", {{"type", "string"}}},
+                                 {"vessel", {{"type", {"string", "object"}}}},
+                                 {"budget_j", number("Usable energy, J.")},
+                                 {"reserve_fraction", number("Battery reserve 0-1.")}}}})},
+        {"tasks", array_of({{"type", "object"}})},
+        {"environment", {{"type", "object"}}},
+        {"planner",
+         {{"type", "object"},
+          {"properties",
+           {{"samples", {{"type", "integer"}}},
+            {"scenarios", {{"type", "integer"}}},
+            {"mode", {{"enum", {"paper", "realistic"}}}},
+            {"seed", {{"type", "integer"}}},
+            {"time_limit_s", {{"type", "number"}}}}}}}}}};
+  s["MissionCreated"] = {
+      {"type", "object"},
+      {"required", {"id", "status"}},
+      {"properties", {{"id", {{"type", "string"}}}, {"status", {{"const", "queued"}}}}}};
+  s["MissionStatus"] = {
+      {"type", "object"},
+      {"required", {"id", "status", "progress"}},
+      {"properties",
+       {{"id", {{"type", "string"}}},
+        {"status", {{"enum", {"queued", "planning", "ready", "failed"}}}},
+        {"progress", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}},
+        {"error",
+         {{"oneOf", J::array({{{"type", "null"}}, ref("ErrorDetail")})},
+          {"description", "The {code, message, field} of a failed mission, else null."}}},
+        {"plan_version", nullable(integer("Current plan version."))},
+        {"created", integer("Unix seconds.")}}}};
+  s["PlanTask"] = {
+      {"description", "A visited task: its id, or an object with the id and its position."},
+      {"oneOf",
+       {{{"type", "string"}},
+        {{"type", "object"},
+         {"required", J::array({"id"})},
+         {"properties",
+          {{"id", {{"type", "string"}}},
+           {"lat", number("WGS-84 degrees.")},
+           {"lon", number("WGS-84 degrees.")},
+           {"reward", {{"type", "number"}}},
+           {"kind", {{"enum", {"waypoint", "hold"}}}}}}}}}};
+  s["PlannedLeg"] = {{"type", "object"},
+                     {"properties",
+                      {{"from", {{"type", "string"}}},
+                       {"to", {{"type", "string"}}},
+                       {"mean_j", number("Expected leg energy, J.")},
+                       {"std_j", number("Leg energy standard deviation, J.")}}}};
+  s["VehiclePlan"] = {
+      {"type", "object"},
+      {"required", {"id", "tasks"}},
+      {"properties",
+       {{"id", {{"type", "string"}}},
+        {"budget_j", number("Battery energy budget H_b, J.")},
+        {"tasks", array_of(ref("PlanTask"))},
+        {"legs", array_of(ref("PlannedLeg"))},
+        {"reward", {{"type", "number"}}},
+        {"energy_mean_j", number("Route energy mean μ_Hp, J.")},
+        {"energy_std_j", number("Route energy standard deviation σ_Hp, J.")},
+        {"p_exceed_gaussian", nullable(number("P(energy > budget), Gaussian sum."))},
+        {"p_exceed_scenarios", nullable(number("P(energy > budget), from the scenarios."))}}}};
+  s["Plan"] = {{"type", "object"},
+               {"required", {"vehicles", "plan_version"}},
+               {"properties",
+                {{"mission", {{"type", "string"}}},
+                 {"status", {{"enum", {"optimal", "feasible", "time_limit", "infeasible"}}}},
+                 {"method", {{"enum", {"top", "ordered", "sequential"}}}},
+                 {"reward", {{"type", "number"}}},
+                 {"reward_available", {{"type", "number"}}},
+                 {"vehicles", array_of(ref("VehiclePlan"))},
+                 {"unassigned", array_of({{"type", "string"}})},
+                 {"matrix", {{"type", "object"}}},
+                 {"timings", {{"type", "object"}}},
+                 {"plan_version", integer("Plan version, from 1.")}}}};
+  s["VehiclePlanResponse"] = {{"type", "object"},
+                              {"properties",
+                               {{"mission", {{"type", "string"}}},
+                                {"plan_version", {{"type", "integer"}}},
+                                {"status", {{"type", "string"}}},
+                                {"method", {{"type", "string"}}},
+                                {"vehicle", ref("VehiclePlan")}}}};
+  s["ReplanRequest"] = {
+      {"type", "object"},
+      {"description", "ℛ of SPEC §3 \"Replan request\"."},
+      {"required", {"request_id", "plan_version"}},
+      {"properties",
+       {{"request_id", string("Client-chosen id; a retry with the same id gets the same answer.")},
+        {"plan_version", integer("The plan version the vehicle is executing.")},
+        {"completed", array_of(string("Task id done."))},
+        {"skipped", array_of(string("Task id given up."))},
+        {"task_energies",
+         {{"type", "object"},
+          {"description", "Measured energy per completed task id, J."},
+          {"additionalProperties", {{"type", "number"}}}}},
+        {"location", ref("LatLon")},
+        {"energy_consumed", number("Energy used so far, J.")}}}};
+  s["ReplanResponse"] = {
+      {"type", "object"},
+      {"description", "The new plan version for the vehicle."},
+      {"required", J::array({"plan_version"})},
+      {"properties", {{"plan_version", {{"type", "integer"}}}, {"vehicle", ref("VehiclePlan")}}}};
+  s["TelemetrySample"] = {{"type", "object"},
+                          {"required", J::array({"time"})},
+                          {"properties",
+                           {{"time", number("Seconds (vehicle clock, Unix).")},
+                            {"pose",
+                             {{"type", "object"},
+                              {"properties",
+                               {{"lat", {{"type", "number"}}},
+                                {"lon", {{"type", "number"}}},
+                                {"heading_deg", {{"type", "number"}}}}}}},
+                            {"speed", number("m/s.")},
+                            {"power", number("W.")},
+                            {"energy", number("Energy used, J.")},
+                            {"survival",
+                             {{"type", "object"},
+                              {"description", "Supervisor survival figures b, p, t."},
+                              {"properties",
+                               {{"b", {{"type", "number"}}},
+                                {"p", {{"type", "number"}}},
+                                {"t", {{"type", "number"}}}}}}},
+                            {"mode", {{"type", "string"}}},
+                            {"task", nullable(string("Current task id."))},
+                            {"events", array_of({{"type", {"string", "object"}}})}}}};
+  s["TelemetryBatch"] = {{"type", "object"},
+                         {"required", J::array({"samples"})},
+                         {"properties", {{"samples", array_of(ref("TelemetrySample"))}}}};
+  s["TelemetryAck"] = {{"type", "object"},
+                       {"description", "How many samples were stored."},
+                       {"properties", {{"accepted", {{"type", "integer"}}}}}};
+  s["EnergyMatrix"] = {{"type", "object"},
+                       {"properties",
+                        {{"nodes", array_of({{"type", "object"}})},
+                         {"mean_j", matrix_of({{"type", "number"}})},
+                         {"std_j", matrix_of({{"type", "number"}})},
+                         {"skewness", matrix_of({{"type", "number"}})},
+                         {"samples", {{"type", "integer"}}},
+                         {"scenarios", {{"type", "integer"}}},
+                         {"scenarios_j", {{"description", "With ?scenarios=1: [i][j][s], J."}}},
+                         {"normality", {{"type", "object"}}},
+                         {"timings", {{"type", "object"}}},
+                         {"vehicle", {{"type", "string"}}},
+                         {"vessel", {{"type", "string"}}},
+                         {"mode", {{"enum", {"paper", "realistic"}}}},
+                         {"seed", {{"type", "integer"}}},
+                         {"cruise_speed_mps", {{"type", "number"}}},
+                         {"optimal_cruise_speed", {{"type", "object"}}}}}};
+  s["MatrixInstance"] = {{"type", "object"},
+                         {"required", {"start", "end", "rewards", "budgets", "cost"}},
+                         {"additionalProperties", false},
+                         {"properties",
+                          {{"start", integer("Start node.")},
+                           {"end", integer("End node.")},
+                           {"rewards", array_of({{"type", "number"}, {"minimum", 0}})},
+                           {"budgets", array_of({{"type", "number"}, {"minimum", 0}})},
+                           {"cost",
+                            {{"description", "Square matrix, row = from; diagonal ignored."},
+                             {"type", "array"},
+                             {"items", array_of({{"type", "number"}, {"minimum", 0}})}}}}}};
+  s["SolveResult"] = {
+      {"type", "object"},
+      {"properties",
+       {{"reward", {{"type", "number"}}},
+        {"routes", matrix_of({{"type", "integer"}})},
+        {"seconds", {{"type", "number"}}},
+        {"status", {{"enum", {"optimal", "feasible", "time_limit", "infeasible"}}}}}}};
+  s["GeoJsonFeatureCollection"] = {{"type", "object"},
+                                   {"description", "RFC 7946; coordinates [lon, lat]."},
+                                   {"required", {"type", "features"}},
+                                   {"properties",
+                                    {{"type", {{"const", "FeatureCollection"}}},
+                                     {"features", array_of({{"type", "object"}})},
+                                     {"mission", {{"type", "string"}}},
+                                     {"plan_version", {{"type", "integer"}}}}}};
+  s["QgcPlan"] = {{"type", "object"},
+                  {"description", "QGroundControl plan file."},
+                  {"required", {"fileType", "version", "mission"}},
+                  {"properties",
+                   {{"fileType", {{"const", "Plan"}}},
+                    {"version", {{"const", 1}}},
+                    {"groundStation", {{"type", "string"}}},
+                    {"mission", {{"type", "object"}}},
+                    {"geoFence", {{"type", "object"}}},
+                    {"rallyPoints", {{"type", "object"}}}}}};
+  return s;
+}
+
+J responses() {
+  const auto error = [](const std::string& description) {
+    return json_response(description, ref("Error"));
+  };
+  return {{"BadRequest", error("Invalid input; `field` names it.")},
+          {"Unauthorized", error("No or unknown token (WWW-Authenticate: Bearer).")},
+          {"Forbidden", error("Valid token, but not for this resource.")},
+          {"NotFound", error("No such mission, vehicle or plan.")},
+          {"Conflict", error("Stale plan_version.")},
+          {"TooLarge", error("Body or mission over the server's limits; `field` names it.")},
+          {"Infeasible", error("No feasible answer.")},
+          {"QueueFull", error("Busy: retry later.")},
+          {"Draining", error("Shutting down.")}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json openapi_document() {
+  J paths = J::object();
+  for (auto& op : operations()) paths[op.path][op.method] = std::move(op.spec);
+  return {{"openapi", "3.1.0"},
+          {"info",
+           {{"title", "waverley planning server"},
+            {"version", "1"},
+            {"description",
+             "Energy-aware mission planning for small electric autonomous surface vehicles (issue "
+             "4). JSON throughout; lat/lon are WGS-84 degrees and field names say the order. Every "
+             "error is {\"error\": {\"code\", \"message\", \"field\"}}. Bearer tokens: `operator` "
+             "does everything; a `vehicle` token only what concerns its own vehicle (operations "
+             "that say so)."}}},
+          {"servers", J::array({{{"url", "/"}}})},
+          {"security", kOperator},
+          {"tags", J::array({{{"name", "operations"}},
+                             {{"name", "missions"}},
+                             {{"name", "exports"}},
+                             {{"name", "vehicles"}},
+                             {{"name", "tools"}}})},
+          {"paths", paths},
+          {"components",
+           {{"securitySchemes",
+             {{"bearerAuth",
+               {{"type", "http"},
+                {"scheme", "bearer"},
+                {"description",
+                 "A token from the server's tokens file (role operator or vehicle)."}}}}},
+            {"schemas", schemas()},
+            {"responses", responses()}}}};
+}
+
+}  // namespace waverley::server
