@@ -5,3 +5,11 @@ if(BENCH_SOURCES)
   target_link_libraries(waverley-bench PRIVATE waverley_protocol waverley_energy waverley_optimisation waverley_solver CLI11::CLI11 Threads::Threads
                         waverley_flags)
 endif()
+
+# waverley-loadtest: a simulated fleet against a running waverley-server (issue 4's benchmark).
+pkg_check_modules(LOADTEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(waverley-loadtest loadtest/loadtest.cpp)
+target_link_libraries(waverley-loadtest PRIVATE waverley_protocol PkgConfig::LOADTEST_HTTPLIB
+                      CLI11::CLI11 Threads::Threads waverley_flags)
+target_compile_definitions(waverley-loadtest PRIVATE
+  WAVERLEY_DEFAULT_MISSION="${PROJECT_SOURCE_DIR}/examples/missions/waverley-medium.geojson")

@@ -1,0 +1,585 @@
+// waverley-loadtest: load on a running waverley-server as a fleet would put it (issue 4's
+// benchmark). Creates a mission with V vehicles (default: the medium example with V copies of
+// its vehicle, asv-1..asv-V), waits for the initial plan and records its time, then runs V
+// simulated vehicles for S seconds: each posts telemetry at 1 Hz and sends replan requests in a
+// loop, advancing through its route (complete the next task, report from there with the planned
+// energy so far; at the end of the route start over from home). Prints latency percentiles per
+// endpoint, errors by endpoint and status, requests/s, the initial planning time and the ratio
+// replan p50 / initial planning. Progress goes to stderr; the summary to stdout.
+#include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/mission_io.hpp"
+
+#include <httplib.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+constexpr const char* kTelemetry = "POST /v1/missions/{id}/vehicles/{vid}/telemetry";
+constexpr const char* kReplan = "POST /v1/missions/{id}/vehicles/{vid}/replan";
+constexpr const char* kVehiclePlan = "GET /v1/missions/{id}/vehicles/{vid}/plan";
+constexpr double kPi = 3.14159265358979323846;
+
+struct Options {
+  std::string server = "http://127.0.0.1:8080";
+  std::string token;
+  int vehicles = 16;
+  double duration_s = 60.0;
+  std::string mission = WAVERLEY_DEFAULT_MISSION;
+  bool json_out = false;
+  double replan_interval_s = 0.0;
+  double plan_wait_s = 600.0;
+};
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double unix_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Every request's outcome, by endpoint: latencies of answered requests, and the failures
+// (status 0 stands for a transport failure, with httplib's error name).
+class Recorder {
+ public:
+  void record(const std::string& endpoint, const httplib::Result& r, double ms) {
+    std::lock_guard lock(mutex_);
+    auto& e = endpoints_[endpoint];
+    ++e.requests;
+    if (!r) {
+      ++e.errors;
+      ++failures_[{endpoint, "transport: " + httplib::to_string(r.error())}];
+      return;
+    }
+    e.latencies_ms.push_back(ms);
+    if (r->status < 200 || r->status >= 300) {
+      ++e.errors;
+      std::string code;
+      try {
+        code = json::parse(r->body).at("error").at("code").get<std::string>();
+      } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): not our error shape
+      }
+      ++failures_[{endpoint, std::to_string(r->status) + (code.empty() ? "" : " " + code)}];
+    }
+  }
+  std::size_t total_requests() const {
+    std::lock_guard lock(mutex_);
+    std::size_t n = 0;
+    for (const auto& [name, e] : endpoints_) n += e.requests;
+    return n;
+  }
+  std::size_t total_errors() const {
+    std::lock_guard lock(mutex_);
+    std::size_t n = 0;
+    for (const auto& [name, e] : endpoints_) n += e.errors;
+    return n;
+  }
+
+  struct Endpoint {
+    std::size_t requests = 0;
+    std::size_t errors = 0;
+    std::vector<double> latencies_ms;
+  };
+  std::map<std::string, Endpoint> endpoints() const {
+    std::lock_guard lock(mutex_);
+    return endpoints_;
+  }
+  std::map<std::pair<std::string, std::string>, std::size_t> failures() const {
+    std::lock_guard lock(mutex_);
+    return failures_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, Endpoint> endpoints_;
+  std::map<std::pair<std::string, std::string>, std::size_t> failures_;
+};
+
+// Nearest-rank percentile of a sorted sample; NaN when empty.
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return std::nan("");
+  const auto rank =
+      static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+}
+
+json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+httplib::Client make_client(const Options& o, int read_timeout_s = 60) {
+  httplib::Client cli(o.server);
+  cli.set_bearer_token_auth(o.token.c_str());
+  cli.set_connection_timeout(10, 0);
+  cli.set_read_timeout(read_timeout_s, 0);
+  cli.set_write_timeout(10, 0);
+  // No keep-alive: each server connection holds an HTTP thread while it is open, and a fleet
+  // of vehicles on Wi-Fi reconnects per request anyway.
+  return cli;
+}
+
+[[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+
+std::string describe(const httplib::Result& r) {
+  if (!r) return "transport failure: " + httplib::to_string(r.error());
+  return "HTTP " + std::to_string(r->status) + ": " + r->body;
+}
+
+// The mission file with its vehicles replaced by V copies of its first vehicle, ids asv-1..
+json fleet_mission(const json& doc, int vehicles) {
+  json base = {{"id", "asv-1"}, {"vessel", "waverley-asv"}, {"budget_j", 47200}};
+  if (doc.contains("vehicles") && doc["vehicles"].is_array() && !doc["vehicles"].empty()) {
+    base = doc["vehicles"][0];
+  }
+  json out = doc;
+  out["vehicles"] = json::array();
+  for (int i = 1; i <= vehicles; ++i) {
+    json v = base;
+    v["id"] = "asv-" + std::to_string(i);
+    out["vehicles"].push_back(v);
+  }
+  return out;
+}
+
+struct Place {
+  waverley::protocol::LatLon geo;
+  waverley::protocol::LocalPoint local;
+};
+
+// What a simulated vehicle knows: its latest plan and how far along it is.
+struct VehicleState {
+  std::string id;
+  int plan_version = 0;
+  std::vector<std::string> route;          // remaining tasks, in order
+  std::map<std::string, double> leg_to_j;  // planned mean energy of the leg into each task
+  std::vector<std::string> completed;      // cumulative since the (simulated) mission start
+  Place location;
+  double energy_j = 0.0;
+  double budget_j = 1.0;
+  Clock::time_point moved_at = Clock::now();
+};
+
+void take_plan(VehicleState& v, const json& vehicle_plan) {
+  v.route.clear();
+  v.leg_to_j.clear();
+  for (const auto& t : vehicle_plan.at("tasks")) {
+    v.route.push_back(t.is_object() ? t.at("id").get<std::string>() : t.get<std::string>());
+  }
+  if (vehicle_plan.contains("legs")) {
+    for (const auto& leg : vehicle_plan["legs"]) {
+      v.leg_to_j[leg.at("to").get<std::string>()] = leg.at("mean_j").get<double>();
+    }
+  }
+  // Tasks already done are not in a replan's route, but guard against a server that repeats
+  // them: a simulated vehicle never completes a task twice in one pass.
+  std::erase_if(v.route, [&](const std::string& t) {
+    return std::find(v.completed.begin(), v.completed.end(), t) != v.completed.end();
+  });
+}
+
+class Simulation {
+ public:
+  Simulation(const Options& o, std::string mission_id, const waverley::protocol::Mission& m,
+             Recorder& rec)
+      : o_(o), mission_id_(std::move(mission_id)), rec_(rec) {
+    home_ = {m.home_geo, {0.0, 0.0}};
+    for (const auto& t : m.tasks) places_[t.id] = {t.position.geo, t.position.local};
+    for (const auto& v : m.vehicles) budgets_[v.id] = v.budget_j;
+  }
+
+  void run(const json& plan, double duration_s) {
+    std::vector<std::unique_ptr<Vehicle>> fleet;
+    for (const auto& vp : plan.at("vehicles")) {
+      auto v = std::make_unique<Vehicle>();
+      v->state.id = vp.at("id").get<std::string>();
+      v->state.plan_version = plan.at("plan_version").get<int>();
+      v->state.location = home_;
+      v->state.budget_j = budgets_.count(v->state.id) ? budgets_[v->state.id] : 1.0;
+      take_plan(v->state, vp);
+      fleet.push_back(std::move(v));
+    }
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(duration_s));
+    std::vector<std::thread> threads;
+    for (auto& v : fleet) {
+      threads.emplace_back([this, &v, end] { telemetry_loop(*v, end); });
+      threads.emplace_back([this, &v, end] { replan_loop(*v, end); });
+    }
+    for (auto& t : threads) t.join();
+  }
+
+ private:
+  struct Vehicle {
+    std::mutex mutex;
+    VehicleState state;
+  };
+
+  std::string path(const VehicleState& v, const char* what) const {
+    return "/v1/missions/" + mission_id_ + "/vehicles/" + v.id + "/" + what;
+  }
+
+  json sample(const VehicleState& v, std::mt19937_64& gen) const {
+    std::normal_distribution<double> noise(0.0, 1.0);
+    Place at = v.location;
+    double heading_deg = 0.0;
+    std::string task;
+    double speed = 0.0;
+    if (!v.route.empty()) {
+      task = v.route.front();
+      const Place& next = places_.at(task);
+      const double de = next.local.east_m - v.location.local.east_m;
+      const double dn = next.local.north_m - v.location.local.north_m;
+      const double dist = std::hypot(de, dn);
+      // Moving at 0.7 m/s from the last reported place towards the next task.
+      const double f = dist > 0 ? std::min(1.0, 0.7 * seconds_since(v.moved_at) / dist) : 1.0;
+      at.local = {v.location.local.east_m + f * de, v.location.local.north_m + f * dn};
+      at.geo = {v.location.geo.lat_deg + f * (next.geo.lat_deg - v.location.geo.lat_deg),
+                v.location.geo.lon_deg + f * (next.geo.lon_deg - v.location.geo.lon_deg)};
+      heading_deg = std::fmod(std::atan2(de, dn) * 180.0 / kPi + 360.0, 360.0);
+      speed = f < 1.0 ? 0.7 + 0.02 * noise(gen) : 0.0;
+    }
+    const double power = 115.0 + 3.0 * noise(gen);
+    return {
+        {"t", unix_now()},
+        {"lat", at.geo.lat_deg},
+        {"lon", at.geo.lon_deg},
+        {"x", at.local.east_m},
+        {"y", at.local.north_m},
+        {"heading_deg", heading_deg},
+        {"speed_mps", std::max(0.0, speed)},
+        {"power_w", power},
+        {"energy_j", v.energy_j},
+        {"survival",
+         {{"b", std::clamp(1.0 - v.energy_j / v.budget_j, 0.0, 1.0)}, {"p", 0.95}, {"t", nullptr}}},
+        {"mode", v.route.empty() ? "idle" : "transit"},
+        {"task", task.empty() ? json(nullptr) : json(task)}};
+  }
+
+  void telemetry_loop(Vehicle& v, Clock::time_point end) {
+    auto cli = make_client(o_);
+    std::mt19937_64 gen(std::hash<std::string>{}(v.state.id));
+    auto next = Clock::now();
+    while (next < end) {
+      json body;
+      std::string p;
+      {
+        std::lock_guard lock(v.mutex);
+        body = {{"samples", json::array({sample(v.state, gen)})}};
+        p = path(v.state, "telemetry");
+      }
+      const auto t0 = Clock::now();
+      auto r = cli.Post(p, body.dump(), "application/json");
+      rec_.record(kTelemetry, r, seconds_since(t0) * 1000.0);
+      next += std::chrono::seconds(1);
+      std::this_thread::sleep_until(next);
+    }
+  }
+
+  void replan_loop(Vehicle& v, Clock::time_point end) {
+    auto cli = make_client(o_);
+    std::uint64_t n = 0;
+    while (Clock::now() < end) {
+      json body;
+      std::string p;
+      {
+        std::lock_guard lock(v.mutex);
+        VehicleState& s = v.state;
+        if (s.route.empty()) {
+          // Route done (or none): start over from home with nothing done.
+          s.completed.clear();
+          s.location = home_;
+          s.energy_j = 0.0;
+        } else {
+          const std::string task = s.route.front();
+          s.route.erase(s.route.begin());
+          s.completed.push_back(task);
+          s.location = places_.at(task);
+          if (auto it = s.leg_to_j.find(task); it != s.leg_to_j.end()) s.energy_j += it->second;
+        }
+        s.moved_at = Clock::now();
+        body = {{"request_id", "loadtest-" + run_id_ + "-" + s.id + "-" + std::to_string(++n)},
+                {"plan_version", s.plan_version},
+                {"completed", s.completed},
+                {"skipped", json::array()},
+                {"location", {{"lat", s.location.geo.lat_deg}, {"lon", s.location.geo.lon_deg}}},
+                {"energy_consumed_j", s.energy_j}};
+        p = path(s, "replan");
+      }
+      const auto t0 = Clock::now();
+      auto r = cli.Post(p, body.dump(), "application/json");
+      rec_.record(kReplan, r, seconds_since(t0) * 1000.0);
+      if (r && r->status >= 200 && r->status < 300) {
+        try {
+          const json answer = json::parse(r->body);
+          std::lock_guard lock(v.mutex);
+          v.state.plan_version = answer.at("plan_version").get<int>();
+          take_plan(v.state, answer.at("vehicle"));
+        } catch (const std::exception& e) {
+          std::cerr << "loadtest: unexpected replan answer for " << v.state.id << ": " << e.what()
+                    << "\n";
+        }
+      } else if (r && r->status == 409) {
+        refresh(cli, v);  // stale plan version: fetch the current one, as a vehicle would
+      } else if (!r || r->status >= 500) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // do not spin on failures
+      } else if (r->status == 404 || r->status == 405) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));  // no replan endpoint yet
+      }
+      if (o_.replan_interval_s > 0) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(o_.replan_interval_s));
+      }
+    }
+  }
+
+  void refresh(httplib::Client& cli, Vehicle& v) {
+    std::string p;
+    {
+      std::lock_guard lock(v.mutex);
+      p = path(v.state, "plan");
+    }
+    const auto t0 = Clock::now();
+    auto r = cli.Get(p);
+    rec_.record(kVehiclePlan, r, seconds_since(t0) * 1000.0);
+    if (!r || r->status != 200) return;
+    try {
+      const json answer = json::parse(r->body);
+      std::lock_guard lock(v.mutex);
+      v.state.plan_version = answer.at("plan_version").get<int>();
+      take_plan(v.state, answer.at("vehicle"));
+    } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): counted as answered
+    }
+  }
+
+  const Options& o_;
+  std::string mission_id_;
+  Recorder& rec_;
+  Place home_;
+  std::map<std::string, Place> places_;
+  std::map<std::string, double> budgets_;
+  std::string run_id_ = std::to_string(std::random_device{}());
+};
+
+struct InitialPlan {
+  std::string mission_id;
+  double wall_s = 0.0;    // POST /v1/missions until GET says ready
+  double matrix_s = 0.0;  // the plan's own timings
+  double solve_s = 0.0;
+  json plan;
+};
+
+InitialPlan create_and_plan(const Options& o, const json& mission) {
+  auto cli = make_client(o, 90);
+  InitialPlan out;
+  const auto t0 = Clock::now();
+  auto created = cli.Post("/v1/missions", mission.dump(), "application/json");
+  if (!created || created->status != 201) fail("POST /v1/missions: " + describe(created));
+  out.mission_id = json::parse(created->body).at("id").get<std::string>();
+  std::cerr << "loadtest: mission " << out.mission_id << " created; waiting for its plan\n";
+  for (;;) {
+    auto s = cli.Get("/v1/missions/" + out.mission_id + "?wait=30");
+    if (!s || s->status != 200) fail("GET /v1/missions/{id}: " + describe(s));
+    const json status = json::parse(s->body);
+    const std::string st = status.at("status").get<std::string>();
+    if (st == "ready") break;
+    if (st == "failed") fail("planning failed: " + status.at("error").dump());
+    if (seconds_since(t0) > o.plan_wait_s)
+      fail("no plan after " + std::to_string(o.plan_wait_s) + " s");
+    std::cerr << "loadtest: " << st << " " << std::fixed << std::setprecision(0)
+              << 100.0 * status.value("progress", 0.0) << " %\n";
+  }
+  out.wall_s = seconds_since(t0);
+  auto plan = cli.Get("/v1/missions/" + out.mission_id + "/plan");
+  if (!plan || plan->status != 200) fail("GET /v1/missions/{id}/plan: " + describe(plan));
+  out.plan = json::parse(plan->body);
+  out.matrix_s = out.plan.at("timings").at("matrix_s").get<double>();
+  out.solve_s = out.plan.at("timings").at("solve_s").get<double>();
+  return out;
+}
+
+json summary(const Options& o, const InitialPlan& ip, const Recorder& rec, double elapsed_s,
+             std::size_t tasks) {
+  json endpoints = json::object();
+  double replan_p50 = std::nan("");
+  for (auto [name, e] : rec.endpoints()) {
+    std::sort(e.latencies_ms.begin(), e.latencies_ms.end());
+    const double p50 = percentile(e.latencies_ms, 50);
+    if (name == kReplan) replan_p50 = p50;
+    endpoints[name] = {
+        {"requests", e.requests},
+        {"errors", e.errors},
+        {"p50_ms", number_or_null(p50)},
+        {"p95_ms", number_or_null(percentile(e.latencies_ms, 95))},
+        {"p99_ms", number_or_null(percentile(e.latencies_ms, 99))},
+        {"max_ms", number_or_null(e.latencies_ms.empty() ? std::nan("") : e.latencies_ms.back())}};
+  }
+  json failures = json::array();
+  for (const auto& [key, count] : rec.failures()) {
+    failures.push_back({{"endpoint", key.first}, {"status", key.second}, {"count", count}});
+  }
+  const double initial_s = ip.matrix_s + ip.solve_s;
+  return {{"server", o.server},
+          {"mission", ip.mission_id},
+          {"tasks", tasks},
+          {"vehicles", o.vehicles},
+          {"duration_s", elapsed_s},
+          {"replan_interval_s", o.replan_interval_s},
+          {"initial_planning",
+           {{"wall_s", ip.wall_s},
+            {"matrix_s", ip.matrix_s},
+            {"solve_s", ip.solve_s},
+            {"total_s", initial_s}}},
+          {"endpoints", endpoints},
+          {"requests", rec.total_requests()},
+          {"errors", rec.total_errors()},
+          {"failures", failures},
+          {"requests_per_s", static_cast<double>(rec.total_requests()) / elapsed_s},
+          {"replan_p50_over_initial",
+           number_or_null(replan_p50 / 1000.0 / (initial_s > 0 ? initial_s : std::nan("")))}};
+}
+
+std::string fixed(const json& x, int digits = 1) {
+  if (!x.is_number()) return "-";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << x.get<double>();
+  return out.str();
+}
+
+void print_text(const json& s) {
+  std::cout << "waverley-loadtest: " << s["vehicles"] << " vehicles for " << fixed(s["duration_s"])
+            << " s against " << s["server"].get<std::string>() << ", mission "
+            << s["mission"].get<std::string>() << " (" << s["tasks"] << " tasks)\n";
+  const auto& ip = s["initial_planning"];
+  std::cout << "initial planning: " << fixed(ip["total_s"], 3) << " s (matrix "
+            << fixed(ip["matrix_s"], 3) << " s + solve " << fixed(ip["solve_s"], 3)
+            << " s); POST to ready " << fixed(ip["wall_s"], 3) << " s\n\n";
+  std::cout << std::left << std::setw(50) << "endpoint" << std::right << std::setw(9) << "requests"
+            << std::setw(8) << "errors" << std::setw(10) << "p50 ms" << std::setw(10) << "p95 ms"
+            << std::setw(10) << "p99 ms" << std::setw(10) << "max ms"
+            << "\n";
+  for (const auto& [name, e] : s["endpoints"].items()) {
+    std::cout << std::left << std::setw(50) << name << std::right << std::setw(9)
+              << e["requests"].get<std::size_t>() << std::setw(8) << e["errors"].get<std::size_t>()
+              << std::setw(10) << fixed(e["p50_ms"]) << std::setw(10) << fixed(e["p95_ms"])
+              << std::setw(10) << fixed(e["p99_ms"]) << std::setw(10) << fixed(e["max_ms"]) << "\n";
+  }
+  std::cout << "\nrequests/s: " << fixed(s["requests_per_s"]) << ", errors: " << s["errors"]
+            << "\n";
+  std::cout << "replan p50 / initial planning: "
+            << (s["replan_p50_over_initial"].is_number()
+                    ? fixed(100.0 * s["replan_p50_over_initial"].get<double>(), 2) + " %"
+                    : std::string("-"))
+            << "\n";
+  if (!s["failures"].empty()) {
+    std::cout << "\nerrors by endpoint and status:\n";
+    for (const auto& f : s["failures"]) {
+      std::cout << "  " << f["endpoint"].get<std::string>() << "  "
+                << f["status"].get<std::string>() << ": " << f["count"] << "\n";
+    }
+  }
+}
+
+int run(const Options& o) {
+  std::ifstream in(o.mission);
+  if (!in) fail("cannot read mission file " + o.mission);
+  const json doc = json::parse(in);
+  const json mission = fleet_mission(doc, o.vehicles);
+  waverley::protocol::MissionParseOptions parse_options;
+  parse_options.resolve_vessel = waverley::protocol::default_vessel_resolver(
+      std::filesystem::path(o.mission).parent_path().string());
+  const waverley::protocol::Mission m = waverley::protocol::parse_mission(mission, parse_options);
+
+  const InitialPlan ip = create_and_plan(o, mission);
+  std::cerr << "loadtest: planned in " << std::fixed << std::setprecision(3)
+            << ip.matrix_s + ip.solve_s << " s (wall " << ip.wall_s << " s); running " << o.vehicles
+            << " vehicles for " << o.duration_s << " s\n";
+
+  Recorder rec;
+  Simulation sim(o, ip.mission_id, m, rec);
+  std::atomic<bool> done{false};
+  std::mutex progress_mutex;
+  std::condition_variable progress_cv;
+  const auto start = Clock::now();
+  std::thread progress([&] {
+    std::unique_lock lock(progress_mutex);
+    while (!progress_cv.wait_for(lock, std::chrono::seconds(5), [&] { return done.load(); })) {
+      std::cerr << "loadtest: " << std::fixed << std::setprecision(0) << seconds_since(start)
+                << " s, " << rec.total_requests() << " requests, " << rec.total_errors()
+                << " errors\n";
+    }
+  });
+  sim.run(ip.plan, o.duration_s);
+  const double elapsed = seconds_since(start);
+  {
+    std::lock_guard lock(progress_mutex);
+    done = true;
+  }
+  progress_cv.notify_all();
+  progress.join();
+
+  const json s = summary(o, ip, rec, elapsed, m.tasks.size());
+  if (o.json_out) {
+    std::cout << s.dump(2) << "\n";
+  } else {
+    print_text(s);
+  }
+  return s["errors"].get<std::size_t>() == 0 ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "waverley-loadtest: a simulated fleet against a running waverley-server (issue 4's "
+      "benchmark). Exit status 0 without errors, 3 when any request failed, 1 when the run "
+      "could not start."};
+  Options o;
+  app.add_option("--server", o.server, "server URL")->capture_default_str();
+  app.add_option("--token", o.token, "operator token (acts for every vehicle)")->required();
+  app.add_option("--vehicles", o.vehicles, "simulated vehicles (copies of the mission's first)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "seconds of load after the initial plan")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--mission", o.mission, "mission file (GeoJSON or native JSON)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--replan-interval", o.replan_interval_s,
+                 "pause in seconds between one vehicle's replans (0: back to back)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--plan-wait", o.plan_wait_s, "give up on the initial plan after this many s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--json", o.json_out, "machine-readable summary on stdout");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(o);
+  } catch (const waverley::Error& e) {
+    std::cerr << "loadtest: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "loadtest: " << e.what() << "\n";
+  }
+  return 1;
+}
