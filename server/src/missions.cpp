@@ -1,6 +1,7 @@
 #include "waverley/server/missions.hpp"
 
 #include "waverley/planner/plan.hpp"
+#include "waverley/planner/replan.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/server/error_json.hpp"
@@ -133,15 +134,17 @@ void MissionService::run_job(const std::string& id, const std::string& body) {
   set_status(id, "planning");
   changed_.notify_all();
   try {
-    const protocol::Mission mission = parse_mission_body(body);
+    auto mission = std::make_shared<const protocol::Mission>(parse_mission_body(body));
     // The matrix dominates the run time, so it gets most of the progress range.
-    const planner::Plan plan =
-        planner::plan_mission(mission, [this, &id](std::size_t done, std::size_t total) {
+    planner::PlannedMission planned = planner::plan_mission_with_state(
+        *mission, [this, &id](std::size_t done, std::size_t total) {
           std::lock_guard lock(mutex_);
           progress_[id] =
               total ? 0.95 * static_cast<double>(done) / static_cast<double>(total) : 0.0;
         });
-    const int version = store_.add_plan(id, planner::to_json(plan).dump());
+    const int version = store_.add_plan(id, planner::to_json(planned.plan).dump());
+    // Kept for replans (before "ready" is announced, so that the first replan finds it).
+    plan_states_.put(id, {mission, std::move(planned.state)});
     if (events_) events_->publish(id, "plan", {{"id", id}, {"plan_version", version}});
     finish(id, "ready", "");
   } catch (const Error& e) {

@@ -5,6 +5,7 @@
 #include "waverley/protocol/mission.hpp"
 #include "waverley/server/events.hpp"
 #include "waverley/server/job_pool.hpp"
+#include "waverley/server/plan_state_cache.hpp"
 #include "waverley/server/store.hpp"
 
 #include <nlohmann/json.hpp>
@@ -63,6 +64,9 @@ class MissionService {
   // Running jobs finish; queued ones stay "queued" in the store for the next start.
   void stop();
 
+  // Planning states for replans: filled when a planning job finishes (see plan_state_cache.hpp).
+  PlanStateCache& plan_states() { return plan_states_; }
+
   std::size_t jobs_queued() const { return pool_.queued(); }
   std::size_t jobs_running() const { return pool_.running(); }
 
@@ -80,6 +84,7 @@ class MissionService {
   std::condition_variable changed_;
   std::map<std::string, double> progress_;  // missions being planned by this process
   bool stopping_ = false;
+  PlanStateCache plan_states_;
   JobPool pool_;  // last: destroyed (joined) first, while the members its jobs use still live
 };
 
