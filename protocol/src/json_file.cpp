@@ -85,7 +85,7 @@ class DuplicateKeyCheck {
 
 // what() is "[json.exception.parse_error.101] parse error at line L, column C: ..."; the
 // bracketed id means nothing to a user, the line and column do.
-std::string parse_error_detail(const nlohmann::json::parse_error& e) {
+std::string parse_error_detail(const nlohmann::json::exception& e) {
   std::string detail = e.what();
   if (const auto close = detail.find("] ");
       detail.starts_with("[json.") && close != std::string::npos) {
@@ -103,6 +103,9 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source,
     j = nlohmann::json::parse(text.begin(), text.end(), std::ref(check));
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(ErrorCode::kParseError, source + " is not valid JSON: " + parse_error_detail(e));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double's range (1e999): valid JSON grammar, but no value can hold it.
+    throw Error(ErrorCode::kParseError, source + ": " + parse_error_detail(e));
   } catch (const DuplicateKeyCheck::TooDeep& e) {
     throw Error(ErrorCode::kParseError,
                 source + " nests deeper than " + std::to_string(max_depth) + " levels", e.pointer);

@@ -35,11 +35,12 @@ bool is_finished(const std::string& status) { return status == "ready" || status
 }  // namespace
 
 nlohmann::json parse_body_json(const std::string& body) {
-  try {
-    return nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(ErrorCode::kParseError, std::string("request body is not valid JSON: ") + e.what());
+  nlohmann::json j = protocol::parse_json_text(body, "request body");
+  if (!j.is_object()) {
+    throw Error(ErrorCode::kInvalidField,
+                std::string("request body: expected a JSON object, got ") + j.type_name());
   }
+  return j;
 }
 
 protocol::Mission parse_mission_body(const std::string& body) {
@@ -108,8 +109,24 @@ void MissionService::stop() {
 }
 
 std::string MissionService::create(const std::string& body) {
-  // Throws the 400 (or 413) before anything is stored.
-  const bool geojson = parse_body_json(body).contains("features");
+  // Throws the 400 (or 413) before anything is stored; array sizes first, so that 100,000
+  // tasks are refused before they are parsed one by one.
+  const nlohmann::json document = parse_body_json(body);
+  const bool geojson = document.contains("features");
+  const auto count = [&](const char* key) {
+    const auto it = document.find(key);
+    return it != document.end() && it->is_array() ? it->size() : std::size_t{0};
+  };
+  if (count(geojson ? "features" : "tasks") > limits_.max_tasks + 1) {  // + the home feature
+    throw Error(ErrorCode::kTooLarge,
+                "task count over the server's limit of " + std::to_string(limits_.max_tasks),
+                geojson ? "/features" : "/tasks");
+  }
+  if (count("vehicles") > limits_.max_vehicles) {
+    throw Error(ErrorCode::kTooLarge,
+                "vehicle count over the server's limit of " + std::to_string(limits_.max_vehicles),
+                "/vehicles");
+  }
   check_limits(parse_mission_body(body), geojson, limits_);
   MissionRecord m{new_mission_id(), body, "queued", "", unix_now()};
   store_.insert_mission(m);

@@ -46,12 +46,14 @@ std::string path_regex(const std::string& path) {
 void send_error(httplib::Response& res, ErrorCode code, const std::string& message,
                 const std::string& field) {
   res.status = http_status(code);
-  res.set_content(error_json(code, message, field).dump(), kJsonType);
+  // Messages may quote what the client sent, invalid UTF-8 included: replace, never throw.
+  res.set_content(error_json(code, message, field)
+                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  kJsonType);
 }
 
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
-  // Replace, not throw, on invalid UTF-8 that came from a client (echoed ids and names).
   res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), kJsonType);
 }
 

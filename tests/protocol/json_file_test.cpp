@@ -102,6 +102,8 @@ TEST(ParseJsonText, NamesTheSourceAndRejectsWhatJsonParsersLetThrough) {
                          ErrorCode::kParseError, "", "line 1, column"));
   EXPECT_TRUE(fails_with([] { parse_json_text(R"({"x": Infinity})", "request body"); },
                          ErrorCode::kParseError, "", "not valid JSON"));
+  EXPECT_TRUE(fails_with([] { parse_json_text(R"({"x": 1e999})", "request body"); },
+                         ErrorCode::kParseError, "", "number overflow"));
 }
 
 TEST(ParseJsonText, DepthLimitStopsBeforeBuilding) {

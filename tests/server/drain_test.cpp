@@ -25,23 +25,31 @@ TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
     return cli;
   };
 
-  // The solver runs its whole time limit on 30 tasks, so the wait below is in flight for
-  // seconds.
-  auto mission = medium_mission();
-  mission["planner"]["time_limit_s"] = 3.0;
-  auto created = client().Post("/v1/missions", mission.dump(), "application/json");
-  ASSERT_TRUE(created);
-  ASSERT_EQ(created->status, 201);
-  const std::string id = body_json(created)["id"];
-  auto in_flight = std::async(std::launch::async,
-                              [&] { return client().Get("/v1/missions/" + id + "?wait=20"); });
-  // Until the server has the request, a drain could finish before it arrives.
-  for (int i = 0; i < 500; ++i) {
-    auto s = client().Get("/v1/missions/" + id);
-    if (s && body_json(s)["status"] == "planning") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // A request in flight: its body arrives in two chunks, the second only after the drain has
+  // begun (httplib reads the body after the server has taken the request).
+  const std::string body = medium_mission().dump();
+  std::promise<void> first_chunk_sent, drain_begun;
+  auto drain_seen = drain_begun.get_future().share();
+  auto in_flight = std::async(std::launch::async, [&] {
+    bool first = true;
+    return client().Post(
+        "/v1/missions",
+        [&](std::size_t, httplib::DataSink& sink) {
+          if (first) {
+            first = false;
+            sink.write(body.data(), body.size() / 2);
+            first_chunk_sent.set_value();
+            return true;
+          }
+          drain_seen.wait();
+          sink.write(body.data() + body.size() / 2, body.size() - body.size() / 2);
+          sink.done();
+          return true;
+        },
+        "application/json");
+  });
+  first_chunk_sent.get_future().wait();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
 
   auto drained =
       std::async(std::launch::async, [&] { server.drain(std::chrono::milliseconds(30000)); });
@@ -53,14 +61,16 @@ TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 503);
   EXPECT_EQ(body_json(refused)["error"]["code"], "draining");
-  auto post = client().Post("/v1/missions", mission.dump(), "application/json");
+  auto post = client().Post("/v1/missions", body, "application/json");
   ASSERT_TRUE(post);
   EXPECT_EQ(post->status, 503);
   EXPECT_EQ(post->get_header_value("Retry-After"), "5");
+  drain_begun.set_value();
 
   const auto answer = in_flight.get();
   ASSERT_TRUE(answer);
-  EXPECT_EQ(answer->status, 200) << answer->body;
+  ASSERT_EQ(answer->status, 201) << answer->body;
+  const std::string id = body_json(answer)["id"];
   drained.get();
 
   // Nothing acknowledged is lost: the mission is served (planned then, or re-queued now).

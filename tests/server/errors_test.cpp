@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <vector>
+
 namespace waverley::server::testing {
 namespace {
 
@@ -24,18 +27,6 @@ class ServerErrors : public ::testing::Test {
   TempDb db_;
   TestServer server_{db_.path()};
 };
-
-TEST_F(ServerErrors, InvalidMissionNamesTheField) {
-  auto m = medium_mission();
-  m["features"][1]["properties"]["reward"] = -1;
-  expect_error(server_.client().Post("/v1/missions", m.dump(), "application/json"), 400,
-               "invalid_field", "/features/1/properties/reward");
-}
-
-TEST_F(ServerErrors, MalformedJsonIsAParseError) {
-  expect_error(server_.client().Post("/v1/missions", "{\"version\": 1,", "application/json"), 400,
-               "parse_error");
-}
 
 TEST_F(ServerErrors, VesselFilesAreNotReadFromDisk) {
   auto m = medium_mission();
@@ -64,19 +55,85 @@ TEST_F(ServerErrors, BadWaitParameter) {
   expect_error(server_.client().Get("/v1/missions/nope?wait=soon"), 400, "invalid_field", "?wait");
 }
 
-TEST_F(ServerErrors, KeepsServingAfterBadInput) {
-  server_.client().Post("/v1/missions", "\xff\xfe", "application/json");
-  auto r = server_.client().Get("/healthz");
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 200);
+// Issue 4's bad-input table: each row gets its 4xx with the one error shape (and the field when
+// one is to blame), and the server answers the next request normally.
+struct BadInput {
+  std::string name;
+  std::string body;
+  int status;
+  std::string code;
+  std::string field;  // empty: not checked
+};
+
+std::string with(const std::function<void(nlohmann::json&)>& edit) {
+  auto m = medium_mission();
+  edit(m);
+  return m.dump();
 }
 
-TEST_F(ServerErrors, OversizedBodyIsTooLarge) {
-  const std::string huge(5u << 20, ' ');  // over the default 4 MiB limit
-  expect_error(server_.client().Post("/v1/missions", huge, "application/json"), 413, "too_large");
-  auto r = server_.client().Get("/healthz");
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 200);
+std::string replaced(std::string text, const std::string& what, const std::string& by) {
+  return text.replace(text.find(what), what.size(), by);
+}
+
+std::string many_tasks(std::size_t count) {
+  // Native form, compact: 100,000 tasks are about 4 MB.
+  std::string body =
+      R"({"version": 1, "home": {"lat": -41.431, "lon": 147.188}, "vehicles": [{"id": "asv-1",)"
+      R"( "vessel": "waverley-asv", "budget_j": 47200}], "tasks": [)";
+  for (std::size_t i = 0; i < count; ++i) {
+    body += (i ? "," : "") + std::string(R"({"id":"t)") + std::to_string(i) +
+            R"(","x":1,"y":2,"reward":1})";
+  }
+  return body + "]}";
+}
+
+TEST(ServerBadInput, EachRowIsAClear4xxAndTheServerKeepsServing) {
+  TempDb db;
+  TestServer server(db.path(), true, 64, /*max_body_bytes=*/8u << 20);
+  const std::vector<BadInput> table = {
+      {"malformed JSON", R"({"version": 1,)", 400, "parse_error", ""},
+      {"empty body", "", 400, "parse_error", ""},
+      {"not an object", "[1, 2, 3]", 400, "invalid_field", ""},
+      {"wrong type", with([](auto& m) { m["features"][1]["properties"]["reward"] = "high"; }), 400,
+       "invalid_field", "/features/1/properties/reward"},
+      {"NaN", R"({"version": 1, "vehicles": [{"budget_j": NaN}]})", 400, "parse_error", ""},
+      {"Infinity", R"({"version": 1, "vehicles": [{"budget_j": Infinity}]})", 400, "parse_error",
+       ""},
+      {"number overflowing to infinity",
+       replaced(with([](auto& m) { m["vehicles"][0]["budget_j"] = 1.5; }), "1.5", "1e999"), 400,
+       "parse_error", ""},
+      {"negative budget", with([](auto& m) { m["vehicles"][0]["budget_j"] = -5; }), 400,
+       "invalid_field", "/vehicles/0/budget_j"},
+      {"zero budget", with([](auto& m) { m["vehicles"][0]["budget_j"] = 0; }), 400, "invalid_field",
+       "/vehicles/0/budget_j"},
+      {"negative reward", with([](auto& m) { m["features"][1]["properties"]["reward"] = -1; }), 400,
+       "invalid_field", "/features/1/properties/reward"},
+      {"duplicate task id", with([](auto& m) {
+         m["features"][2]["properties"]["id"] = m["features"][1]["properties"]["id"];
+       }),
+       400, "invalid_field", "/features/2/properties/id"},
+      {"repeated key", R"({"version": 1, "version": 1})", 400, "parse_error", "/version"},
+      {"unknown vessel", with([](auto& m) { m["vehicles"][0]["vessel"] = "no-such-boat"; }), 404,
+       "not_found", "/vehicles/0/vessel"},
+      {"deep nesting", std::string(100000, '[') + std::string(100000, ']'), 400, "parse_error", ""},
+      {"invalid UTF-8",
+       replaced(with([](auto& m) { m["name"] = "NAME"; }), "NAME", "\xff\xfe\xfd\xfc"), 400,
+       "parse_error", ""},
+      {"10 MB body", std::string(10000000, ' '), 413, "too_large", ""},
+      {"100,000 tasks", many_tasks(100000), 413, "too_large", "/tasks"},
+  };
+  for (const BadInput& row : table) {
+    SCOPED_TRACE(row.name);
+    expect_error(server.client().Post("/v1/missions", row.body, "application/json"), row.status,
+                 row.code, row.field);
+    auto next = server.client().Get("/healthz");
+    ASSERT_TRUE(next);
+    EXPECT_EQ(next->status, 200);
+  }
+  // Nothing bad was stored, and a good mission still goes through.
+  auto good = server.client().Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(good);
+  EXPECT_EQ(good->status, 201);
 }
 
 TEST_F(ServerErrors, OverLimitMissionIsTooLarge) {

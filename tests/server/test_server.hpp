@@ -54,9 +54,11 @@ class TempDb {
 
 class TestServer {
  public:
-  explicit TestServer(const std::string& db, bool auth = true, std::size_t queue_capacity = 64) {
+  explicit TestServer(const std::string& db, bool auth = true, std::size_t queue_capacity = 64,
+                      std::size_t max_body_bytes = ServerConfig{}.max_body_bytes) {
     ServerConfig c;
     c.queue_capacity = queue_capacity;
+    c.max_body_bytes = max_body_bytes;
     c.port = 0;
     c.db = db;
     c.http_threads = 4;
