@@ -176,8 +176,9 @@ std::vector<Operation> operations() {
   add("/v1/missions/{id}/plan.geojson", "get",
       operation("getPlanGeoJson", "exports", "The plan as GeoJSON",
                 "RFC 7946 FeatureCollection ([lon, lat]): the home point, every task point "
-                "(properties id, reward, kind, hold_s, vehicle and 1-based order, both null when "
-                "unassigned) and one LineString per vehicle route, start -> tasks -> home "
+                "(properties id, reward, kind, hold_s, vehicle, 1-based order, status "
+                "planned|completed|skipped|unassigned) and one LineString per vehicle route, start "
+                "-> tasks -> home "
                 "(properties vehicle, tasks, reward, energy_mean_j, energy_std_j, budget_j, "
                 "p_exceed_gaussian, p_exceed_scenarios). Foreign members mission and "
                 "plan_version.",

@@ -106,9 +106,15 @@ ordered_json waypoint(int jump_id, const protocol::LatLon& p, double hold_s, dou
 ordered_json plan_geojson(const protocol::Mission& mission, const json& plan) {
   // task id -> (vehicle, 1-based order)
   std::map<std::string, std::pair<std::string, int>> assigned;
+  // task id -> (vehicle, "completed" | "skipped"), from replanned vehicle parts
+  std::map<std::string, std::pair<std::string, std::string>> done;
   ordered_json routes = ordered_json::array();
   for (const json& v : plan_vehicles(plan)) {
     const std::string vid = vehicle_id(v);
+    for (const char* key : {"completed", "skipped"}) {
+      if (!v.contains(key) || !v[key].is_array()) continue;
+      for (const json& entry : v[key]) done[task_id(entry)] = {vid, key};
+    }
     ordered_json coordinates = ordered_json::array({lon_lat(route_start(mission, v, vid))});
     ordered_json ids = ordered_json::array();
     int order = 0;
@@ -137,15 +143,17 @@ ordered_json plan_geojson(const protocol::Mission& mission, const json& plan) {
   features.push_back(
       point_feature(mission.home_geo, {{"home", true}, {"kind", "home"}, {"name", mission.name}}));
   for (const protocol::Task& task : mission.tasks) {
-    ordered_json properties = {{"id", task.id},
-                               {"reward", task.reward},
-                               {"kind", protocol::to_string(task.kind)},
-                               {"vehicle", nullptr},
-                               {"order", nullptr}};
+    ordered_json properties = {
+        {"id", task.id},      {"reward", task.reward}, {"kind", protocol::to_string(task.kind)},
+        {"vehicle", nullptr}, {"order", nullptr},      {"status", "unassigned"}};
     if (task.kind == protocol::TaskKind::kHold) properties["hold_s"] = task.hold_s;
     if (auto it = assigned.find(task.id); it != assigned.end()) {
       properties["vehicle"] = it->second.first;
       properties["order"] = it->second.second;
+      properties["status"] = "planned";
+    } else if (auto d = done.find(task.id); d != done.end()) {
+      properties["vehicle"] = d->second.first;
+      properties["status"] = d->second.second;
     }
     features.push_back(point_feature(task.position.geo, std::move(properties)));
   }

@@ -71,9 +71,11 @@ TEST(PlanExport, GeoJsonIsLonLatFromTheMission) {
       ++assigned;
       EXPECT_EQ(p["vehicle"], "asv-1");
       EXPECT_EQ(p["order"], t.id == "m2" ? 1 : 2);
+      EXPECT_EQ(p["status"], "planned");
     } else {
       EXPECT_TRUE(p["vehicle"].is_null()) << t.id;
       EXPECT_TRUE(p["order"].is_null()) << t.id;
+      EXPECT_EQ(p["status"], "unassigned");
     }
   }
   EXPECT_EQ(assigned, 2);
@@ -107,6 +109,22 @@ TEST(PlanExport, RouteStartsWhereThePlanSays) {
   const auto& c = doc["features"].back()["geometry"]["coordinates"];
   EXPECT_DOUBLE_EQ(c[0][0].get<double>(), 147.1881);
   EXPECT_DOUBLE_EQ(c[0][1].get<double>(), -41.4305);
+}
+
+TEST(PlanExport, ReplannedTasksKeepTheirVehicle) {
+  const protocol::Mission m = parse_mission_body(medium_text());
+  json plan = two_task_plan();
+  plan["vehicles"][0]["completed"] = {"m1"};
+  plan["vehicles"][0]["skipped"] = {"m3"};
+  const auto doc = plan_geojson(m, plan);
+  const auto& m1 = doc["features"][1]["properties"];
+  const auto& m3 = doc["features"][3]["properties"];
+  ASSERT_EQ(m1["id"], "m1");
+  EXPECT_EQ(m1["status"], "completed");
+  EXPECT_EQ(m1["vehicle"], "asv-1");
+  EXPECT_TRUE(m1["order"].is_null());
+  ASSERT_EQ(m3["id"], "m3");
+  EXPECT_EQ(m3["status"], "skipped");
 }
 
 TEST(PlanExport, QgcPlanItemsFollowTheRoute) {

@@ -226,9 +226,14 @@ TEST(ServerTools, OneComputationAtATimeAndReadsStillServed) {
   heavy["planner"] = {{"samples", 100000}, {"scenarios", 10}};
   std::atomic<bool> done{false};
   auto first = std::async(std::launch::async, [&] {
-    auto r = server.client().Post("/v1/energy", heavy.dump(), "application/json");
+    // It may itself arrive while one of the small solves below holds the slot: retry those.
+    int status = 503;
+    while (status == 503) {
+      auto r = server.client().Post("/v1/energy", heavy.dump(), "application/json");
+      status = r ? r->status : -1;
+    }
     done = true;
-    return r ? r->status : -1;
+    return status;
   });
   int busy = 0, reads = 0;
   while (!done) {
