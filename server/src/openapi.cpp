@@ -140,10 +140,8 @@ std::vector<Operation> operations() {
           "objects.",
           kOperator,
           with_errors(
-              {{"201",
-                {{"description",
-                  "Stored and queued; Location: /v1/missions/{id}.",
-                  {"content", {{"application/json", {{"schema", ref("MissionCreated")}}}}}}}}},
+              {{"201", json_response("Stored and queued; Location: /v1/missions/{id}.",
+                                     ref("MissionCreated"))}},
               {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge", "QueueFull"}),
           J::array(), json_body(ref("Mission"), "The mission.")));
   add("/v1/missions/{id}", "get",

@@ -114,7 +114,19 @@ TEST(ServerOpenApi, IsAUsableOpenApi31Document) {
       ASSERT_TRUE(op.contains("security")) << where << ": per-operation security";
       ASSERT_TRUE(op.contains("responses")) << where;
       bool success = false;
-      for (const auto& [status, r] : op["responses"].items()) success |= status[0] == '2';
+      for (const auto& [status, r] : op["responses"].items()) {
+        success |= status[0] == '2';
+        // A response object: a $ref, or a description with optional content by media type.
+        ASSERT_TRUE(r.is_object()) << where << " " << status;
+        if (r.contains("$ref")) continue;
+        EXPECT_TRUE(r.contains("description") && r["description"].is_string())
+            << where << " " << status;
+        if (r.contains("content")) {
+          for (const auto& [type, media] : r["content"].items()) {
+            EXPECT_TRUE(media.is_object() && media.contains("schema")) << where << " " << type;
+          }
+        }
+      }
       EXPECT_TRUE(success) << where << ": no 2xx response";
       std::set<std::string> declared;
       for (const auto& p : op.value("parameters", json::array())) {
