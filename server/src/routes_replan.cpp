@@ -186,9 +186,10 @@ class ReplanService {
                   "/plan_version");
     }
 
-    if (!planning) {
-      planning = MissionPlanning{mission, planner::plan_state_layout(*mission)};
-    }
+    // Looked up again under the lock: a replan that waited may find the state the one before
+    // it rebuilt, instead of building the matrix a second time.
+    planning = cache.get(id);
+    if (!planning) planning = MissionPlanning{mission, planner::plan_state_layout(*mission)};
     body.request.vehicle = vehicle;
     body.request.route = strings(*part, "tasks");
     body.request.unavailable = std::move(unavailable);
