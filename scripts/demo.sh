@@ -42,13 +42,14 @@ echo "mission $id queued; planning (10,000 Monte Carlo samples)..."
 api "$operator" GET "/v1/missions/$id?wait=60" | jq -c '{status, plan_version}'
 api "$operator" GET "/v1/missions/$id/plan" | tee "$out/plan.json" | jq -r '
   "plan v\(.plan_version): reward \(.reward) of \(.reward_available), status \(.status)",
-  (.vehicles[] | "  \(.id): \([.tasks[] | if type == "object" then .id else . end] | join(" -> "))",
+  (.vehicles[] | "  \(.id): \(.tasks | join(" -> "))",
    "    energy \(.energy_mean_j | round) J +- \(.energy_std_j | round) of \(.budget_j) J,"
-   + " P(exceed) \(.p_exceed_gaussian) (Gaussian), \(.p_exceed_scenarios) (scenarios)")'
+   + " P(exceed) \(.p_exceed_gaussian * 1000 | round / 1000) (Gaussian),"
+   + " \(.p_exceed_scenarios * 1000 | round / 1000) (scenarios)")'
 
 # The vehicle, after its first task, reports where it is and what it used; the shore replans.
 jq --arg version "$(jq .plan_version "$out/plan.json")" '
-  .vehicles[0] as $v | ($v.tasks[0] | if type == "object" then . else {id: .} end) as $t |
+  .vehicles[0] as $v | $v.ordered_tasks[0] as $t |
   {request_id: "demo-1", plan_version: ($version | tonumber), completed: [$t.id], skipped: [],
    location: {lat: $t.lat, lon: $t.lon}, energy_consumed_j: ($v.legs[0].mean_j * 1.2)}' \
   "$out/plan.json" >"$out/replan-request.json"
@@ -56,7 +57,7 @@ echo "replan request (first task done, 20 % over its predicted energy):"
 jq -c . "$out/replan-request.json"
 api "$vehicle" POST "/v1/missions/$id/vehicles/asv-1/replan" "$out/replan-request.json" |
   tee "$out/replan.json" | jq -r '
-  "plan v\(.plan_version) for \(.vehicle.id): \([.vehicle.tasks[] | if type == "object" then .id else . end] | join(" -> "))",
+  "plan v\(.plan_version) for \(.vehicle.id): \(.vehicle.tasks | join(" -> "))",
   "  budget \(.replan.budget_j | round) J, solved in \(.replan.solve_s * 1000 | round) ms"'
 
 api "$operator" GET "/v1/missions/$id/plan.geojson" >"$out/plan.geojson"
