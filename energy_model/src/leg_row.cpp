@@ -13,6 +13,8 @@
 namespace waverley::energy {
 namespace {
 
+constexpr double kCoarseStepS = 0.5;
+
 int automatic_samples(const ScenarioMatrixOptions& matrix, const LegRowOptions& options) {
   const int wanted = options.samples > 0
                          ? options.samples
@@ -34,6 +36,11 @@ LegRowBuilder::LegRowBuilder(std::vector<MatrixNode> nodes, const protocol::Vess
   std::string error;
   if (!matrix.IsValid(&error)) throw Error(ErrorCode::kInvalidField, error, "/planner");
   if (!trajectory.IsValid(&error)) throw Error(ErrorCode::kInvalidField, error, "/trajectory");
+  if (trajectory_.mode == protocol::TrajectoryMode::kRealistic) {
+    trajectory_.time_step_s = options.time_step_s > 0.0
+                                  ? options.time_step_s
+                                  : std::max(trajectory.time_step_s, kCoarseStepS);
+  }
   const int count = automatic_samples(matrix, options);
   samples_.reserve(static_cast<std::size_t>(count));
   // Draw k of the matrix's seed: the same vehicle and weather as the matrix's scenario k.

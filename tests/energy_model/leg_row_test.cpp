@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 namespace waverley::energy {
@@ -66,6 +67,7 @@ TEST_P(LegRowModes, RowFromANodeEqualsThatRowOfTheExactMatrix) {
   LegRowOptions row_options;
   row_options.samples = options.samples;  // every draw of the matrix
   row_options.threads = 2;
+  row_options.time_step_s = trajectory.time_step_s;  // the matrix's step: exact reproduction
   const LegRowBuilder builder(n, vessel, windy(), trajectory, options, row_options);
   ASSERT_EQ(builder.samples(), options.samples);
   for (int i = 0; i < m.size(); ++i) {
@@ -88,6 +90,33 @@ TEST_P(LegRowModes, RowFromANodeEqualsThatRowOfTheExactMatrix) {
 INSTANTIATE_TEST_SUITE_P(Modes, LegRowModes,
                          ::testing::Values(protocol::TrajectoryMode::kPaper,
                                            protocol::TrajectoryMode::kRealistic));
+
+TEST(LegRow, CoarseRealisticStepStaysWithinAPercentOfTheExactLegs) {
+  const protocol::Vessel vessel = asv();
+  protocol::PlannerOptions planner;
+  planner.mode = protocol::TrajectoryMode::kRealistic;
+  const TrajectoryOptions trajectory =
+      TrajectoryOptions::from(vessel, vessel.control.cruise_speed_mps, planner);
+  const ScenarioMatrixOptions options = exact_options();
+  const auto n = nodes();
+  const ScenarioMatrix m = build_scenario_matrix(n, vessel, windy(), trajectory, options);
+  LegRowOptions coarse;
+  coarse.samples = options.samples;
+  const LegRowBuilder builder(n, vessel, windy(), trajectory, options, coarse);  // 0.5 s steps
+  double worst = 0.0;
+  for (int i = 0; i < m.size(); ++i) {
+    const LegRow row = builder.row(n[static_cast<std::size_t>(i)].position);
+    for (int j = 0; j < m.size(); ++j) {
+      if (j == i) continue;
+      const double rel = std::abs(row.mean_j[j] - m.mean(i, j)) / m.mean(i, j);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 0.01) << i << "->" << j;
+      EXPECT_NEAR(row.std_j[j], m.stddev(i, j), 0.05 * m.stddev(i, j)) << i << "->" << j;
+    }
+  }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  std::printf("coarse realistic row: worst relative error of a leg mean %.2e\n", worst);
+}
 
 TEST(LegRow, FewerDrawsKeepTheScenarioVectorsAndStayClose) {
   const protocol::Vessel vessel = asv();

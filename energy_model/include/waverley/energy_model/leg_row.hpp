@@ -6,7 +6,8 @@
 //
 // Legs are evaluated exactly (no heading tables): a row is n legs, not n^2, so the tables would
 // cost more to fill than they save. Fewer draws than the matrix may be used for speed; the
-// first `scenarios` draws are always evaluated since they are kept as vectors.
+// first `scenarios` draws are always evaluated since they are kept as vectors. Realistic
+// trajectories are sampled at a coarser step by default (LegRowOptions::time_step_s).
 #pragma once
 
 #include "waverley/energy_model/leg_energy.hpp"
@@ -26,6 +27,13 @@ struct LegRowOptions {
   // and never above the matrix's samples.
   int samples = 0;
   int threads = 1;  // rows are computed on request threads: 1 by default
+  // Realistic trajectories only: the step the row's turns and surge ramps are sampled at. 0:
+  // automatic, max(the matrix's step, 0.5 s). Steps keep the exact mean rate of each interval
+  // (the distance and angle are exact whatever the step), so a coarser step only changes where
+  // the smooth power curve is sampled: about 5x fewer states than at 10 Hz for a measured
+  // difference of about 1e-3 of a leg's mean (4e-3 at 1 s) (tests/energy_model/leg_row_test.cpp).
+  // Set it to the matrix's step to reproduce the matrix's legs exactly.
+  double time_step_s = 0.0;
 };
 
 struct LegRow {
