@@ -13,3 +13,7 @@ target_link_libraries(waverley-loadtest PRIVATE waverley_protocol PkgConfig::LOA
                       CLI11::CLI11 Threads::Threads waverley_flags)
 target_compile_definitions(waverley-loadtest PRIVATE
   WAVERLEY_DEFAULT_MISSION="${PROJECT_SOURCE_DIR}/examples/missions/waverley-medium.geojson")
+# The server tests run it (a short smoke run), so build it with them.
+if(TARGET server_tests)
+  add_dependencies(server_tests waverley-loadtest)
+endif()
