@@ -180,6 +180,25 @@ TEST(ServerProcess, ServesHttpsWithACertificate) {
   EXPECT_EQ(server.wait_exit(SIGTERM), 0);
 }
 
+TEST(ServerProcess, ServesTheOperatorPageFromWeb) {
+  Scratch scratch;
+  fs::create_directories(scratch.path("web"));
+  std::ofstream(scratch.path("web/index.html")) << "<title>waverley</title>";
+  ServerProcess server({"--port", "0", "--db", scratch.path("w.db"), "--tokens",
+                        scratch.path("tokens.json"), "--web", scratch.path("web")});
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  httplib::Client cli("127.0.0.1", server.port());
+  auto page = cli.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_EQ(page->body, "<title>waverley</title>");
+  // The API is still behind its tokens.
+  auto api = cli.Get("/v1/missions/x");
+  ASSERT_TRUE(api);
+  EXPECT_EQ(api->status, 401);
+  EXPECT_EQ(server.wait_exit(SIGTERM), 0);
+}
+
 TEST(ServerProcess, BadTlsFilesAreAClearError) {
   Scratch scratch;
   std::ofstream(scratch.path("junk.pem")) << "not a certificate\n";
