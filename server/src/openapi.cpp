@@ -261,8 +261,9 @@ std::vector<Operation> operations() {
       operation("computeEnergyMatrix", "tools", "Scenario matrix of a mission's vehicle",
                 "The document `waverley energy` prints for the same mission: mean, std and "
                 "skewness of every leg between home and the tasks, normality summary, timings, "
-                "cruise speeds. Nothing is stored. Same limits as POST /v1/missions; one "
-                "computation at a time per server (503 queue_full, Retry-After, when busy).",
+                "cruise speeds. Nothing is stored. Same limits as POST /v1/missions, and at most "
+                "5e8 legs x samples (413 /planner/samples); one computation at a time per "
+                "server (503 queue_full, Retry-After, when busy).",
                 kOperator,
                 with_errors({{"200", json_response("The matrix.", ref("EnergyMatrix"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge",

@@ -23,6 +23,9 @@ constexpr std::ptrdiff_t kToolConcurrency = 1;
 // ?scenarios=1 answers carry nodes² × scenarios numbers; past this the answer would be tens of
 // megabytes, so it is refused (413) rather than built.
 constexpr double kMaxScenarioValues = 2e6;
+// Monte Carlo work (legs x samples) one /v1/energy request may ask for: about a minute on two
+// cores in realistic mode. Bigger matrices belong on the planning job pool (POST /v1/missions).
+constexpr double kMaxLegSamples = 5e8;
 // /v1/solve defaults, as `waverley solve`.
 constexpr double kDefaultSolveTimeLimitS = 2.0;
 
@@ -139,6 +142,13 @@ void add_tool_routes(ServerContext& ctx) {
                             "scenario vectors of this mission are too large to return; lower "
                             "/planner/scenarios or leave out ?scenarios",
                             "?scenarios");
+              }
+              if (nodes * nodes * mission.planner.samples > kMaxLegSamples) {
+                throw Error(ErrorCode::kTooLarge,
+                            "legs x samples over the limit of a stateless request (" +
+                                std::to_string(static_cast<long long>(kMaxLegSamples)) +
+                                "); lower /planner/samples or plan it with POST /v1/missions",
+                            "/planner/samples");
               }
               // The matrix is deterministic whatever the thread count; bound it to the cores.
               const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -132,6 +132,19 @@ TEST(ServerTools, EnergyRejectsBadInputNamingTheField) {
   EXPECT_EQ(status, 413);
   EXPECT_EQ(e["field"], "/planner/samples");
 
+  // Within the mission limits but too much Monte Carlo work for a stateless request.
+  json wide = small_mission();
+  for (int k = 0; k < 100; ++k) {
+    json f = wide["features"][1];
+    f["properties"]["id"] = "extra" + std::to_string(k);
+    f["geometry"]["coordinates"][0] = f["geometry"]["coordinates"][0].get<double>() + 1e-5 * k;
+    wide["features"].push_back(f);
+  }
+  wide["planner"]["samples"] = 100000;
+  std::tie(status, e) = error_of("/v1/energy", wide.dump());
+  EXPECT_EQ(status, 413);
+  EXPECT_EQ(e["field"], "/planner/samples");
+
   std::tie(status, e) = error_of("/v1/energy?vehicle=asv-9", small_mission().dump());
   EXPECT_EQ(status, 404);
   EXPECT_EQ(e["field"], "?vehicle");
