@@ -17,7 +17,7 @@ solver::Problem load_solve_instance(const std::string& path) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   const bool is_json = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
-  if (is_json) return planner::parse_matrix_instance(text);
+  if (is_json) return planner::parse_matrix_instance(text, "'" + path + "'");
   std::istringstream stream(text);
   try {
     // A Chao file starts with "n"; the OP format starts with a number.

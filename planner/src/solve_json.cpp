@@ -1,6 +1,7 @@
 #include "waverley/planner/solve_json.hpp"
 
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission_io.hpp"
 #include "waverley/solver/solver.hpp"
 
 #include <cmath>
@@ -47,13 +48,9 @@ nlohmann::ordered_json number_json(double x) {
 
 }  // namespace
 
-solver::Problem parse_matrix_instance(const std::string& text) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorCode::kParseError, std::string("not valid JSON: ") + e.what());
-  }
+solver::Problem parse_matrix_instance(const std::string& text, const std::string& source) {
+  // Repeated keys, invalid UTF-8 and deep nesting are refused as for missions.
+  const json doc = protocol::parse_json_text(text, source);
   if (!doc.is_object()) throw_invalid("", "expected a JSON object");
   static const std::set<std::string> known = {"start", "end", "rewards", "budgets", "cost"};
   for (const auto& item : doc.items()) {

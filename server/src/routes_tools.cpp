@@ -163,7 +163,7 @@ void add_tool_routes(ServerContext& ctx) {
   ctx.route(
       "/v1/solve", "POST", [&ctx, slots](const httplib::Request& req, httplib::Response& res) {
         if (!ctx.require_operator(req, res)) return;
-        const solver::Problem problem = planner::parse_matrix_instance(req.body);
+        const solver::Problem problem = planner::parse_matrix_instance(req.body, "request body");
         check_instance_limits(problem, ctx.config.limits);
         solver::SolverOptions options;
         options.time_limit_seconds = time_limit_param(req, ctx.config.limits.max_time_limit_s);

@@ -202,6 +202,11 @@ TEST(ServerTools, SolveRejectsBadInputAndLimits) {
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "/cost/1");
 
+  std::tie(status, e) = error_of("/v1/solve", R"({"start": 0, "start": 1})");
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(e["code"], "parse_error");
+  EXPECT_EQ(e["field"], "/start");  // the repeated key
+
   json unknown = small_instance();
   unknown["colour"] = "red";
   std::tie(status, e) = error_of("/v1/solve", unknown.dump());

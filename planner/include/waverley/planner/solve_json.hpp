@@ -15,8 +15,10 @@ namespace waverley::planner {
 
 // {"start": 0, "end": 0, "rewards": [...], "budgets": [...], "cost": [[...], ...]}: a square
 // cost matrix (row = from, diagonal ignored), one reward per node (start/end rewards are
-// ignored), one budget per vehicle. Errors are waverley::Error naming the JSON pointer.
-solver::Problem parse_matrix_instance(const std::string& text);
+// ignored), one budget per vehicle. Errors are waverley::Error naming the JSON pointer; the text
+// is parsed by protocol::parse_json_text, `source` starting its parse errors.
+solver::Problem parse_matrix_instance(const std::string& text,
+                                      const std::string& source = "instance");
 
 // solver::Solve with the solver's own std::invalid_argument turned into Error(kInvalidField).
 solver::SolveResult solve_instance(const solver::Problem& problem,
