@@ -69,6 +69,12 @@ nlohmann::json parse_events(const JsonReader& r) {
                       "reserved: the server adds the vehicle and the sample's t");
       }
     }
+    if (e.json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).size() >
+        kMaxEventBytes) {
+      throw Error(ErrorCode::kTooLarge,
+                  "an event is at most " + std::to_string(kMaxEventBytes) + " bytes of JSON",
+                  e.path());
+    }
     out.push_back(e.json());  // free fields kept as sent
   }
   return out;
@@ -121,7 +127,16 @@ std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body) {
   top.finish();
   std::vector<TelemetrySample> out;
   out.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) out.push_back(parse_sample(samples.element(i)));
+  std::size_t events = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.push_back(parse_sample(samples.element(i)));
+    events += out.back().events.size();
+    if (events > kMaxEventsPerBatch) {
+      throw Error(ErrorCode::kTooLarge,
+                  "at most " + std::to_string(kMaxEventsPerBatch) + " events per batch",
+                  "/samples/" + std::to_string(i) + "/events");
+    }
+  }
   return out;
 }
 

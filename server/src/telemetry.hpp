@@ -13,8 +13,9 @@
 //                  null; the object itself may be null
 //   "mode"         string, 1-64 characters (e.g. "transit", "hold", "return", "manual")
 //   "task"         the task being worked on: string of 1-128 characters, or null
-//   "events"       [{"kind": string (1-64 characters), ...free fields}], at most 100; the keys
-//                  "vehicle" and "t" are reserved (the server adds them when it publishes)
+//   "events"       [{"kind": string (1-64 characters), ...free fields}], at most 100 per sample
+//                  and 1000 per batch, each at most 4096 bytes as compact JSON (413 beyond);
+//                  the keys "vehicle" and "t" are reserved (the server adds them)
 // Every field but "t" is optional; any other key is an error (with a "did you mean").
 #pragma once
 
@@ -34,6 +35,10 @@ inline constexpr std::size_t kMaxTelemetryBatch = 3600;
 inline constexpr std::size_t kDefaultTelemetryPage = 1000;
 inline constexpr std::size_t kMaxTelemetryPage = 10000;
 inline constexpr std::size_t kMaxEventsPerSample = 100;
+// Events are announced one by one on the in-memory event bus, which keeps the latest 1000 per
+// mission: bounds on their number per batch and on each one's size keep that memory small.
+inline constexpr std::size_t kMaxEventsPerBatch = 1000;
+inline constexpr std::size_t kMaxEventBytes = 4096;  // compact JSON
 
 struct TelemetrySample {
   double t = 0.0;
@@ -42,7 +47,8 @@ struct TelemetrySample {
 };
 
 // Throws waverley::Error naming the field: kParseError / kInvalidField / kMissingField (400),
-// kTooLarge (413, field /samples) for more than kMaxTelemetryBatch samples.
+// kTooLarge (413) for more than kMaxTelemetryBatch samples (field /samples) or over the event
+// limits (field: the events array or the event).
 std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body);
 
 // GET /v1/missions/{id}/events (server-sent events); routes_events.cpp.

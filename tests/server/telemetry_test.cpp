@@ -278,6 +278,30 @@ TEST_F(Telemetry, OversizeBatchIs413AndServerKeepsServing) {
   EXPECT_EQ(body_json(r)["error"]["code"], "too_large");
   EXPECT_EQ(body_json(r)["error"]["field"], "/samples");
 
+  // Events: at most 100 per sample, 1000 per batch, 4096 bytes each.
+  const nlohmann::json event = {{"kind", "note"}};
+  nlohmann::json many = batch(0.0, 11);
+  for (auto& s : many["samples"]) s["events"] = nlohmann::json::array();
+  for (int i = 0; i < 101; ++i) many["samples"][0]["events"].push_back(event);
+  auto per_sample = post(vehicle, telemetry_path(id), many);
+  ASSERT_TRUE(per_sample);
+  EXPECT_EQ(per_sample->status, 413);
+  EXPECT_EQ(body_json(per_sample)["error"]["field"], "/samples/0/events");
+  many["samples"][0]["events"].erase(100);
+  for (int k = 1; k < 11; ++k) {
+    for (int i = 0; i < 100; ++i) many["samples"][k]["events"].push_back(event);
+  }
+  auto per_batch = post(vehicle, telemetry_path(id), many);
+  ASSERT_TRUE(per_batch);
+  EXPECT_EQ(per_batch->status, 413);
+  EXPECT_EQ(body_json(per_batch)["error"]["field"], "/samples/10/events");
+  nlohmann::json big = batch(0.0, 1);
+  big["samples"][0]["events"] = {{{"kind", "blob"}, {"text", std::string(5000, 'x')}}};
+  auto too_big = post(vehicle, telemetry_path(id), big);
+  ASSERT_TRUE(too_big);
+  EXPECT_EQ(too_big->status, 413);
+  EXPECT_EQ(body_json(too_big)["error"]["field"], "/samples/0/events/0");
+
   samples.erase(samples.begin());  // 3600 is the limit itself
   auto ok = post(vehicle, telemetry_path(id), {{"samples", samples}});
   ASSERT_TRUE(ok);
