@@ -1,0 +1,115 @@
+#include "waverley/agent/ekf.hpp"
+#include "waverley/agent/angles.hpp"
+
+#include "agent_test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <string>
+
+namespace waverley::agent {
+namespace {
+
+TEST(EkfOptions, Validity) {
+  std::string why;
+  EXPECT_TRUE(EkfOptions{}.IsValid(&why)) << why;
+  EkfOptions bad;
+  bad.gps_std_m = 0.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+}
+
+// Truth: a steady turn, u = 0.7 m/s, v = 0, r = 0.05 rad/s, starting just below psi = pi so
+// that the heading crosses the +-pi seam after 6 s (and the whole circle takes 126 s). The IMU
+// sees a_x = u' - r v = 0 and a_y = v' + r u = 0.035 m/s^2 (centripetal), plus noise; GPS at
+// 5 Hz with 1.5 m noise, heading at 30 Hz with 0.035 rad, gyro with 0.01 rad/s. The filter
+// starts 5 m and 0.4 rad off and at rest.
+TEST(Ekf, ConvergesOnANoisyTurnAcrossThePiSeam) {
+  const double u = 0.7, r = 0.05, psi0 = kPi - 0.3, dt = 1.0 / 30.0;
+  const double gps_sigma = 1.5, heading_sigma = 0.035, gyro_sigma = 0.01, accel_sigma = 0.05;
+  auto truth = [&](double t) {
+    const double psi = psi0 + r * t;
+    return Eigen::Vector3d((u / r) * (std::sin(psi) - std::sin(psi0)),
+                           -(u / r) * (std::cos(psi) - std::cos(psi0)), wrap_angle(psi));
+  };
+  test::Normal noise(42);
+  Ekf ekf;
+  ekf.initialize({4.0, -3.0, wrap_angle(psi0 + 0.4)});
+
+  double pos_sq = 0.0, gps_sq = 0.0, head_sq = 0.0, speed_sq = 0.0, worst_heading = 0.0;
+  int late = 0, gps_late = 0;
+  bool crossed = false;
+  const int steps = 120 * 30;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = k * dt;
+    ekf.predict(dt, {noise(accel_sigma), r * u + noise(accel_sigma)});
+    const Eigen::Vector3d eta = truth(t);
+    ekf.update_heading(wrap_angle(eta.z() + noise(heading_sigma)));
+    ekf.update_yaw_rate(r + noise(gyro_sigma));
+    if (k % 6 == 0) {
+      const Eigen::Vector2d gps =
+          eta.head<2>() + Eigen::Vector2d(noise(gps_sigma), noise(gps_sigma));
+      ekf.update_position(gps);
+      if (t > 60.0) {
+        gps_sq += (gps - eta.head<2>()).squaredNorm();
+        ++gps_late;
+      }
+    }
+    const double psi_hat = ekf.state()(2);
+    EXPECT_GT(psi_hat, -kPi);
+    EXPECT_LE(psi_hat, kPi);
+    if (eta.z() < 0.0 && t < 30.0) crossed = true;
+    if (t > 60.0) {
+      pos_sq += (ekf.state().head<2>() - eta.head<2>()).squaredNorm();
+      const double he = wrap_angle(psi_hat - eta.z());
+      head_sq += he * he;
+      worst_heading = std::max(worst_heading, std::abs(he));
+      speed_sq += (ekf.state()(3) - u) * (ekf.state()(3) - u) + ekf.state()(4) * ekf.state()(4);
+      ++late;
+      if (k % 300 == 0)
+        printf("t %.0f u %.3f v %.3f r %.4f\n", t, ekf.state()(3), ekf.state()(4), ekf.state()(5));
+    }
+  }
+  ASSERT_TRUE(crossed);
+  const double pos_rms = std::sqrt(pos_sq / late);
+  const double gps_rms = std::sqrt(gps_sq / gps_late);
+  EXPECT_LT(pos_rms, 0.5 * gps_sigma);
+  EXPECT_LT(pos_rms, 0.4 * gps_rms);
+  EXPECT_LT(std::sqrt(head_sq / late), 0.5 * heading_sigma);
+  EXPECT_LT(worst_heading, 3.0 * heading_sigma);
+  EXPECT_LT(std::sqrt(speed_sq / late), 0.1);
+
+  // The covariance stays symmetric positive definite and reflects the information gathered.
+  const EkfCovariance& P = ekf.covariance();
+  EXPECT_LT((P - P.transpose()).norm(), 1e-12);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<EkfCovariance>(P).eigenvalues().minCoeff(), 0.0);
+  EXPECT_LT(std::sqrt(P(0, 0)), gps_sigma);
+}
+
+// A heading fix just across the seam pulls the estimate across it, not back round through 0.
+TEST(Ekf, HeadingInnovationIsWrapped) {
+  Ekf ekf;
+  ekf.initialize({0.0, 0.0, kPi - 0.02});
+  ekf.update_heading(-kPi + 0.02, 0.01);
+  const double psi = ekf.state()(2);
+  EXPECT_LT(std::abs(wrap_angle(psi - kPi)), 0.02);
+  EXPECT_GT(std::abs(psi), 3.0);
+  // The filter moved most of the way to the fix (its prior sigma is 0.5 rad, the fix's 0.01).
+  EXPECT_LT(std::abs(wrap_angle(psi - (-kPi + 0.02))), 0.001);
+}
+
+TEST(Ekf, PredictionFollowsTheKinematics) {
+  EkfOptions o;
+  Ekf ekf(o);
+  ekf.initialize({1.0, 2.0, kPi / 2}, {0.5, 0.1, 0.0});
+  for (int k = 0; k < 10; ++k) ekf.predict(0.1);
+  // Facing north at u = 0.5, v = 0.1 (to port = west): 1 s later 0.5 m north, 0.1 m west.
+  EXPECT_NEAR(ekf.state()(0), 1.0 - 0.1, 1e-9);
+  EXPECT_NEAR(ekf.state()(1), 2.0 + 0.5, 1e-9);
+  // Uncertainty grows without measurements.
+  EXPECT_GT(ekf.covariance()(0, 0), 25.0);
+}
+
+}  // namespace
+}  // namespace waverley::agent

@@ -1,0 +1,139 @@
+// The onboard supervisor (SPEC §3): a state machine of measured values and the plan, with no
+// I/O, so that the simulator and the real agent drive the same code. Every tick checks the
+// recourse actions in subsumption order (highest first):
+//   1. V_m < V_lim            -> emergency power save (latched: motors off for good)
+//   2. S_Hb(E_b) < delta_b    -> return home
+//   3. S_Hp(E_p) < delta_p    -> replan request (hold position until a plan or a failure)
+//   4. S_Ht(E_t) < delta_t    -> task-skip heuristic (Alg. 1): skip the current task or keep it
+//   5. otherwise continue.
+// A threshold < 0 disables its check (V_lim <= 0 likewise). Survival checks (2-4) pause while
+// holding for a replan; the voltage check never pauses. On the final leg home there is nothing
+// to replan or skip, so checks 3 and 4 do not apply there.
+// The caller acts on a decision: kTaskSkip -> mark o_t and steer for the next task; kReplan ->
+// hold position (DP) and send the request with record(); kReturnHome -> steer home.
+//
+// Distributions: H_b = N(mu_eb, sigma_eb^2); H_p = N(sum mu, sum sigma^2) over the plan's legs
+// (start -> tasks -> home); H_t = N(mu_F, sigma_F^2) of the current leg. When every leg carries
+// scenario samples of one length (and use_scenarios), H_p and H_t are empirical instead: the
+// per-scenario sums of the plan's legs (common random numbers keep their correlation) and the
+// current leg's samples.
+#pragma once
+
+#include "waverley/agent/survival.hpp"
+#include "waverley/agent/task_skip.hpp"
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace waverley::agent {
+
+struct LegBelief {
+  double mean_j = 0.0;
+  double std_j = 0.0;
+  std::vector<float> scenarios_j;  // optional: the leg's scenario samples (the matrix's row)
+};
+
+struct SupervisedTask {
+  std::string id;
+  double reward = 0.0;
+  LegBelief leg;  // the leg into this task (with its hold cost for hold tasks)
+};
+
+struct SupervisorPlan {
+  std::vector<SupervisedTask> tasks;  // visiting order, home excluded
+  LegBelief home_leg;                 // last task (or the start) -> home
+  Gaussian battery;                   // H_b: usable capacity mu_eb, sigma_eb (J)
+  bool IsValid(std::string* error) const;
+};
+
+struct SupervisorOptions {
+  double limit_voltage_v = 10.2;  // V_lim (trial ASV); <= 0 disables
+  double delta_b = 0.5;           // < 0 disables
+  double delta_p = 0.85;          // < 0 disables
+  double delta_t = -1.0;          // < 0 disables
+  bool use_scenarios = true;
+  bool IsValid(std::string* error) const;
+};
+
+// What the supervisor sees each tick (energy monitor, guidance).
+struct SupervisorInput {
+  double voltage_v = 0.0;             // V_m
+  double battery_energy_j = 0.0;      // E_b
+  double plan_energy_j = 0.0;         // E_p
+  double task_energy_j = 0.0;         // E_t
+  double distance_remaining_m = 0.0;  // S_bc of the current leg
+  double trajectory_length_m = 0.0;   // S_ac of the current leg
+};
+
+enum class SupervisorMode { kFollowingPlan, kHoldingForReplan, kReturningHome, kEmergency, kDone };
+enum class Recourse { kContinue, kTaskSkip, kReplan, kReturnHome, kEmergency };
+
+const char* to_string(SupervisorMode mode);
+const char* to_string(Recourse recourse);
+
+struct SupervisorDecision {
+  Recourse recourse = Recourse::kContinue;               // what this tick triggered
+  SupervisorMode mode = SupervisorMode::kFollowingPlan;  // the state after the tick
+  // Survivals as evaluated this tick; NaN where not evaluated (paused, latched, no current leg).
+  double s_b = std::numeric_limits<double>::quiet_NaN();
+  double s_p = std::numeric_limits<double>::quiet_NaN();
+  double s_t = std::numeric_limits<double>::quiet_NaN();
+  std::optional<TaskSkipResult> skip;  // when Alg. 1 ran
+  std::string skipped_task;            // the task given up (kTaskSkip)
+};
+
+// What a replan request carries besides location and E(k) (SPEC §3: C, D, E).
+struct RecourseRecord {
+  std::vector<std::string> completed;
+  std::vector<double> completed_energy_j;  // E_t measured on each completed task
+  std::vector<std::string> skipped;
+};
+
+class Supervisor {
+ public:
+  // Throws std::invalid_argument when the plan or options are invalid.
+  Supervisor(SupervisorPlan plan, SupervisorOptions options = {});
+
+  SupervisorDecision tick(const SupervisorInput& input);
+
+  // The current leg's target reached, with the task energy E_t it took. Advances to the next
+  // task, then the leg home; reaching home ends the mission (kDone). The caller marks o_t.
+  void leg_completed(double task_energy_j);
+  // A new plan after a replan (the caller marks o_p and o_t); resumes following it.
+  void replan_received(SupervisorPlan plan);
+  // The shore could not be reached (out of range, timeouts): return home instead.
+  void replan_failed();
+  // Operator's abort-home command.
+  void return_home();
+
+  SupervisorMode mode() const { return mode_; }
+  // Index of the current task in the plan; == tasks.size() on the leg home.
+  int current_index() const { return current_; }
+  bool on_home_leg() const { return current_ >= static_cast<int>(plan_.tasks.size()); }
+  const SupervisedTask* current_task() const;
+  const SupervisorPlan& plan() const { return plan_; }
+  const RecourseRecord& record() const { return record_; }
+  const SupervisorOptions& options() const { return options_; }
+
+  // The survivals at the given energies (for telemetry), whatever the mode.
+  double battery_survival(double e_b) const;
+  double plan_survival(double e_p) const;
+  double task_survival(double e_t) const;  // NaN off the plan (returning home early)
+
+ private:
+  void load(SupervisorPlan plan);
+  const LegBelief& current_leg() const;
+
+  SupervisorOptions options_;
+  SupervisorPlan plan_;
+  int current_ = 0;
+  SupervisorMode mode_ = SupervisorMode::kFollowingPlan;
+  RecourseRecord record_;
+  bool scenarios_ = false;
+  EmpiricalSurvival plan_scenarios_;
+  std::vector<EmpiricalSurvival> leg_scenarios_;  // tasks..., home
+};
+
+}  // namespace waverley::agent

@@ -1,0 +1,239 @@
+#include "waverley/agent/supervisor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace waverley::agent {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool fail(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
+bool valid_leg(const LegBelief& leg) {
+  return std::isfinite(leg.mean_j) && leg.mean_j >= 0.0 && std::isfinite(leg.std_j) &&
+         leg.std_j >= 0.0;
+}
+
+bool below(double survival, double threshold) { return threshold >= 0.0 && survival < threshold; }
+
+}  // namespace
+
+bool SupervisorPlan::IsValid(std::string* error) const {
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (!valid_leg(tasks[i].leg)) {
+      return fail(error, "tasks[" + std::to_string(i) + "].leg: mean and std must be >= 0");
+    }
+    if (!std::isfinite(tasks[i].reward)) {
+      return fail(error, "tasks[" + std::to_string(i) + "].reward must be finite");
+    }
+  }
+  if (!valid_leg(home_leg)) return fail(error, "home_leg: mean and std must be >= 0");
+  if (!(std::isfinite(battery.mean) && battery.mean > 0.0 && std::isfinite(battery.std) &&
+        battery.std >= 0.0)) {
+    return fail(error, "battery: mean must be > 0 and std >= 0");
+  }
+  return true;
+}
+
+bool SupervisorOptions::IsValid(std::string* error) const {
+  for (double d : {delta_b, delta_p, delta_t}) {
+    if (!std::isfinite(d) || d > 1.0) {
+      return fail(error, "thresholds must be finite and <= 1 (< 0 disables a check)");
+    }
+  }
+  if (!std::isfinite(limit_voltage_v)) return fail(error, "limit_voltage_v must be finite");
+  return true;
+}
+
+const char* to_string(SupervisorMode mode) {
+  switch (mode) {
+    case SupervisorMode::kFollowingPlan:
+      return "following_plan";
+    case SupervisorMode::kHoldingForReplan:
+      return "holding_for_replan";
+    case SupervisorMode::kReturningHome:
+      return "returning_home";
+    case SupervisorMode::kEmergency:
+      return "emergency";
+    case SupervisorMode::kDone:
+      return "done";
+  }
+  return "unknown";
+}
+
+const char* to_string(Recourse recourse) {
+  switch (recourse) {
+    case Recourse::kContinue:
+      return "continue";
+    case Recourse::kTaskSkip:
+      return "task_skip";
+    case Recourse::kReplan:
+      return "replan";
+    case Recourse::kReturnHome:
+      return "return_home";
+    case Recourse::kEmergency:
+      return "emergency";
+  }
+  return "unknown";
+}
+
+Supervisor::Supervisor(SupervisorPlan plan, SupervisorOptions options) : options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("supervisor options: " + error);
+  load(std::move(plan));
+}
+
+void Supervisor::load(SupervisorPlan plan) {
+  std::string error;
+  if (!plan.IsValid(&error)) throw std::invalid_argument("supervisor plan: " + error);
+  plan_ = std::move(plan);
+  current_ = 0;
+
+  // Scenario survivals only when every leg has samples of one common length.
+  const std::size_t ns = plan_.home_leg.scenarios_j.size();
+  scenarios_ = options_.use_scenarios && ns > 0;
+  for (const SupervisedTask& t : plan_.tasks) {
+    if (t.leg.scenarios_j.size() != ns) scenarios_ = false;
+  }
+  leg_scenarios_.clear();
+  plan_scenarios_ = EmpiricalSurvival();
+  if (!scenarios_) return;
+  std::vector<double> sums(ns, 0.0);
+  auto add_leg = [&](const LegBelief& leg) {
+    std::vector<double> samples(leg.scenarios_j.begin(), leg.scenarios_j.end());
+    for (std::size_t s = 0; s < ns; ++s) sums[s] += samples[s];
+    leg_scenarios_.emplace_back(std::move(samples));
+  };
+  for (const SupervisedTask& t : plan_.tasks) add_leg(t.leg);
+  add_leg(plan_.home_leg);
+  plan_scenarios_ = EmpiricalSurvival(std::move(sums));
+}
+
+const SupervisedTask* Supervisor::current_task() const {
+  return on_home_leg() ? nullptr : &plan_.tasks[current_];
+}
+
+const LegBelief& Supervisor::current_leg() const {
+  return on_home_leg() ? plan_.home_leg : plan_.tasks[current_].leg;
+}
+
+double Supervisor::battery_survival(double e_b) const {
+  return gaussian_survival(plan_.battery, e_b);
+}
+
+double Supervisor::plan_survival(double e_p) const {
+  if (scenarios_) return plan_scenarios_(e_p);
+  double mean = plan_.home_leg.mean_j;
+  double var = plan_.home_leg.std_j * plan_.home_leg.std_j;
+  for (const SupervisedTask& t : plan_.tasks) {
+    mean += t.leg.mean_j;
+    var += t.leg.std_j * t.leg.std_j;
+  }
+  return gaussian_survival({mean, std::sqrt(var)}, e_p);
+}
+
+double Supervisor::task_survival(double e_t) const {
+  if (mode_ == SupervisorMode::kReturningHome || mode_ == SupervisorMode::kEmergency ||
+      mode_ == SupervisorMode::kDone) {
+    return kNaN;
+  }
+  if (scenarios_) return leg_scenarios_[current_](e_t);
+  const LegBelief& leg = current_leg();
+  return gaussian_survival({leg.mean_j, leg.std_j}, e_t);
+}
+
+SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
+  SupervisorDecision d;
+  // 1. Voltage: never paused, latched.
+  if (mode_ == SupervisorMode::kEmergency) {
+    d.mode = mode_;
+    return d;
+  }
+  if (options_.limit_voltage_v > 0.0 && in.voltage_v < options_.limit_voltage_v) {
+    mode_ = SupervisorMode::kEmergency;
+    d.recourse = Recourse::kEmergency;
+    d.mode = mode_;
+    return d;
+  }
+  if (mode_ != SupervisorMode::kFollowingPlan) {
+    // Holding for a replan (checks paused), already going home, or done.
+    d.mode = mode_;
+    return d;
+  }
+
+  d.s_b = battery_survival(in.battery_energy_j);
+  d.s_p = plan_survival(in.plan_energy_j);
+  d.s_t = task_survival(in.task_energy_j);
+  d.mode = mode_;
+
+  // 2. Battery.
+  if (below(d.s_b, options_.delta_b)) {
+    mode_ = SupervisorMode::kReturningHome;
+    d.recourse = Recourse::kReturnHome;
+    d.mode = mode_;
+    return d;
+  }
+  if (on_home_leg()) return d;  // nothing left to replan or skip
+  // 3. Plan.
+  if (below(d.s_p, options_.delta_p)) {
+    mode_ = SupervisorMode::kHoldingForReplan;
+    d.recourse = Recourse::kReplan;
+    d.mode = mode_;
+    return d;
+  }
+  // 4. Task: Alg. 1 decides.
+  if (below(d.s_t, options_.delta_t)) {
+    TaskSkipInput skip;
+    skip.task_energy_j = in.task_energy_j;
+    skip.distance_remaining_m = in.distance_remaining_m;
+    skip.trajectory_length_m = in.trajectory_length_m;
+    skip.current_reward = plan_.tasks[current_].reward;
+    for (std::size_t i = current_ + 1; i < plan_.tasks.size(); ++i) {
+      skip.remaining.push_back({plan_.tasks[i].leg.mean_j, plan_.tasks[i].reward});
+    }
+    d.skip = task_skip(skip);
+    if (d.skip->skip) {
+      d.recourse = Recourse::kTaskSkip;
+      d.skipped_task = plan_.tasks[current_].id;
+      record_.skipped.push_back(d.skipped_task);
+      ++current_;
+    }
+  }
+  // 5. Continue.
+  return d;
+}
+
+void Supervisor::leg_completed(double task_energy_j) {
+  if (mode_ == SupervisorMode::kEmergency || mode_ == SupervisorMode::kDone) return;
+  if (mode_ == SupervisorMode::kReturningHome || on_home_leg()) {
+    mode_ = SupervisorMode::kDone;
+    return;
+  }
+  record_.completed.push_back(plan_.tasks[current_].id);
+  record_.completed_energy_j.push_back(task_energy_j);
+  ++current_;
+}
+
+void Supervisor::replan_received(SupervisorPlan plan) {
+  if (mode_ == SupervisorMode::kEmergency || mode_ == SupervisorMode::kDone) return;
+  load(std::move(plan));
+  mode_ = SupervisorMode::kFollowingPlan;
+}
+
+void Supervisor::replan_failed() {
+  if (mode_ == SupervisorMode::kHoldingForReplan) mode_ = SupervisorMode::kReturningHome;
+}
+
+void Supervisor::return_home() {
+  if (mode_ == SupervisorMode::kFollowingPlan || mode_ == SupervisorMode::kHoldingForReplan) {
+    mode_ = SupervisorMode::kReturningHome;
+  }
+}
+
+}  // namespace waverley::agent
