@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace waverley::protocol {
@@ -97,10 +98,13 @@ double JsonReader::number(const Bound& bound) const {
 std::int64_t JsonReader::integer(std::int64_t lo, std::int64_t hi) const {
   const std::string expected =
       "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  // nlohmann stores every non-negative integer literal as unsigned: range-check it both ways.
   if (j_->is_number_unsigned()) {
     const auto u = j_->get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(hi)) fail(expected);
-    return static_cast<std::int64_t>(u);
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) fail(expected);
+    const auto i = static_cast<std::int64_t>(u);
+    if (i < lo || i > hi) fail(expected);
+    return i;
   }
   if (j_->is_number_integer()) {
     const auto i = j_->get<std::int64_t>();

@@ -43,6 +43,20 @@ TEST(JsonReader, IntegerAcceptsWholeFloatsOnly) {
                          ErrorCode::kInvalidField, "/n", "integer >= 0"));
 }
 
+TEST(JsonReader, IntegerChecksBothEndsWhateverTheStorage) {
+  // Parsed literals: 0 and 7 are stored unsigned, -3 signed.
+  const json j =
+      json::parse(R"({"zero": 0, "seven": 7, "minus": -3, "huge": 18446744073709551615})");
+  EXPECT_TRUE(fails_with([&] { JsonReader(j["zero"], "/zero").integer(1, 10); },
+                         ErrorCode::kInvalidField, "/zero", "integer in [1, 10]"));
+  EXPECT_TRUE(fails_with([&] { JsonReader(j["seven"], "/seven").integer(-10, -1); },
+                         ErrorCode::kInvalidField, "/seven", "integer in [-10, -1]"));
+  EXPECT_TRUE(fails_with([&] { JsonReader(j["huge"], "/huge").integer(0, 10); },
+                         ErrorCode::kInvalidField, "/huge"));
+  EXPECT_EQ(JsonReader(j["seven"], "/seven").integer(1, 10), 7);
+  EXPECT_EQ(JsonReader(j["minus"], "/minus").integer(-5, 0), -3);
+}
+
 TEST(ObjectReader, UnknownKeySuggestsClosestKnownKey) {
   const json j = {{"reward", 1}, {"knd", "hold"}};
   ObjectReader o = JsonReader(j, "/tasks/0").object();
