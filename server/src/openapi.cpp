@@ -203,7 +203,10 @@ std::vector<Operation> operations() {
           "replanVehicle", "vehicles", "Replan a vehicle's remaining route",
           "The vehicle reports what it has done (request ℛ) and gets a new plan version "
           "for the rest. Idempotent on request_id: a retried request gets the same answer, "
-          "not a second replan. A plan_version older than the current one gets 409. "
+          "not a second replan. A plan_version older than the version in which this "
+          "vehicle's own route last changed (its route_version) gets 409; other vehicles' "
+          "replans do not make it stale. energy_consumed_j, completed and skipped count "
+          "from the mission start. "
           "Operators and the vehicle token of `vehicle`.",
           kOperator,
           with_errors({{"200", json_response("The new plan version.", ref("ReplanResponse"))}},
