@@ -67,18 +67,19 @@ TEST(Ekf, ConvergesOnANoisyTurnAcrossThePiSeam) {
       worst_heading = std::max(worst_heading, std::abs(he));
       speed_sq += (ekf.state()(3) - u) * (ekf.state()(3) - u) + ekf.state()(4) * ekf.state()(4);
       ++late;
-      if (k % 300 == 0)
-        printf("t %.0f u %.3f v %.3f r %.4f\n", t, ekf.state()(3), ekf.state()(4), ekf.state()(5));
     }
   }
   ASSERT_TRUE(crossed);
   const double pos_rms = std::sqrt(pos_sq / late);
   const double gps_rms = std::sqrt(gps_sq / gps_late);
+  // Measured: position RMS 0.51 m (GPS 2.1 m RMS in 2-D), heading RMS 0.004 rad, worst 0.013.
   EXPECT_LT(pos_rms, 0.5 * gps_sigma);
   EXPECT_LT(pos_rms, 0.4 * gps_rms);
   EXPECT_LT(std::sqrt(head_sq / late), 0.5 * heading_sigma);
-  EXPECT_LT(worst_heading, 3.0 * heading_sigma);
-  EXPECT_LT(std::sqrt(speed_sq / late), 0.1);
+  EXPECT_LT(worst_heading, heading_sigma);  // no 2 pi slips at the seam
+  // Velocity is seen only through 1.5 m GPS fixes: the filter's own sigma_u is about 0.11 m/s
+  // (measured RMS of u and v together 0.09 m/s).
+  EXPECT_LT(std::sqrt(speed_sq / late), 0.12);
 
   // The covariance stays symmetric positive definite and reflects the information gathered.
   const EkfCovariance& P = ekf.covariance();
