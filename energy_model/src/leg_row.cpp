@@ -1,14 +1,11 @@
 #include "waverley/energy_model/leg_row.hpp"
 
+#include "parallel_for.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 namespace waverley::energy {
 namespace {
@@ -63,7 +60,9 @@ LegRow LegRowBuilder::row(protocol::LocalPoint from) const {
 
   // The same arithmetic as ScenarioMatrix's exact path (sum, two-pass moments), so that a row
   // from a node's own position reproduces that node's matrix row bit for bit.
-  auto leg = [&](int j, std::vector<double>& energies) {
+  auto leg = [&](std::size_t leg_index) {
+    const int j = static_cast<int>(leg_index);
+    std::vector<double> energies(count);
     const Trajectory trajectory =
         leg_with_hold(origin, nodes_[static_cast<std::size_t>(j)], trajectory_);
     double sum = 0.0;
@@ -82,26 +81,7 @@ LegRow LegRowBuilder::row(protocol::LocalPoint from) const {
     for (int s = 0; s < scenarios_; ++s) dst[s] = static_cast<float>(energies[s]);
   };
 
-  const int threads = std::clamp(threads_, 1, std::max(1, n));
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex mutex;
-  auto work = [&] {
-    std::vector<double> energies(count);
-    try {
-      for (int j = next++; j < n && !failed; j = next++) leg(j, energies);
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& thread : pool) thread.join();
-  if (error) std::rethrow_exception(error);
+  detail::parallel_for(static_cast<std::size_t>(n), std::clamp(threads_, 1, std::max(1, n)), leg);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -1,6 +1,7 @@
 #include "waverley/energy_model/scenario_matrix.hpp"
 
 #include "heading_power_table.hpp"
+#include "parallel_for.hpp"
 
 #include "waverley/energy_model/leg_energy.hpp"
 #include "waverley/energy_model/normality.hpp"
@@ -62,29 +63,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Runs fn(k) for k in [0, count) on `threads` threads; rethrows the first exception.
-template <typename Fn>
-void parallel_for(std::size_t count, int threads, Fn fn) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex mutex;
-  auto work = [&] {
-    try {
-      for (std::size_t k = next++; k < count && !failed; k = next++) fn(k);
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& thread : pool) thread.join();
-  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -248,7 +226,7 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   threads = std::clamp(threads, 1, std::max(1, n));
   const auto size = static_cast<std::size_t>(n);
   std::vector<Trajectory> trajectories(size * size);
-  parallel_for(size, threads, [&](std::size_t i) {
+  detail::parallel_for(size, threads, [&](std::size_t i) {
     for (std::size_t j = 0; j < size; ++j) {
       if (i != j) trajectories[i * size + j] = leg_with_hold(nodes[i], nodes[j], trajectory);
     }
@@ -269,8 +247,8 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
     if (tables->empty()) {
       tables.reset();
     } else {
-      parallel_for(samples.size(), threads,
-                   [&](std::size_t k) { tables->fill(model, samples[k], k); });
+      detail::parallel_for(samples.size(), threads,
+                           [&](std::size_t k) { tables->fill(model, samples[k], k); });
     }
   }
   if (n > 1) {

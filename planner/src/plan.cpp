@@ -1,5 +1,7 @@
 #include "waverley/planner/plan.hpp"
 
+#include "planner_support.hpp"
+
 #include "waverley/energy_model/mission_matrix.hpp"
 #include "waverley/planner/replan.hpp"
 #include "waverley/protocol/error.hpp"
@@ -17,27 +19,6 @@ namespace waverley::planner {
 namespace {
 
 constexpr double kSameStartM = 0.01;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
-  solver::RiskOptions r;
-  r.alpha = risk.alpha;
-  switch (risk.mode) {
-    case protocol::RiskMode::kExpected:
-      r.mode = solver::RiskMode::kExpected;
-      break;
-    case protocol::RiskMode::kGaussian:
-      r.mode = solver::RiskMode::kGaussian;
-      break;
-    case protocol::RiskMode::kScenarios:
-      r.mode = solver::RiskMode::kScenarios;
-      break;
-  }
-  return r;
-}
 
 struct GroupResult {
   std::vector<VehiclePlan> plans;
@@ -134,7 +115,7 @@ std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
     spec.end = 0;
     problem.vehicles.push_back(spec);
   }
-  const solver::RiskOptions risk = risk_options(mission.planner.risk);
+  const solver::RiskOptions risk = detail::risk_options(mission.planner.risk);
   if (m.scenarios() > 0) {
     problem.scenarios = std::make_shared<const solver::ScenarioMatrix>(
         solver::ScenarioMatrix::View(n, m.scenarios(), m.scenario_row(0, 0), problem.cost, stddev));
@@ -175,7 +156,7 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
   const std::vector<int>& start_node = g.start_node;
   const int first_start = g.first_start;
   const std::shared_ptr<const solver::ScenarioMatrix>& scenarios = problem.scenarios;
-  const solver::RiskOptions risk = risk_options(mission.planner.risk);
+  const solver::RiskOptions risk = detail::risk_options(mission.planner.risk);
   GroupResult out;
   out.timings.matrix_s = m.timings().total_s;
   out.samples = m.samples();
@@ -204,7 +185,7 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
     out.status = solver::StatusName(result.status);
     for (const auto& route : result.routes) routes.push_back(route.nodes);
   }
-  out.timings.solve_s = seconds_since(solve_start);
+  out.timings.solve_s = detail::seconds_since(solve_start);
 
   for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
     const protocol::Vehicle& vehicle = mission.vehicles[g.vehicles[k]];
@@ -445,5 +426,26 @@ nlohmann::json to_json(const Plan& plan) {
             {"normality_rejected_fraction", plan.normality_rejected_fraction}}},
           {"timings", {{"matrix_s", plan.timings.matrix_s}, {"solve_s", plan.timings.solve_s}}}};
 }
+
+namespace detail {
+
+solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
+  solver::RiskOptions r;
+  r.alpha = risk.alpha;
+  switch (risk.mode) {
+    case protocol::RiskMode::kExpected:
+      r.mode = solver::RiskMode::kExpected;
+      break;
+    case protocol::RiskMode::kGaussian:
+      r.mode = solver::RiskMode::kGaussian;
+      break;
+    case protocol::RiskMode::kScenarios:
+      r.mode = solver::RiskMode::kScenarios;
+      break;
+  }
+  return r;
+}
+
+}  // namespace detail
 
 }  // namespace waverley::planner

@@ -1,5 +1,7 @@
 #include "waverley/planner/replan.hpp"
 
+#include "planner_support.hpp"
+
 #include "waverley/protocol/error.hpp"
 #include "waverley/solver/replan.hpp"
 #include "waverley/solver/risk.hpp"
@@ -14,27 +16,6 @@
 
 namespace waverley::planner {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
-  solver::RiskOptions r;
-  r.alpha = risk.alpha;
-  switch (risk.mode) {
-    case protocol::RiskMode::kExpected:
-      r.mode = solver::RiskMode::kExpected;
-      break;
-    case protocol::RiskMode::kGaussian:
-      r.mode = solver::RiskMode::kGaussian;
-      break;
-    case protocol::RiskMode::kScenarios:
-      r.mode = solver::RiskMode::kScenarios;
-      break;
-  }
-  return r;
-}
 
 std::size_t vehicle_index(const protocol::Mission& mission, const std::string& id) {
   for (std::size_t v = 0; v < mission.vehicles.size(); ++v) {
@@ -162,7 +143,7 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     solver_options.time_limit_seconds = out.time_limit_s;
     solver_options.seed = mission.planner.seed;
     solver_options.threads = std::max(1, options.solver_threads);
-    solver_options.risk = risk_options(mission.planner.risk);
+    solver_options.risk = detail::risk_options(mission.planner.risk);
     solver::ReplanResult result;
     try {
       result = solver::Replan(g.problem, routes, r, solver_options);
@@ -172,7 +153,7 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     out.status = solver::StatusName(result.result.status);
     route = result.route_original;
   }
-  out.solve_s = seconds_since(solve_start);
+  out.solve_s = detail::seconds_since(solve_start);
   if (route.size() < 2) {
     // Not even the way home fits: go home anyway.
     route = {from, 0};
@@ -227,7 +208,7 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   } else {
     plan.p_exceed_scenarios = std::numeric_limits<double>::quiet_NaN();
   }
-  out.total_s = seconds_since(start);
+  out.total_s = detail::seconds_since(start);
   return out;
 }
 

@@ -3,6 +3,8 @@
 #include "context.hpp"
 #include "waverley/server/error_json.hpp"
 
+#include <sys/socket.h>
+
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -157,6 +159,7 @@ struct Server::Impl {
   std::thread thread;
   int port = 0;
   std::atomic<int> in_flight{0};
+  socket_t listening = INVALID_SOCKET;
 
   void setup() {
     httplib::Server& http = ctx.http;
@@ -212,9 +215,19 @@ struct Server::Impl {
       throw Error(ErrorCode::kNotFound, "no web directory " + ctx.config.web_dir, "--web");
     }
 
+    // httplib's listen backlog is compiled into Debian's library at 5: 16 vehicles and an
+    // operator page reconnecting at once overflow it, and every dropped SYN costs the client
+    // a 1 s retransmit. The listening socket is captured here and its backlog raised below.
+    http.set_socket_options([this](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+      listening = sock;
+    });
     const ServerConfig& c = ctx.config;
     port = c.port == 0 ? http.bind_to_any_port(c.host)
                        : (http.bind_to_port(c.host, c.port) ? c.port : -1);
+    // A second listen() on a listening socket only changes its backlog (POSIX, Linux).
+    if (port > 0 && listening != INVALID_SOCKET) ::listen(listening, SOMAXCONN);
     if (port <= 0) {
       throw Error(ErrorCode::kInternal,
                   "cannot listen on " + c.host + ":" + std::to_string(c.port));
