@@ -2,6 +2,15 @@
 
 namespace waverley::server {
 
+// Microseconds since the epoch are about 1.8e15: exact in a JavaScript number (< 2^53) for
+// centuries, and ahead of any id an earlier process gave unless it published a million events
+// a second.
+EventBus::EventBus(std::size_t window_per_mission)
+    : window_(window_per_mission),
+      next_id_(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                              std::chrono::system_clock::now().time_since_epoch())
+                                              .count())) {}
+
 std::uint64_t EventBus::publish(const std::string& mission, const std::string& type,
                                 nlohmann::json data) {
   std::uint64_t id = 0;

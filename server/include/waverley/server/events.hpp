@@ -1,7 +1,8 @@
 // Mission events for live subscribers (the operator page's server-sent events): status and plan
 // changes, replans, vehicle events. Kept in memory per mission, a bounded window of the latest
-// ones, each with an id increasing across the server's life so that a client reconnecting with
-// Last-Event-ID gets what it missed while the window still holds it. What must survive a
+// ones, each with an id that keeps increasing across restarts (it starts from the wall clock in
+// microseconds), so that a client reconnecting with Last-Event-ID gets what it missed while the
+// window still holds it, and after a restart everything the new process has. What must survive a
 // restart (plans, replans, telemetry) is in the store; events only announce it.
 #pragma once
 
@@ -27,7 +28,7 @@ struct Event {
 
 class EventBus {
  public:
-  explicit EventBus(std::size_t window_per_mission = 1000) : window_(window_per_mission) {}
+  explicit EventBus(std::size_t window_per_mission = 1000);
 
   // Thread-safe; returns the event's id.
   std::uint64_t publish(const std::string& mission, const std::string& type, nlohmann::json data);
@@ -46,7 +47,7 @@ class EventBus {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, std::deque<Event>> events_;
-  std::uint64_t next_id_ = 1;
+  std::uint64_t next_id_;
   bool closed_ = false;
 };
 
