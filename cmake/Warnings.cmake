@@ -14,4 +14,10 @@ if(WAVERLEY_SANITIZE)
   target_compile_options(waverley_flags INTERFACE -fsanitize=address,undefined
                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(waverley_flags INTERFACE -fsanitize=address,undefined)
+  # With the sanitizers' instrumentation GCC 12 reports false -Wmaybe-uninitialized inside
+  # libstdc++'s std::function as used by std::regex (the GCC manual warns that sanitizers make
+  # this warning unreliable); the Release build keeps it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(waverley_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
