@@ -14,10 +14,14 @@ if(WAVERLEY_SANITIZE)
   target_compile_options(waverley_flags INTERFACE -fsanitize=address,undefined
                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(waverley_flags INTERFACE -fsanitize=address,undefined)
-  # With the sanitizers' instrumentation GCC 12 reports false -Wmaybe-uninitialized inside
-  # libstdc++'s std::function as used by std::regex (the GCC manual warns that sanitizers make
-  # this warning unreliable); the Release build keeps it.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(waverley_flags INTERFACE -Wno-maybe-uninitialized)
-  endif()
 endif()
+
+# With the sanitizers' instrumentation GCC 12 reports false -Wmaybe-uninitialized inside
+# libstdc++'s std::function as std::regex uses it (the GCC manual warns that sanitizers make this
+# warning unreliable). For the targets that use std::regex, in sanitizer builds only; the Release
+# build keeps the warning everywhere.
+function(waverley_regex_sanitizer_workaround target)
+  if(WAVERLEY_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
+endfunction()

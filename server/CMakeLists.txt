@@ -12,5 +12,7 @@ target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisat
                       waverley_protocol PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
                       PRIVATE waverley_flags)
 
+waverley_regex_sanitizer_workaround(waverley_server)
+
 add_executable(waverley-server main.cpp)
 target_link_libraries(waverley-server PRIVATE waverley_server CLI11::CLI11 waverley_flags)
