@@ -43,7 +43,7 @@ nlohmann::json parse_body_json(const std::string& body) {
   return j;
 }
 
-protocol::Mission parse_mission_body(const std::string& body) {
+protocol::Mission parse_mission_document(const nlohmann::json& document) {
   protocol::MissionParseOptions options;
   const auto presets = protocol::vessel_preset_names();
   const auto builtin = protocol::default_vessel_resolver(".");
@@ -57,15 +57,43 @@ protocol::Mission parse_mission_body(const std::string& body) {
     }
     return builtin(ref);
   };
-  return protocol::parse_mission(parse_body_json(body), options);
+  return protocol::parse_mission(document, options);
+}
+
+protocol::Mission parse_mission_body(const std::string& body) {
+  return parse_mission_document(parse_body_json(body));
+}
+
+namespace {
+
+[[noreturn]] void over(const std::string& field, const std::string& what, double limit) {
+  std::ostringstream msg;
+  msg << what << " over the server's limit of " << limit;
+  throw Error(ErrorCode::kTooLarge, msg.str(), field);
+}
+
+}  // namespace
+
+protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits) {
+  const nlohmann::json document = parse_body_json(body);
+  const bool geojson = document.contains("features");
+  const auto count = [&](const char* key) {
+    const auto it = document.find(key);
+    return it != document.end() && it->is_array() ? it->size() : std::size_t{0};
+  };
+  // A GeoJSON mission's features are its tasks and the home.
+  if (count(geojson ? "features" : "tasks") > limits.max_tasks + (geojson ? 1 : 0)) {
+    over(geojson ? "/features" : "/tasks", "task count", static_cast<double>(limits.max_tasks));
+  }
+  if (count("vehicles") > limits.max_vehicles) {
+    over("/vehicles", "vehicle count", static_cast<double>(limits.max_vehicles));
+  }
+  protocol::Mission mission = parse_mission_document(document);
+  check_limits(mission, geojson, limits);
+  return mission;
 }
 
 void check_limits(const protocol::Mission& m, bool geojson, const MissionLimits& limits) {
-  const auto over = [](const std::string& field, const std::string& what, double limit) {
-    std::ostringstream msg;
-    msg << what << " over the server's limit of " << limit;
-    throw Error(ErrorCode::kTooLarge, msg.str(), field);
-  };
   if (m.tasks.size() > limits.max_tasks) {
     over(geojson ? "/features" : "/tasks", "task count", static_cast<double>(limits.max_tasks));
   }
@@ -109,25 +137,8 @@ void MissionService::stop() {
 }
 
 std::string MissionService::create(const std::string& body) {
-  // Throws the 400 (or 413) before anything is stored; array sizes first, so that 100,000
-  // tasks are refused before they are parsed one by one.
-  const nlohmann::json document = parse_body_json(body);
-  const bool geojson = document.contains("features");
-  const auto count = [&](const char* key) {
-    const auto it = document.find(key);
-    return it != document.end() && it->is_array() ? it->size() : std::size_t{0};
-  };
-  if (count(geojson ? "features" : "tasks") > limits_.max_tasks + 1) {  // + the home feature
-    throw Error(ErrorCode::kTooLarge,
-                "task count over the server's limit of " + std::to_string(limits_.max_tasks),
-                geojson ? "/features" : "/tasks");
-  }
-  if (count("vehicles") > limits_.max_vehicles) {
-    throw Error(ErrorCode::kTooLarge,
-                "vehicle count over the server's limit of " + std::to_string(limits_.max_vehicles),
-                "/vehicles");
-  }
-  check_limits(parse_mission_body(body), geojson, limits_);
+  // Throws the 400 (or 413) before anything is stored.
+  parse_limited_mission(body, limits_);
   MissionRecord m{new_mission_id(), body, "queued", "", unix_now()};
   store_.insert_mission(m);
   if (!enqueue(m.id, body)) {

@@ -1,10 +1,10 @@
 // Plan exports: GeoJSON of the whole plan and a QGroundControl .plan per vehicle. The
 // conversions are pure (plan_export.hpp); here only access, version choice and lookups.
 #include "context.hpp"
-#include "sqlite.hpp"
 #include "waverley/server/plan_export.hpp"
 
 #include <charconv>
+#include <limits>
 
 namespace waverley::server {
 namespace {
@@ -22,15 +22,14 @@ PlanRecord plan_to_export(ServerContext& ctx, const httplib::Request& req, const
   if (r.ec != std::errc() || r.ptr != text.data() + text.size() || version < 1) {
     throw Error(ErrorCode::kInvalidField, "version: expected a plan version >= 1", "?version");
   }
-  Database& db = ctx.store.database();
-  std::lock_guard lock(db.mutex());
-  Statement s(db, "SELECT json FROM plans WHERE mission_id = ? AND version = ?");
-  s.bind(1, id).bind(2, version);
-  if (!s.step()) {
+  auto plan = version <= std::numeric_limits<int>::max()
+                  ? ctx.store.plan(id, static_cast<int>(version))
+                  : std::nullopt;
+  if (!plan) {
     throw Error(ErrorCode::kNotFound,
                 "mission " + id + " has no plan version " + std::to_string(version), "?version");
   }
-  return {static_cast<int>(version), s.text(0)};
+  return *plan;
 }
 
 protocol::Mission stored_mission(ServerContext& ctx, const std::string& id) {

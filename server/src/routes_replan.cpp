@@ -42,8 +42,7 @@ std::vector<std::string> task_list(protocol::ObjectReader& o, const char* key,
   return out;
 }
 
-ReplanBody parse_replan_body(const std::string& text, const protocol::Mission& mission) {
-  const nlohmann::json j = parse_body_json(text);
+ReplanBody parse_replan_body(const nlohmann::json& j, const protocol::Mission& mission) {
   const protocol::JsonReader root(j, "");
   protocol::ObjectReader o = root.object();
   ReplanBody b;
@@ -136,8 +135,9 @@ class ReplanService {
                      [&](const protocol::Vehicle& v) { return v.id == vehicle; })) {
       throw Error(ErrorCode::kNotFound, "mission " + id + " has no vehicle " + vehicle);
     }
-    ReplanBody body = parse_replan_body(req.body, *mission);
-    const std::string canonical = parse_body_json(req.body).dump();
+    const nlohmann::json document = parse_body_json(req.body);
+    ReplanBody body = parse_replan_body(document, *mission);
+    const std::string canonical = document.dump();
 
     const std::shared_ptr<std::mutex> lock_ptr = cache.mission_lock(id);
     std::lock_guard lock(*lock_ptr);

@@ -127,10 +127,7 @@ void add_tool_routes(ServerContext& ctx) {
             [&ctx, slots](const httplib::Request& req, httplib::Response& res) {
               if (!ctx.require_operator(req, res)) return;
               // Everything is validated before a slot is taken.
-              const nlohmann::json doc = parse_body_json(req.body);
-              const bool geojson = doc.is_object() && doc.contains("features");
-              protocol::Mission mission = parse_mission_body(req.body);
-              check_limits(mission, geojson, ctx.config.limits);
+              protocol::Mission mission = parse_limited_mission(req.body, ctx.config.limits);
               if (mission.vehicles.empty()) {
                 throw Error(ErrorCode::kInvalidField, "expected at least one vehicle", "/vehicles");
               }

@@ -81,4 +81,12 @@ std::optional<PlanRecord> Store::latest_plan(const std::string& mission_id) {
   return PlanRecord{static_cast<int>(s.integer(0)), s.text(1)};
 }
 
+std::optional<PlanRecord> Store::plan(const std::string& mission_id, int version) {
+  std::lock_guard lock(db_->mutex());
+  Statement s(*db_, "SELECT json FROM plans WHERE mission_id = ? AND version = ?");
+  s.bind(1, mission_id).bind(2, static_cast<std::int64_t>(version));
+  if (!s.step()) return std::nullopt;
+  return PlanRecord{version, s.text(0)};
+}
+
 }  // namespace waverley::server

@@ -32,6 +32,11 @@ struct MissionLimits {
 // Throws Error(kTooLarge) naming the field over a limit.
 void check_limits(const protocol::Mission& mission, bool geojson, const MissionLimits& limits);
 
+// The body parsed once and checked against `limits`: the task and vehicle counts on the raw
+// document first (so that 100,000 tasks are refused before they are parsed one by one), then
+// the parsed mission. Throws the 400 / 404 / 413.
+protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits);
+
 struct MissionStatus {
   MissionRecord record;
   double progress = 0.0;  // 0-1; 1 once ready
@@ -92,6 +97,7 @@ class MissionService {
 // built-in presets or inline objects; file paths are refused because a request must not make
 // the server read arbitrary files.
 nlohmann::json parse_body_json(const std::string& body);
+protocol::Mission parse_mission_document(const nlohmann::json& document);
 protocol::Mission parse_mission_body(const std::string& body);
 
 }  // namespace waverley::server

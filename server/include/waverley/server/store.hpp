@@ -44,6 +44,7 @@ class Store {
   // Stores the next plan version for the mission and returns its number.
   int add_plan(const std::string& mission_id, const std::string& json);
   std::optional<PlanRecord> latest_plan(const std::string& mission_id);
+  std::optional<PlanRecord> plan(const std::string& mission_id, int version);
 
   Database& database() { return *db_; }
 
