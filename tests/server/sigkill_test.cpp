@@ -9,13 +9,9 @@ namespace {
 
 TEST(ServerSigkill, RestartServesEverythingAcknowledged) {
   TempDb db;
-  const auto [pid, port] = fork_server(db.path());
-  ChildGuard guard{pid};
-  ASSERT_GT(pid, 0);
-  ASSERT_GT(port, 0);
-  httplib::Client cli("127.0.0.1", port);
-  cli.set_bearer_token_auth(kOperatorToken.c_str());
-  cli.set_read_timeout(30, 0);
+  ForkedServer child(db.path());
+  ASSERT_TRUE(child.started());
+  httplib::Client cli = child.client();
 
   auto first = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
   ASSERT_TRUE(first);
@@ -30,11 +26,7 @@ TEST(ServerSigkill, RestartServesEverythingAcknowledged) {
   ASSERT_EQ(second->status, 201);
   const std::string pending = body_json(second)["id"];
 
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int wstatus = 0;
-  ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
-  guard.pid = -1;
-  EXPECT_TRUE(WIFSIGNALED(wstatus));
+  ASSERT_TRUE(child.kill_hard());
 
   TestServer again(db.path());
   auto plan = again.client().Get("/v1/missions/" + planned + "/plan");

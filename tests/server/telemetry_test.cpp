@@ -339,13 +339,9 @@ TEST_F(Telemetry, EventsAnnounceNewSamplesOnly) {
 
 TEST(TelemetrySigkill, AcknowledgedSamplesSurviveARestart) {
   TempDb db;
-  const auto [pid, port] = fork_server(db.path());
-  ChildGuard guard{pid};
-  ASSERT_GT(pid, 0);
-  ASSERT_GT(port, 0);
-  httplib::Client cli("127.0.0.1", port);
-  cli.set_bearer_token_auth(kOperatorToken.c_str());
-  cli.set_read_timeout(30, 0);
+  ForkedServer child(db.path());
+  ASSERT_TRUE(child.started());
+  httplib::Client cli = child.client();
   const std::string id = create_mission(cli);
   std::size_t acknowledged = 0;
   for (int b = 0; b < 5; ++b) {
@@ -356,11 +352,7 @@ TEST(TelemetrySigkill, AcknowledgedSamplesSurviveARestart) {
   }
   ASSERT_EQ(acknowledged, 250u);
 
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int wstatus = 0;
-  ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
-  guard.pid = -1;
-  EXPECT_TRUE(WIFSIGNALED(wstatus));
+  ASSERT_TRUE(child.kill_hard());
 
   TestServer again(db.path());
   auto got = again.client().Get(telemetry_path(id) + "?limit=10000");

@@ -18,6 +18,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <tuple>
 
 namespace waverley::server::testing {
 
@@ -139,15 +140,39 @@ inline std::pair<pid_t, int> fork_server(const std::string& db) {
   return {pid, port};
 }
 
-// Kills the child however the test ends, so a failed assertion leaves no stray server.
-struct ChildGuard {
-  pid_t pid;
-  ~ChildGuard() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
+// A server in a forked child (fork_server) and a client for it. kill_hard() is the test's
+// SIGKILL; the destructor kills it too, so a failed assertion leaves no stray server.
+class ForkedServer {
+ public:
+  explicit ForkedServer(const std::string& db) { std::tie(pid_, port_) = fork_server(db); }
+  ~ForkedServer() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
     }
   }
+  ForkedServer(const ForkedServer&) = delete;
+  ForkedServer& operator=(const ForkedServer&) = delete;
+
+  bool started() const { return pid_ > 0 && port_ > 0; }
+  httplib::Client client() const {
+    httplib::Client cli("127.0.0.1", port_);
+    cli.set_bearer_token_auth(kOperatorToken.c_str());
+    cli.set_read_timeout(30, 0);
+    return cli;
+  }
+  // SIGKILL and reap; true when the child was there and died of that signal.
+  bool kill_hard() {
+    if (pid_ <= 0 || kill(pid_, SIGKILL) != 0) return false;
+    int status = 0;
+    const bool reaped = waitpid(pid_, &status, 0) == pid_;
+    pid_ = -1;
+    return reaped && WIFSIGNALED(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int port_ = 0;
 };
 
 }  // namespace waverley::server::testing
