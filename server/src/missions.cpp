@@ -6,6 +6,8 @@
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/server/error_json.hpp"
 
+#include "array_counts.hpp"
+
 #include <algorithm>
 #include <iomanip>
 #include <random>
@@ -75,21 +77,19 @@ namespace {
 }  // namespace
 
 protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits) {
+  // Counted on the raw text first: 100,000 tasks are refused after reading 501 of them, not after
+  // building a document of all of them. A GeoJSON mission's features are its tasks and the home.
+  if (const auto key = first_array_over_limit(body, {{"tasks", limits.max_tasks},
+                                                     {"features", limits.max_tasks + 1},
+                                                     {"vehicles", limits.max_vehicles}})) {
+    if (*key == "vehicles") {
+      over("/vehicles", "vehicle count", static_cast<double>(limits.max_vehicles));
+    }
+    over("/" + *key, "task count", static_cast<double>(limits.max_tasks));
+  }
   const nlohmann::json document = parse_body_json(body);
-  const bool geojson = document.contains("features");
-  const auto count = [&](const char* key) {
-    const auto it = document.find(key);
-    return it != document.end() && it->is_array() ? it->size() : std::size_t{0};
-  };
-  // A GeoJSON mission's features are its tasks and the home.
-  if (count(geojson ? "features" : "tasks") > limits.max_tasks + (geojson ? 1 : 0)) {
-    over(geojson ? "/features" : "/tasks", "task count", static_cast<double>(limits.max_tasks));
-  }
-  if (count("vehicles") > limits.max_vehicles) {
-    over("/vehicles", "vehicle count", static_cast<double>(limits.max_vehicles));
-  }
   protocol::Mission mission = parse_mission_document(document);
-  check_limits(mission, geojson, limits);
+  check_limits(mission, document.contains("features"), limits);
   return mission;
 }
 

@@ -121,6 +121,14 @@ TEST(ServerBadInput, EachRowIsAClear4xxAndTheServerKeepsServing) {
        "parse_error", ""},
       {"10 MB body", std::string(10000000, ' '), 413, "too_large", ""},
       {"100,000 tasks", many_tasks(100000), 413, "too_large", "/tasks"},
+      {"too many features", with([](auto& m) {
+         for (int i = 0; i < 600; ++i) m["features"].push_back(m["features"][1]);
+       }),
+       413, "too_large", "/features"},
+      {"too many vehicles", with([](auto& m) {
+         for (int i = 0; i < 20; ++i) m["vehicles"].push_back(m["vehicles"][0]);
+       }),
+       413, "too_large", "/vehicles"},
   };
   for (const BadInput& row : table) {
     SCOPED_TRACE(row.name);
