@@ -35,6 +35,7 @@ add_subdirectory(energy_model)
 add_subdirectory(solver)
 add_subdirectory(planner)
 add_subdirectory(vehicle_agent)
+add_subdirectory(simulation)
 add_subdirectory(server)
 add_subdirectory(cli)
 

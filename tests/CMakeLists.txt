@@ -33,6 +33,7 @@ waverley_test_suite(planner_tests planner waverley_planner)
 waverley_test_suite(cli_tests cli waverley_protocol)
 waverley_test_suite(server_tests server waverley_server)
 waverley_test_suite(agent_tests agent waverley_agent)
+waverley_test_suite(simulation_tests simulation waverley_sim)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)

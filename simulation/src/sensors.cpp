@@ -1,0 +1,91 @@
+#include "waverley/simulation/sensors.hpp"
+
+#include "waverley/energy_model/dynamics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace waverley::simulation {
+namespace {
+
+bool fail(std::string* error, std::string message) {
+  if (error != nullptr) *error = std::move(message);
+  return false;
+}
+
+}  // namespace
+
+bool SensorOptions::IsValid(std::string* error) const {
+  const std::pair<const char*, int> rates[] = {{"sensors.gps_rate_hz", gps_rate_hz},
+                                               {"sensors.imu_rate_hz", imu_rate_hz},
+                                               {"sensors.power_rate_hz", power_rate_hz}};
+  for (const auto& [name, rate] : rates) {
+    if (rate <= 0) return fail(error, std::string(name) + " must be > 0");
+  }
+  const std::pair<const char*, double> sigmas[] = {{"sensors.gps_std_m", gps_std_m},
+                                                   {"sensors.heading_std_rad", heading_std_rad},
+                                                   {"sensors.yaw_rate_std_rps", yaw_rate_std_rps},
+                                                   {"sensors.accel_std_mps2", accel_std_mps2},
+                                                   {"sensors.voltage_std_v", voltage_std_v},
+                                                   {"sensors.current_std_a", current_std_a},
+                                                   {"sensors.noise_scale", noise_scale}};
+  for (const auto& [name, sigma] : sigmas) {
+    if (!(std::isfinite(sigma) && sigma >= 0.0)) {
+      return fail(error, std::string(name) + " must be finite and >= 0");
+    }
+  }
+  if (!std::isfinite(heading_bias_rad))
+    return fail(error, "sensors.heading_bias_rad must be finite");
+  if (std::isnan(heading_bias_start_s)) return fail(error, "sensors.heading_bias_start_s is NaN");
+  return true;
+}
+
+SensorSuite::SensorSuite(const SensorOptions& options, int steps_per_second, std::uint64_t seed,
+                         std::uint64_t stream)
+    : options_(options), scale_(options.noise_scale), rng_(seed, stream) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("SensorSuite: " + why);
+  for (int rate : {options.gps_rate_hz, options.imu_rate_hz, options.power_rate_hz}) {
+    if (steps_per_second <= 0 || steps_per_second % rate != 0) {
+      throw std::invalid_argument("SensorSuite: steps_per_second must be a multiple of every rate");
+    }
+  }
+  gps_every_ = steps_per_second / options.gps_rate_hz;
+  imu_every_ = steps_per_second / options.imu_rate_hz;
+  power_every_ = steps_per_second / options.power_rate_hz;
+}
+
+agent::GpsFix SensorSuite::gps(std::int64_t step, const SensorTruth& truth) {
+  agent::GpsFix fix;
+  fix.t_s = static_cast<double>(step / gps_every_) / options_.gps_rate_hz;
+  const double sigma = scale_ * options_.gps_std_m;
+  fix.position_m = {truth.eta[0] + noise(sigma), truth.eta[1] + noise(sigma)};
+  return fix;
+}
+
+agent::ImuSample SensorSuite::imu(std::int64_t step, const SensorTruth& truth) {
+  agent::ImuSample s;
+  s.t_s = static_cast<double>(step / imu_every_) / options_.imu_rate_hz;
+  const double bias = s.t_s >= options_.heading_bias_start_s ? options_.heading_bias_rad : 0.0;
+  s.heading_rad =
+      energy::wrap_angle(truth.eta[2] + bias + noise(scale_ * options_.heading_std_rad));
+  s.yaw_rate_rps = truth.nu[2] + noise(scale_ * options_.yaw_rate_std_rps);
+  // Specific force in the body frame: the rate of the body velocity plus the transport term.
+  const double u = truth.nu[0], v = truth.nu[1], r = truth.nu[2];
+  const double sigma = scale_ * options_.accel_std_mps2;
+  const double ax = truth.nu_dot[0] - r * v + noise(sigma);
+  const double ay = truth.nu_dot[1] + r * u + noise(sigma);
+  s.accel_mps2 = {ax, ay};
+  return s;
+}
+
+agent::PowerSample SensorSuite::power(std::int64_t step, const SensorTruth& truth) {
+  agent::PowerSample s;
+  s.t_s = static_cast<double>(step / power_every_) / options_.power_rate_hz;
+  s.voltage_v = truth.voltage_v + noise(scale_ * options_.voltage_std_v);
+  s.current_a = truth.current_a + noise(scale_ * options_.current_std_a);
+  return s;
+}
+
+}  // namespace waverley::simulation

@@ -1,0 +1,98 @@
+#include "waverley/simulation/thrusters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "waverley/energy_model/power_curve.hpp"
+
+namespace waverley::simulation {
+
+double thrust_from_duty(const protocol::Thruster& thruster, double duty) {
+  const protocol::CommandMap& map = thruster.command;
+  if (duty == 0.0 || !std::isfinite(duty)) return 0.0;
+  const double command = std::min(std::abs(duty), 1.0) * map.full_scale;
+  if (command < map.dead_band) return 0.0;
+  double magnitude = 0.0;
+  switch (map.law) {
+    case protocol::CommandLaw::kLinear:
+      magnitude = map.k1 > 0.0 ? std::max(0.0, (command - map.k0) / map.k1) : 0.0;
+      break;
+    case protocol::CommandLaw::kSquareRoot: {
+      const double k = duty > 0.0 ? map.k1 : map.k1_reverse;
+      magnitude = k > 0.0 ? k * command * command : 0.0;
+      break;
+    }
+  }
+  return std::clamp(std::copysign(magnitude, duty), thruster.f_min_n, thruster.f_max_n);
+}
+
+ThrusterBank::ThrusterBank(const protocol::Vessel& vessel, double step_s)
+    : thrusters_(vessel.thrusters),
+      t_autopilot_(energy::ThrusterSet(vessel, energy::AllocationMode::kAutopilot).configuration()),
+      t_dp_(energy::ThrusterSet(vessel, energy::AllocationMode::kDynamicPositioning)
+                .configuration()) {
+  const int n = size();
+  decay_.setZero(n);
+  mean_gain_.setZero(n);
+  commanded_.setZero(n);
+  thrust_.setZero(n);
+  mean_.setZero(n);
+  for (int i = 0; i < n; ++i) {
+    const double tau = thrusters_[static_cast<std::size_t>(i)].time_constant_s;
+    if (tau > 0.0) {
+      // f(t) = fc + (f0 - fc) e^(-t/tau): exact at the step's end and in its mean.
+      decay_(i) = std::exp(-step_s / tau);
+      mean_gain_(i) = tau / step_s * (1.0 - decay_(i));
+    }
+  }
+}
+
+void ThrusterBank::command(energy::AllocationMode mode, const std::vector<double>& duty) {
+  if (off_) return;
+  const int n = size();
+  if (!duty.empty() && static_cast<int>(duty.size()) != n) {
+    throw std::invalid_argument("ThrusterBank: " + std::to_string(duty.size()) + " duties for " +
+                                std::to_string(n) + " thrusters");
+  }
+  for (double d : duty) {
+    if (!std::isfinite(d)) throw std::invalid_argument("ThrusterBank: non-finite duty");
+  }
+  mode_ = mode;
+  for (int i = 0; i < n; ++i) {
+    commanded_(i) = duty.empty() ? 0.0
+                                 : thrust_from_duty(thrusters_[static_cast<std::size_t>(i)],
+                                                    duty[static_cast<std::size_t>(i)]);
+  }
+}
+
+void ThrusterBank::power_off() {
+  // The ESCs cut the motors: no spin-down thrust worth modelling.
+  off_ = true;
+  commanded_.setZero();
+  thrust_.setZero();
+  mean_.setZero();
+}
+
+void ThrusterBank::step() {
+  for (int i = 0; i < size(); ++i) {
+    const double delta = thrust_(i) - commanded_(i);
+    mean_(i) = commanded_(i) + delta * mean_gain_(i);
+    thrust_(i) = commanded_(i) + delta * decay_(i);
+  }
+}
+
+Eigen::Vector3d ThrusterBank::body_force() const {
+  return (mode_ == energy::AllocationMode::kAutopilot ? t_autopilot_ : t_dp_) * mean_;
+}
+
+double ThrusterBank::electrical_power_w(double power_scale) const {
+  double sum = 0.0;
+  for (int i = 0; i < size(); ++i) {
+    sum += energy::thruster_power_w(thrusters_[static_cast<std::size_t>(i)].power, mean_(i));
+  }
+  return sum * power_scale;
+}
+
+}  // namespace waverley::simulation

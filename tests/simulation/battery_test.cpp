@@ -1,0 +1,135 @@
+#include "waverley/simulation/battery.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace waverley::simulation {
+namespace {
+
+constexpr double kCapacity = 302400.0;  // the trial ASV's 12 V 7 Ah SLA
+
+TEST(SlaCurve, FullToTenPercentWithAKneeTowardsEmpty) {
+  EXPECT_DOUBLE_EQ(sla_open_circuit_voltage_v(1.0), 12.8);
+  EXPECT_DOUBLE_EQ(sla_open_circuit_voltage_v(0.1), 11.8);
+  EXPECT_DOUBLE_EQ(sla_open_circuit_voltage_v(0.0), 10.5);
+  EXPECT_DOUBLE_EQ(sla_open_circuit_voltage_v(2.0), 12.8);  // clamped
+  double previous = 0.0;
+  for (int k = 0; k <= 100; ++k) {
+    const double v = sla_open_circuit_voltage_v(k / 100.0);
+    EXPECT_GT(v, previous) << k;
+    previous = v;
+  }
+  // The knee: the slope below 10 % is far steeper than in the middle of the range.
+  const double slope_low =
+      (sla_open_circuit_voltage_v(0.1) - sla_open_circuit_voltage_v(0.0)) / 0.1;
+  const double slope_mid =
+      (sla_open_circuit_voltage_v(0.6) - sla_open_circuit_voltage_v(0.4)) / 0.2;
+  EXPECT_GT(slope_low, 5.0 * slope_mid);
+}
+
+TEST(Battery, TerminalVoltageFallsWithLoad) {
+  Battery battery(kCapacity, 12.0);
+  double previous = battery.open_circuit_voltage_v();
+  EXPECT_DOUBLE_EQ(battery.terminal_voltage_v(), 12.8);  // at rest
+  for (double p : {25.0, 100.0, 300.0, 600.0}) {
+    const Battery::OperatingPoint op = battery.operating_point(p);
+    ASSERT_TRUE(op.feasible) << p;
+    EXPECT_LT(op.voltage_v, previous) << p;
+    // P = V I and V = V_oc - I R.
+    EXPECT_NEAR(op.voltage_v * op.current_a, p, 1e-9);
+    EXPECT_NEAR(op.voltage_v, 12.8 - 0.05 * op.current_a, 1e-12);
+    previous = op.voltage_v;
+  }
+  // The physical root: above half the open-circuit voltage.
+  EXPECT_GT(battery.operating_point(800.0).voltage_v, 6.4);
+}
+
+TEST(Battery, TerminalVoltageFallsWithStateOfCharge) {
+  Battery battery(kCapacity, 12.0);
+  double previous = 1e9;
+  for (int k = 0; k < 9; ++k) {
+    battery.draw(100.0, 0.1 * kCapacity / 100.0);  // 10 % of the capacity each
+    EXPECT_NEAR(battery.state_of_charge(), 1.0 - 0.1 * (k + 1), 1e-9);
+    EXPECT_LT(battery.terminal_voltage_v(), previous);
+    previous = battery.terminal_voltage_v();
+  }
+  EXPECT_FALSE(battery.depleted());
+}
+
+TEST(Battery, EnergyDrawnIsTheIntegralOfTerminalPower) {
+  Battery battery(kCapacity, 12.0);
+  double integral = 0.0;
+  const double dt = 1.0 / 120.0;
+  for (int k = 0; k < 12000; ++k) {
+    const double p = 60.0 + 40.0 * std::sin(0.01 * k);
+    ASSERT_TRUE(battery.draw(p, dt));
+    integral += p * dt;
+  }
+  EXPECT_NEAR(battery.energy_used_j(), integral, 1e-9 * integral);
+  EXPECT_NEAR(battery.state_of_charge(), 1.0 - integral / kCapacity, 1e-12);
+}
+
+TEST(Battery, InitialStateOfChargeAndNominalVoltageScale) {
+  BatteryOptions o;
+  o.initial_state_of_charge = 0.5;
+  Battery battery(1e6, 24.0, o);
+  EXPECT_DOUBLE_EQ(battery.open_circuit_voltage_v(), 2.0 * 12.22);
+  EXPECT_DOUBLE_EQ(battery.state_of_charge(), 0.5);
+}
+
+TEST(Battery, DepletedWhenTheChargeIsGone) {
+  BatteryOptions o;
+  o.initial_state_of_charge = 0.01;  // 3,024 J left
+  Battery battery(kCapacity, 12.0, o);
+  int steps = 0;
+  while (!battery.depleted() && steps < 100000) {
+    battery.draw(100.0, 0.1);
+    ++steps;
+  }
+  EXPECT_TRUE(battery.depleted());
+  EXPECT_NEAR(steps * 10.0, 3024.0, 10.0);
+  EXPECT_EQ(battery.state_of_charge(), 0.0);
+  EXPECT_EQ(battery.terminal_voltage_v(), 0.0);
+  EXPECT_EQ(battery.current_a(), 0.0);
+  EXPECT_FALSE(battery.draw(10.0, 0.1));  // latched
+}
+
+TEST(Battery, VoltageCollapsesAboveTheMaximumPower) {
+  Battery battery(kCapacity, 12.0);
+  const double p_max = 12.8 * 12.8 / (4.0 * 0.05);
+  EXPECT_NEAR(battery.max_power_w(), p_max, 1e-9);
+  EXPECT_TRUE(battery.operating_point(0.99 * p_max).feasible);
+  EXPECT_FALSE(battery.operating_point(1.01 * p_max).feasible);
+  EXPECT_FALSE(battery.draw(1.01 * p_max, 0.01));
+  EXPECT_TRUE(battery.depleted());
+  EXPECT_EQ(battery.energy_used_j(), 0.0);
+}
+
+TEST(Battery, NoResistanceMeansNoSag) {
+  BatteryOptions o;
+  o.internal_resistance_ohm = 0.0;
+  Battery battery(kCapacity, 12.0, o);
+  const Battery::OperatingPoint op = battery.operating_point(1000.0);
+  EXPECT_TRUE(op.feasible);
+  EXPECT_DOUBLE_EQ(op.voltage_v, 12.8);
+  EXPECT_DOUBLE_EQ(op.current_a, 1000.0 / 12.8);
+}
+
+TEST(BatteryOptions, IsValidNamesTheBadField) {
+  std::string why;
+  BatteryOptions o;
+  EXPECT_TRUE(o.IsValid(&why));
+  o.initial_state_of_charge = 1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("initial_state_of_charge"), std::string::npos);
+  o = {};
+  o.internal_resistance_ohm = -0.1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("internal_resistance_ohm"), std::string::npos);
+  EXPECT_THROW(Battery(0.0, 12.0), std::invalid_argument);
+  EXPECT_THROW(Battery(1.0, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace waverley::simulation
