@@ -153,6 +153,12 @@ agent::SensorFrame SimulatedPlant::read(double t_s) {
   const double target = std::floor(t_s * options_.steps_per_second + 1e-6);
   if (target > 9.0e15) throw std::invalid_argument("SimulatedPlant::read: time out of range");
   const auto last = static_cast<std::int64_t>(target);
+  if (last <= step_) return frame;
+  // One allocation per list and read, none per step.
+  const std::int64_t steps = last - step_;
+  frame.gps.reserve(static_cast<std::size_t>(steps / sensors_.gps_every() + 1));
+  frame.imu.reserve(static_cast<std::size_t>(steps / sensors_.imu_every() + 1));
+  frame.power.reserve(static_cast<std::size_t>(steps / sensors_.power_every() + 1));
   while (step_ < last) advance_one_step(&frame);
   return frame;
 }

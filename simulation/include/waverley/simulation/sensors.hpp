@@ -54,6 +54,10 @@ class SensorSuite {
   bool gps_due(std::int64_t step) const { return step % gps_every_ == 0; }
   bool imu_due(std::int64_t step) const { return step % imu_every_ == 0; }
   bool power_due(std::int64_t step) const { return step % power_every_ == 0; }
+  // Internal steps between two samples of each sensor.
+  std::int64_t gps_every() const { return gps_every_; }
+  std::int64_t imu_every() const { return imu_every_; }
+  std::int64_t power_every() const { return power_every_; }
 
   // The samples at step `step` (call only when due; noise is drawn in this order).
   agent::GpsFix gps(std::int64_t step, const SensorTruth& truth);
