@@ -82,6 +82,7 @@ void add_replan_routes(ServerContext& ctx);     // routes_replan.cpp
 void add_telemetry_routes(ServerContext& ctx);  // routes_telemetry.cpp (telemetry, events)
 void add_tool_routes(ServerContext& ctx);       // routes_tools.cpp (/v1/energy, /v1/solve)
 void add_export_routes(ServerContext& ctx);     // routes_exports.cpp (plan.geojson, .plan)
+void add_command_routes(ServerContext& ctx);    // routes_commands.cpp (operator commands)
 void add_ops_routes(ServerContext& ctx);        // routes_ops.cpp (healthz, metrics, openapi)
 
 }  // namespace waverley::server

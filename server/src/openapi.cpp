@@ -237,6 +237,29 @@ std::vector<Operation> operations() {
                     query_param("since", "Only samples with t > since (s).", {{"type", "number"}}),
                     query_param("limit", "Samples per page (default 1000, at most 10000).",
                                 {{"type", "integer"}, {"minimum", 1}})})));
+  // --- operator commands ----------------------------------------------------------------------
+  add("/v1/missions/{id}/vehicles/{vehicle}/commands", "post",
+      operation("postCommand", "vehicles", "Give a vehicle an operator command",
+                "pause, resume, goto (a target as lat/lon or x/y, optional hold_s) or "
+                "return_home; the command takes precedence over the plan. Stored under the "
+                "next seq of the vehicle (from 1) before the answer, and announced as a "
+                "`command` event. Operator token only: a vehicle cannot command itself.",
+                kOperator,
+                with_errors({{"201", json_response("Stored.", ref("Command"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge"}),
+                J::array({kMissionId, kVehicleId}),
+                json_body(ref("CommandRequest"), "The command.")));
+  add("/v1/missions/{id}/vehicles/{vehicle}/commands", "get",
+      operation("getCommands", "vehicles", "Read a vehicle's operator commands",
+                "The commands with seq > `after`, in seq order, at most 100 (`more` says there "
+                "are further ones). The vehicle polls with `after` = the last seq it has seen. "
+                "Operators and the vehicle token of `vehicle`.",
+                kOperator,
+                with_errors({{"200", json_response("Commands.", ref("CommandList"))}},
+                            {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
+                J::array({kMissionId, kVehicleId,
+                          query_param("after", "Only commands with seq > after (default 0).",
+                                      {{"type", "integer"}, {"minimum", 0}})})));
   add("/v1/missions/{id}/events", "get",
       operation("getMissionEvents", "missions", "Mission events (server-sent events)",
                 "text/event-stream: status changes, plan versions, replans, telemetry and "
@@ -551,6 +574,44 @@ J schemas() {
                         {{"accepted", integer("New samples stored.")},
                          {"duplicates", integer("Samples already stored (same t), ignored.")},
                          {"last_t", nullable(number("Largest t in the batch."))}}}};
+  const J kCommandNames = J::array({"pause", "resume", "goto", "return_home"});
+  s["CommandRequest"] = {
+      {"type", "object"},
+      {"required", J::array({"command"})},
+      {"additionalProperties", false},
+      {"description",
+       "goto needs exactly one target pair, lat/lon or x/y, within 50 km of home; the other "
+       "commands take no other field."},
+      {"properties",
+       {{"command", {{"type", "string"}, {"enum", kCommandNames}}},
+        {"lat", number("goto: target latitude, WGS-84 degrees (with lon).")},
+        {"lon", number("goto: target longitude, WGS-84 degrees (with lat).")},
+        {"x", number("goto: target, local metres east of home (with y).")},
+        {"y", number("goto: target, local metres north of home (with x).")},
+        {"hold_s",
+         {{"type", "number"},
+          {"minimum", 0},
+          {"maximum", 86400},
+          {"description", "goto: seconds to hold station at the target."}}}}}};
+  s["Command"] = {{"type", "object"},
+                  {"required", J::array({"seq", "command", "created_at"})},
+                  {"description", "A stored command; a goto has both lat/lon and x/y."},
+                  {"properties",
+                   {{"seq", integer("Per vehicle and mission, from 1.")},
+                    {"command", {{"type", "string"}, {"enum", kCommandNames}}},
+                    {"lat", number("WGS-84 degrees.")},
+                    {"lon", number("WGS-84 degrees.")},
+                    {"x", number("Local metres east of home.")},
+                    {"y", number("Local metres north of home.")},
+                    {"hold_s", number("Seconds to hold at the target.")},
+                    {"created_at", integer("Unix seconds when stored.")}}}};
+  s["CommandList"] = {
+      {"type", "object"},
+      {"properties",
+       {{"commands", array_of(ref("Command"))},
+        {"more",
+         {{"type", "boolean"},
+          {"description", "More commands follow: ask again with ?after= the last seq."}}}}}};
   s["EnergyMatrix"] = {{"type", "object"},
                        {"properties",
                         {{"nodes", array_of({{"type", "object"}})},

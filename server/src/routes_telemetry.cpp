@@ -1,6 +1,7 @@
 // Vehicle telemetry: POST a batch (validated, stored durably, deduplicated on t, announced on
 // the event bus), GET the samples after a time. The event stream is in routes_events.cpp.
 #include "context.hpp"
+#include "mission_vehicles.hpp"
 #include "telemetry.hpp"
 #include "telemetry_store.hpp"
 
@@ -12,40 +13,6 @@
 
 namespace waverley::server {
 namespace {
-
-// Which vehicles each mission has. A stored mission never changes, so its vehicle ids are
-// parsed from the body once and then served from memory (telemetry arrives at 1 Hz per
-// vehicle; a full mission parse per request would be wasted work).
-class MissionVehicles {
- public:
-  explicit MissionVehicles(Store& store) : store_(store) {}
-
-  // Throws kNotFound for an unknown mission or a vehicle the mission does not include.
-  void require(const std::string& mission, const std::string& vehicle) {
-    std::shared_ptr<const std::set<std::string>> ids;
-    {
-      std::lock_guard lock(mutex_);
-      if (auto it = cache_.find(mission); it != cache_.end()) ids = it->second;
-    }
-    if (!ids) {
-      const auto record = store_.mission(mission);
-      if (!record) throw Error(ErrorCode::kNotFound, "no mission " + mission);
-      auto parsed = std::make_shared<std::set<std::string>>();
-      for (const auto& v : parse_mission_body(record->body).vehicles) parsed->insert(v.id);
-      ids = parsed;
-      std::lock_guard lock(mutex_);
-      cache_.emplace(mission, parsed);
-    }
-    if (!ids->contains(vehicle)) {
-      throw Error(ErrorCode::kNotFound, "mission " + mission + " has no vehicle " + vehicle);
-    }
-  }
-
- private:
-  Store& store_;
-  std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const std::set<std::string>>> cache_;
-};
 
 double since_param(const httplib::Request& req, const char* name) {
   const std::string text = req.get_param_value(name);

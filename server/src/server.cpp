@@ -206,6 +206,7 @@ struct Server::Impl {
     add_mission_routes(ctx);
     add_replan_routes(ctx);
     add_telemetry_routes(ctx);
+    add_command_routes(ctx);
     add_tool_routes(ctx);
     add_export_routes(ctx);
     ctx.install_routes();

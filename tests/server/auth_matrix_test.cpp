@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <regex>
 #include <set>
 
@@ -15,6 +16,13 @@ namespace waverley::server::testing {
 namespace {
 
 const std::set<std::string> kPublic = {"/healthz", "/openapi.json"};
+// Routes about one vehicle that are still the operator's alone: commands override the plan, so
+// the vehicle may read its own but not give itself any.
+const std::set<std::pair<std::string, std::string>> kOperatorOnly = {
+    {"POST", "/v1/missions/{id}/vehicles/{vehicle}/commands"}};
+// Bodies for routes where "{}" would stop at validation: the operator then gets the real answer.
+const std::map<std::pair<std::string, std::string>, std::string> kBodies = {
+    {{"POST", "/v1/missions/{id}/vehicles/{vehicle}/commands"}, R"({"command": "pause"})"}};
 
 class AuthMatrix : public ::testing::Test {
  protected:
@@ -86,15 +94,21 @@ TEST_F(AuthMatrix, EveryRouteEveryRole) {
   for (const RouteInfo& route : routes) {
     const std::string where = route.method + " " + route.path;
     const bool is_public = kPublic.count(route.path) > 0;
-    const bool about_vehicle = route.path.find("{vehicle}") != std::string::npos;
+    const bool about_vehicle = route.path.find("{vehicle}") != std::string::npos &&
+                               !kOperatorOnly.contains({route.method, route.path});
     const std::string own = path_for(route.path, "asv-1");
     const std::string other = path_for(route.path, "asv-2");
+    const auto body_it = kBodies.find({route.method, route.path});
+    const std::string body = body_it == kBodies.end() ? std::string() : body_it->second;
 
-    const Answer anonymous = request(route.method, own, "");
-    const Answer wrong = request(route.method, own, "not-a-token-but-long-enough");
-    const Answer as_operator = request(route.method, other, kOperatorToken);
-    const Answer as_vehicle = request(route.method, own, kVehicleToken);
-    const Answer other_vehicle = request(route.method, other, kVehicleToken);
+    const Answer anonymous = request(route.method, own, "", body);
+    const Answer wrong = request(route.method, own, "not-a-token-but-long-enough", body);
+    const Answer as_operator = request(route.method, other, kOperatorToken, body);
+    const Answer as_vehicle = request(route.method, own, kVehicleToken, body);
+    const Answer other_vehicle = request(route.method, other, kVehicleToken, body);
+    if (body_it != kBodies.end()) {
+      EXPECT_LT(as_operator.status, 300) << where << ": " << as_operator.body;
+    }
     ASSERT_NE(as_operator.status, 0) << where;
     EXPECT_NE(as_operator.status, 401) << where << ": " << as_operator.body;
     EXPECT_NE(as_operator.status, 403) << where << ": " << as_operator.body;
