@@ -55,12 +55,14 @@ class TempDb {
 
 class TestServer {
  public:
+  // port 0: an ephemeral one. A fixed port lets a test restart "the same" server for a client
+  // that keeps its address (httplib binds with SO_REUSEADDR).
   explicit TestServer(const std::string& db, bool auth = true, std::size_t queue_capacity = 64,
-                      std::size_t max_body_bytes = ServerConfig{}.max_body_bytes) {
+                      std::size_t max_body_bytes = ServerConfig{}.max_body_bytes, int port = 0) {
     ServerConfig c;
     c.queue_capacity = queue_capacity;
     c.max_body_bytes = max_body_bytes;
-    c.port = 0;
+    c.port = port;
     c.db = db;
     c.http_threads = 4;
     if (auth) c.tokens = test_tokens();
