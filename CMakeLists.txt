@@ -36,6 +36,7 @@ add_subdirectory(solver)
 add_subdirectory(planner)
 add_subdirectory(vehicle_agent)
 add_subdirectory(simulation)
+add_subdirectory(mission_sim)
 add_subdirectory(server)
 add_subdirectory(cli)
 

@@ -1,13 +1,26 @@
 #!/usr/bin/env bash
-# The main job: installs missing Debian packages, builds (Release), starts the planning server
-# on loopback with a fresh database and freshly generated tokens, submits the medium example
-# mission, prints the plan, asks for one replan as the vehicle would after its first task,
-# writes the GeoJSON and QGroundControl exports, and stops the server with SIGTERM.
+# The main job, end to end: installs missing Debian packages, builds (Release), starts the
+# planning server on loopback with a fresh database and freshly generated tokens, submits the
+# medium example mission, then starts one simulated vehicle (waverley-agent --sim) in gusty wind
+# the planner was not told about, at 20x real time. The mission's events are printed as the
+# server sees them (its event stream): plan, tasks done, skips, replans asked and received, home.
+# Finally the agent's summary and where its logs are; the server is stopped with SIGTERM.
+#   scripts/demo.sh [--speedup X] [--wind SPEED,FROM_DEG,GUST]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+speedup=20
+wind="5,250,1.5"
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --speedup) speedup="$2"; shift 2 ;;
+    --wind) wind="$2"; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
 scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)" --target waverley waverley-server
+cmake --build build -j "$(nproc)" --target waverley-server waverley-agent
 
 out=$(mktemp -d /tmp/waverley-demo.XXXXXX)
 operator=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
@@ -16,12 +29,14 @@ cat >"$out/tokens.json" <<JSON
 {"tokens": [{"token": "$operator", "role": "operator"},
             {"token": "$vehicle", "role": "vehicle", "vehicle": "asv-1"}]}
 JSON
-chmod 600 "$out/tokens.json"
+printf '%s\n' "$vehicle" >"$out/vehicle.token"
+chmod 600 "$out/tokens.json" "$out/vehicle.token"
 
 build/bin/waverley-server --port 0 --db "$out/waverley.db" --tokens "$out/tokens.json" \
   2>"$out/server.log" &
 server_pid=$!
-trap 'kill "$server_pid" 2>/dev/null || true' EXIT
+pids=("$server_pid")
+trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
 for _ in $(seq 100); do
   port=$(sed -n 's/.*listening on port \([0-9]*\).*/\1/p' "$out/server.log")
   [[ -n "$port" ]] && break
@@ -39,32 +54,48 @@ api() {  # api TOKEN METHOD PATH [BODY-FILE]
 
 id=$(api "$operator" POST /v1/missions examples/missions/waverley-medium.geojson | jq -r .id)
 echo "mission $id queued; planning (10,000 Monte Carlo samples)..."
-api "$operator" GET "/v1/missions/$id?wait=60" | jq -c '{status, plan_version}'
+api "$operator" GET "/v1/missions/$id?wait=120" | jq -c '{status, plan_version}'
 api "$operator" GET "/v1/missions/$id/plan" | tee "$out/plan.json" | jq -r '
   "plan v\(.plan_version): reward \(.reward) of \(.reward_available), status \(.status)",
   (.vehicles[] | "  \(.id): \(.tasks | join(" -> "))",
    "    energy \(.energy_mean_j | round) J +- \(.energy_std_j | round) of \(.budget_j) J,"
-   + " P(exceed) \(.p_exceed_gaussian * 1000 | round / 1000) (Gaussian),"
-   + " \(.p_exceed_scenarios * 1000 | round / 1000) (scenarios)")'
+   + " thresholds delta_b \(.thresholds.delta_b) delta_p \(.thresholds.delta_p)"
+   + " delta_t \(.thresholds.delta_t)")'
 
-# The vehicle, after its first task, reports where it is and what it used; the shore replans.
-jq --arg version "$(jq .plan_version "$out/plan.json")" '
-  .vehicles[0] as $v | $v.ordered_tasks[0] as $t |
-  {request_id: "demo-1", plan_version: ($version | tonumber), completed: [$t.id], skipped: [],
-   location: {lat: $t.lat, lon: $t.lon}, energy_consumed_j: ($v.legs[0].mean_j * 1.2)}' \
-  "$out/plan.json" >"$out/replan-request.json"
-echo "replan request (first task done, 20 % over its predicted energy):"
-jq -c . "$out/replan-request.json"
-api "$vehicle" POST "/v1/missions/$id/vehicles/asv-1/replan" "$out/replan-request.json" |
-  tee "$out/replan.json" | jq -r '
-  "plan v\(.plan_version) for \(.vehicle.id): \(.vehicle.tasks | join(" -> "))",
-  "  budget \(.replan.budget_j | round) J, solved in \(.replan.solve_s * 1000 | round) ms"'
+# The shore's view: the mission's event stream, one line per event (telemetry left out).
+curl -sS -N -H "Authorization: Bearer $operator" "$url/v1/missions/$id/events" |
+  while IFS= read -r line; do
+    case "$line" in
+      "event: "*) type=${line#event: } ;;
+      "data: "*)
+        [[ "${type:-}" == telemetry ]] && continue
+        jq -r --arg type "$type" '
+          def r: . * 10 | round / 10;
+          if $type == "vehicle_event" then
+            "  [\(.vehicle)] \(.kind)"
+            + (if .task then " \(.task)" else "" end)
+            + (if .energy_j then " (\(.energy_j | round) J, predicted \(.predicted_j | round) J)" else "" end)
+            + (if .s_p then " plan survival \(.s_p | . * 1000 | round / 1000)" else "" end)
+            + (if .s_t then " task survival \(.s_t | . * 1000 | round / 1000)" else "" end)
+            + (if .tasks then " -> \(.tasks | join(" -> "))" else "" end)
+            + (if .reason then " (\(.reason))" else "" end)
+          elif $type == "replan" then "  shore: replanned \(.vehicle) -> plan v\(.plan_version)"
+          else "  shore: \($type) \(. | tostring)" end' <<<"${line#data: }" ;;
+    esac
+  done &
+pids+=($!)
 
-api "$operator" GET "/v1/missions/$id/plan.geojson" >"$out/plan.geojson"
-api "$operator" GET "/v1/missions/$id/vehicles/asv-1/mission.plan" >"$out/asv-1.plan"
-echo "exports: $out/plan.geojson (map), $out/asv-1.plan (QGroundControl)"
+echo "vehicle asv-1 (simulated, wind $wind the planner did not know, ${speedup}x real time):"
+build/bin/waverley-agent --server "$url" --token-file "$out/vehicle.token" --mission "$id" \
+  --vehicle asv-1 --sim --wind "$wind" --speedup "$speedup" --log "$out/agent" \
+  >"$out/agent.out" 2>"$out/agent.err" || { cat "$out/agent.err" >&2; exit 1; }
+sleep 1  # the last events reach the stream
+echo "summary:"
+sed -n '/^{$/,$p' "$out/agent.out" | jq -c '{tasks_completed, tasks_skipped, reward,
+  energy_planned_j: (.energy_planned_j | round), energy_used_j: (.energy_used_j | round),
+  replans, returned_home, stranded, events}'
+echo "agent logs: $out/agent (timeseries.csv, events.jsonl, summary.json)"
 
 kill -TERM "$server_pid"
 wait "$server_pid" || true
-trap - EXIT
 echo "server stopped; its request log: $out/server.log"

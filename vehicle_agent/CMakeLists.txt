@@ -7,3 +7,4 @@ target_include_directories(waverley_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(waverley_agent PUBLIC waverley_protocol waverley_energy Eigen3::Eigen
                       Threads::Threads PRIVATE waverley_flags)
 add_subdirectory(link)
+add_subdirectory(app)

@@ -30,6 +30,9 @@ bool BatteryOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(internal_resistance_ohm) && internal_resistance_ohm >= 0.0)) {
     return fail(error, "battery.internal_resistance_ohm must be finite and >= 0");
   }
+  if (!(std::isfinite(supply_floor_v) && supply_floor_v >= 0.0)) {
+    return fail(error, "battery.supply_floor_v must be finite and >= 0");
+  }
   return true;
 }
 
@@ -44,6 +47,7 @@ double sla_open_circuit_voltage_v(double soc) {
 Battery::Battery(double capacity_j, double nominal_voltage_v, const BatteryOptions& options)
     : capacity_j_(capacity_j),
       voltage_scale_(nominal_voltage_v / 12.0),
+      supply_floor_v_(options.supply_floor_v * voltage_scale_),
       resistance_(options.internal_resistance_ohm),
       initial_soc_(options.initial_state_of_charge),
       soc_(options.initial_state_of_charge) {
@@ -67,6 +71,13 @@ double Battery::max_power_w() const {
   const double voc = open_circuit_voltage_v();
   return resistance_ > 0.0 ? voc * voc / (4.0 * resistance_)
                            : std::numeric_limits<double>::infinity();
+}
+
+double Battery::power_at_voltage_w(double voltage_v) const {
+  const double voc = open_circuit_voltage_v();
+  if (depleted_ || voltage_v >= voc) return 0.0;
+  if (resistance_ == 0.0) return std::numeric_limits<double>::infinity();
+  return voltage_v * (voc - voltage_v) / resistance_;
 }
 
 Battery::OperatingPoint Battery::operating_point(double power_w) const {

@@ -95,4 +95,18 @@ double ThrusterBank::electrical_power_w(double power_scale) const {
   return sum * power_scale;
 }
 
+double ThrusterBank::limit_power(double max_w, double power_scale) {
+  if (electrical_power_w(power_scale) <= max_w) return 1.0;
+  // Power rises monotonically with a common thrust factor: bisect it (only while limited).
+  const energy::QpVector full = mean_;
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    mean_ = mid * full;
+    (electrical_power_w(power_scale) <= max_w ? lo : hi) = mid;
+  }
+  mean_ = lo * full;
+  return lo;
+}
+
 }  // namespace waverley::simulation

@@ -179,7 +179,8 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
     d.mode = mode_;
     return d;
   }
-  if (on_home_leg()) return d;  // nothing left to replan or skip
+  // Nothing left to replan or skip on the leg home; nothing being flown under operator hold.
+  if (on_home_leg() || operator_hold_) return d;
   // 3. Plan.
   if (below(d.s_p, options_.delta_p)) {
     mode_ = SupervisorMode::kHoldingForReplan;
@@ -234,6 +235,7 @@ void Supervisor::return_home() {
   if (mode_ == SupervisorMode::kFollowingPlan || mode_ == SupervisorMode::kHoldingForReplan) {
     mode_ = SupervisorMode::kReturningHome;
   }
+  operator_hold_ = false;
 }
 
 }  // namespace waverley::agent

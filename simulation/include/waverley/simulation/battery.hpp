@@ -30,6 +30,12 @@ struct BatteryOptions {
   // true: the usable capacity is drawn once from N(capacity_j, capacity_std_j) of the vessel
   // (the discharge data's spread); false: the vessel's capacity_j exactly.
   bool draw_capacity = true;
+  // The ESCs' current limit holds the bus at or above this voltage (12 V system; scaled by
+  // nominal_voltage_v / 12): a thruster demand the battery could only meet below it gets less
+  // thrust instead. 10.5 V is the trial code's warn voltage. Without such a limit a turn at full
+  // thrust (over 1 kW on the trial ASV's curves) would pull a 7 Ah SLA past its maximum-power
+  // point at any state of charge. 0: no limit.
+  double supply_floor_v = 10.5;  // >= 0
 
   bool IsValid(std::string* error) const;
 };
@@ -62,11 +68,16 @@ class Battery {
   double terminal_voltage_v() const { return voltage_v_; }
   double current_a() const { return current_a_; }
   double max_power_w() const;
+  // The terminal power at which the terminal voltage is `voltage_v`: v (V_oc - v) / R (0 when
+  // v >= V_oc or depleted; infinite for R = 0).
+  double power_at_voltage_w(double voltage_v) const;
+  double supply_floor_v() const { return supply_floor_v_; }  // scaled; 0: no limit
   bool depleted() const { return depleted_; }
 
  private:
   double capacity_j_;
   double voltage_scale_;
+  double supply_floor_v_;
   double resistance_;
   double initial_soc_;
   double soc_;

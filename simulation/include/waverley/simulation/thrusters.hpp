@@ -38,6 +38,11 @@ class ThrusterBank {
   // lag under a constant command) is what body_force() and electrical_power_w() use.
   void step();
 
+  // Scales this step's delivered (mean) thrust down by one factor, the least it takes for the
+  // electrical power to fit in `max_w` (the ESCs' current limit). Returns the factor (1: no
+  // change).
+  double limit_power(double max_w, double power_scale);
+
   int size() const { return static_cast<int>(thrusters_.size()); }
   bool powered_off() const { return off_; }
   energy::AllocationMode mode() const { return mode_; }

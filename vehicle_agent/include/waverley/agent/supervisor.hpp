@@ -107,6 +107,10 @@ class Supervisor {
   void replan_failed();
   // Operator's abort-home command.
   void return_home();
+  // While the operator holds the vehicle (pause, go to a waypoint), the plan and task checks
+  // (3, 4) pause: the plan is not being flown. The voltage and battery checks still run.
+  void set_operator_hold(bool hold) { operator_hold_ = hold; }
+  bool operator_hold() const { return operator_hold_; }
 
   SupervisorMode mode() const { return mode_; }
   // Index of the current task in the plan; == tasks.size() on the leg home.
@@ -131,6 +135,7 @@ class Supervisor {
   int current_ = 0;
   SupervisorMode mode_ = SupervisorMode::kFollowingPlan;
   RecourseRecord record_;
+  bool operator_hold_ = false;
   bool scenarios_ = false;
   EmpiricalSurvival plan_scenarios_;
   std::vector<EmpiricalSurvival> leg_scenarios_;  // tasks..., home

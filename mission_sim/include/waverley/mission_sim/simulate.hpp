@@ -1,0 +1,50 @@
+// A mission in simulation, in one process: plan it, then fly one vehicle's plan with the onboard
+// agent against the simulated plant, the shore answered by the in-process link. The same agent
+// code as `waverley-agent`, the same logs; as fast as the CPU allows unless paced.
+#pragma once
+
+#include "waverley/agent/agent.hpp"
+#include "waverley/agent/agent_runner.hpp"
+#include "waverley/mission_sim/in_process_link.hpp"
+#include "waverley/planner/plan.hpp"
+#include "waverley/protocol/mission.hpp"
+#include "waverley/simulation/plant.hpp"
+
+#include <functional>
+#include <string>
+
+namespace waverley::mission_sim {
+
+struct MissionSimOptions {
+  std::string vehicle;  // empty: the mission's first vehicle
+  agent::AgentOptions agent;
+  // The plant's seed, battery, sensors and weather. Its initial pose is the plan's start, facing
+  // the first task.
+  simulation::PlantOptions plant;
+  // true: the plant's weather is the mission's environment (the forecast was right); false:
+  // plant.weather as given (weather the planner did not know).
+  bool weather_from_mission = true;
+  agent::RunOptions run{0.0, 7200.0, nullptr};
+  std::string log_dir;  // empty: no logs
+  // Called with the link before the run, e.g. to script operator commands or a shore outage.
+  std::function<void(InProcessLink&)> prepare_link;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct MissionSimResult {
+  planner::Plan plan;  // the initial plan
+  agent::AgentSummary summary;
+  double planning_s = 0.0;    // wall
+  double simulation_s = 0.0;  // wall, the agent and plant only
+  double mission_s = 0.0;     // agent time when the run ended
+};
+
+// Throws waverley::Error for a mission that cannot be planned or an unknown vehicle,
+// std::invalid_argument for invalid options.
+MissionSimResult simulate_mission(const protocol::Mission& mission,
+                                  const MissionSimOptions& options,
+                                  const agent::Agent::EventSink& events = {},
+                                  const planner::PlanProgress& progress = {});
+
+}  // namespace waverley::mission_sim

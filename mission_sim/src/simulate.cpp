@@ -1,0 +1,80 @@
+#include "waverley/mission_sim/simulate.hpp"
+
+#include "waverley/protocol/error.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+namespace waverley::mission_sim {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+bool MissionSimOptions::IsValid(std::string* error) const {
+  return agent.IsValid(error) && plant.IsValid(error) && run.IsValid(error);
+}
+
+MissionSimResult simulate_mission(const protocol::Mission& mission,
+                                  const MissionSimOptions& options,
+                                  const agent::Agent::EventSink& events,
+                                  const planner::PlanProgress& progress) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("simulation options: " + error);
+  if (mission.vehicles.empty()) throw Error(ErrorCode::kInvalidField, "no vehicles", "/vehicles");
+  const protocol::Vehicle* vehicle = &mission.vehicles.front();
+  if (!options.vehicle.empty()) {
+    vehicle = nullptr;
+    for (const protocol::Vehicle& v : mission.vehicles) {
+      if (v.id == options.vehicle) vehicle = &v;
+    }
+    if (!vehicle) {
+      throw Error(ErrorCode::kNotFound, "the mission has no vehicle \"" + options.vehicle + "\"",
+                  "--vehicle");
+    }
+  }
+
+  MissionSimResult result;
+  const auto plan_start = std::chrono::steady_clock::now();
+  auto shared = std::make_shared<const protocol::Mission>(mission);
+  planner::PlannedMission planned = planner::plan_mission_with_state(*shared, progress);
+  result.planning_s = seconds_since(plan_start);
+  result.plan = planned.plan;
+  InProcessLink link(shared, std::move(planned), vehicle->id);
+  if (options.prepare_link) options.prepare_link(link);
+  const nlohmann::json document = link.plan_document();
+
+  simulation::PlantOptions plant_options = options.plant;
+  if (options.weather_from_mission) {
+    plant_options.weather = simulation::WeatherOptions::from(mission.environment);
+  }
+  const agent::OnboardPlan first = agent::parse_onboard_plan(document);
+  plant_options.initial_x_m = first.start_m.x();
+  plant_options.initial_y_m = first.start_m.y();
+  const Eigen::Vector2d towards =
+      (first.tasks.empty() ? first.home_m : first.tasks.front().position_m) - first.start_m;
+  plant_options.initial_psi_rad = towards.norm() > 0.0 ? std::atan2(towards.y(), towards.x()) : 0.0;
+  simulation::SimulatedPlant plant(vehicle->vessel, plant_options);
+
+  std::optional<agent::AgentLog> log;
+  if (!options.log_dir.empty()) {
+    log.emplace(options.log_dir, static_cast<int>(vehicle->vessel.thrusters.size()));
+  }
+  agent::Agent onboard(vehicle->vessel, document, plant, link, options.agent,
+                       log ? &*log : nullptr);
+  if (events) onboard.set_event_sink(events);
+  const auto sim_start = std::chrono::steady_clock::now();
+  result.mission_s = agent::run_agent(onboard, options.run);
+  result.simulation_s = seconds_since(sim_start);
+  result.summary = onboard.summary();
+  if (log) log->summary(result.summary.to_json());
+  return result;
+}
+
+}  // namespace waverley::mission_sim

@@ -1,0 +1,190 @@
+// The onboard agent (SPEC §3, §5): one tick of the guidance, navigation and control loop with
+// the energy monitor and the supervisor, against a VehicleIo (hardware driver or simulated plant)
+// and a ShoreLink (HTTP or in-process). No I/O of its own besides the optional log, no clock:
+// the caller says what time it is (see agent_runner.hpp), so the same code runs in the water,
+// paced in real time, and in simulation as fast as the CPU allows.
+//
+// Each tick: read the sensors -> EKF (IMU predict + heading, yaw rate; GPS position) -> energy
+// monitor (trapezoid on V I) -> operator commands -> supervisor (V_lim, delta_b, delta_p,
+// delta_t in that order) -> guidance and control for the activity -> allocation -> duty cycles.
+// Activities: transit (LOS + autopilot, AP azimuths) to the current task or home; holding at a
+// station-keeping task, for a replan, or for the operator (DP, DP azimuths); done; emergency.
+//
+// Replan: hold position, send the request (request id, plan version, completed with measured
+// energies, skipped, location, energy since the start); retry with exponential back-off in agent
+// time; beyond the shore range, on a refusal or past the timeout return home instead.
+#pragma once
+
+#include "waverley/agent/agent_log.hpp"
+#include "waverley/agent/allocation.hpp"
+#include "waverley/agent/autopilot.hpp"
+#include "waverley/agent/dp_controller.hpp"
+#include "waverley/agent/ekf.hpp"
+#include "waverley/agent/energy_monitor.hpp"
+#include "waverley/agent/los_guidance.hpp"
+#include "waverley/agent/onboard_plan.hpp"
+#include "waverley/agent/shore_link.hpp"
+#include "waverley/agent/supervisor.hpp"
+#include "waverley/agent/vehicle_io.hpp"
+#include "waverley/protocol/geo.hpp"
+#include "waverley/protocol/vessel.hpp"
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace waverley::agent {
+
+struct AgentOptions {
+  double rate_hz = 0.0;             // control rate; 0: the vessel's control.rate_hz (20 Hz)
+  double telemetry_period_s = 1.0;  // one sample to the shore per period
+  double log_period_s = 0.0;        // timeseries.csv row period; 0: every tick
+  // Wi-Fi range from the shore station (the trials: 50-60 m); a replan is not even asked
+  // beyond it. <= 0: unlimited.
+  double shore_range_m = 55.0;
+  Eigen::Vector2d shore_station_m = Eigen::Vector2d::Zero();  // local metres (default: home)
+  // A replan that has no answer this long after it was asked is given up: return home.
+  double replan_timeout_s = 30.0;
+  double replan_backoff_initial_s = 1.0;  // first retry delay; doubles up to the max
+  double replan_backoff_max_s = 8.0;
+  // Overrides of the plan's supervisor settings (the plan's values when empty).
+  std::optional<double> delta_b, delta_p, delta_t, limit_voltage_v;
+  LosLaw los_law = LosLaw::kPurePursuit;
+  // Added to the telemetry t (seconds) so that samples of separate runs stay distinct on the
+  // server, which deduplicates on (mission, vehicle, t): the wall clock at start, typically.
+  double telemetry_epoch_s = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class Activity {
+  kStarting,          // navigation not initialised yet (no GPS fix or heading)
+  kTransit,           // LOS to the current task, following the plan
+  kHoldingTask,       // station keeping at a hold task
+  kHoldingForReplan,  // DP while the replan is out
+  kReturningHome,
+  kPaused,  // operator: hold here
+  kGoto,    // operator: go to a waypoint, then hold there
+  kDone,    // home: motors off
+  kEmergency,
+};
+const char* to_string(Activity activity);
+
+struct AgentSummary {
+  std::vector<std::string> tasks_completed, tasks_skipped;
+  double reward = 0.0;            // of the completed tasks
+  double energy_planned_j = 0.0;  // mu_Hp of the first plan
+  double energy_used_j = 0.0;     // E_b at the end
+  int replans = 0;                // new plans received
+  bool returned_home = false;
+  bool stranded = false;  // emergency power save, or the run ended away from home
+  std::map<std::string, int> events;
+  double duration_s = 0.0;
+  double final_voltage_v = 0.0;
+  std::size_t telemetry_backlog = 0;  // samples the shore had not acknowledged at the end
+  nlohmann::json to_json() const;
+};
+
+class Agent {
+ public:
+  using EventSink = std::function<void(const nlohmann::json& event)>;
+
+  // `plan_document` is the server's plan for this vehicle. Throws waverley::Error for a plan
+  // that is not one, std::invalid_argument for invalid options.
+  Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document, VehicleIo& io,
+        ShoreLink& link, AgentOptions options = {}, AgentLog* log = nullptr);
+
+  // One control tick at time t_s (seconds since the start, increasing by 1 / rate_hz).
+  void tick(double t_s);
+  // False once the vehicle is home (done) or in emergency power save.
+  bool running() const;
+  // Ends the run at t_s (time limit, shutdown): an event, and a stranded summary unless home.
+  void stop(double t_s, const std::string& reason);
+
+  AgentSummary summary() const;
+  double rate_hz() const { return rate_hz_; }
+  Activity activity() const { return activity_; }
+  const OnboardPlan& plan() const { return plan_; }
+  const Supervisor& supervisor() const { return supervisor_; }
+  const EnergyMonitor& energy() const { return monitor_; }
+  const Ekf& navigation() const { return ekf_; }
+  // Every event is also handed to this sink as it happens (e.g. printed by the binary).
+  void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
+
+ private:
+  void navigate(const SensorFrame& frame, double t_s);
+  void apply_commands(double t_s);
+  void supervise(double t_s);
+  void request_replan(double t_s);
+  void poll_replan(double t_s);
+  void plan_received(const nlohmann::json& document, double t_s);
+  void start_leg(double t_s);
+  void arrived(double t_s);
+  void complete_leg(double t_s);
+  void go_home(double t_s, const std::string& reason);
+  void hold_here(Activity activity);
+  ThrustCommand control(double dt);
+  void telemetry(double t_s);
+  void log_row(double t_s, const ThrustCommand& command);
+  void emit(double t_s, nlohmann::json event);
+  Eigen::Vector2d position() const { return ekf_.eta().head<2>(); }
+  Eigen::Vector2d target() const;
+  std::string current_task_id() const;
+
+  protocol::Vessel vessel_;
+  AgentOptions options_;
+  VehicleIo& io_;
+  ShoreLink& link_;
+  AgentLog* log_;
+  EventSink sink_;
+  double rate_hz_;
+  double dt_;
+
+  OnboardPlan plan_;
+  protocol::LocalFrame frame_;  // local metres <-> lat/lon for telemetry
+  double energy_planned_j_ = 0.0;
+  double completed_reward_ = 0.0;
+  Supervisor supervisor_;
+  EnergyMonitor monitor_;
+  Ekf ekf_;
+  double ekf_t_ = 0.0;
+  bool heading_seen_ = false;
+  Eigen::Vector2d last_accel_ = Eigen::Vector2d::Zero();
+  LosGuidance los_;
+  Autopilot autopilot_;
+  DpController dp_;
+  ModeAllocator allocator_;
+
+  Activity activity_ = Activity::kStarting;
+  Activity resume_activity_ = Activity::kTransit;  // after an operator pause or go-to
+  Eigen::Vector2d leg_from_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d hold_pose_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d goto_m_ = Eigen::Vector2d::Zero();
+  double hold_until_s_ = 0.0;
+  bool controller_fresh_ = true;  // reset the PIDs at the next control step
+
+  // The replan in flight.
+  nlohmann::json replan_request_;
+  double replan_asked_s_ = 0.0;
+  double replan_next_try_s_ = 0.0;
+  double replan_backoff_s_ = 0.0;
+  bool replan_in_flight_ = false;
+  int replan_count_ = 0;
+  std::string request_prefix_;
+
+  SupervisorDecision last_decision_;
+  double next_telemetry_s_ = 0.0;
+  double next_log_s_ = 0.0;
+  std::vector<nlohmann::json> pending_events_;  // for the next telemetry sample
+  std::map<std::string, int> event_counts_;
+  int replans_received_ = 0;
+  bool stopped_ = false;
+  double t_ = 0.0;
+};
+
+}  // namespace waverley::agent
