@@ -140,6 +140,7 @@ Eigen::Vector2d SimulatedPlant::current_velocity() const { return {current_east_
 
 void SimulatedPlant::write(const agent::ActuatorCommand& command) {
   if (command.power_save) {
+    power_save_ = true;
     thrusters_.power_off();
     return;
   }
@@ -166,6 +167,11 @@ agent::SensorFrame SimulatedPlant::read(double t_s) {
 void SimulatedPlant::advance_one_step(agent::SensorFrame* frame) {
   // Thrust (mean over the step, after the lag) and wind, held over the step.
   thrusters_.step();
+  // The ESCs' current limit: no more thrust than the battery delivers above its supply floor.
+  if (!battery_.depleted() && battery_.supply_floor_v() > 0.0) {
+    const double available = battery_.power_at_voltage_w(battery_.supply_floor_v()) - hotel_w_;
+    thrusters_.limit_power(std::max(0.0, available), power_scale_);
+  }
   tau_ = thrusters_.body_force();
   const double wind = gust_.step();
   environment_.wind_east = wind * wind_to_east_;

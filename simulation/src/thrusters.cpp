@@ -106,6 +106,7 @@ double ThrusterBank::limit_power(double max_w, double power_scale) {
     (electrical_power_w(power_scale) <= max_w ? lo : hi) = mid;
   }
   mean_ = lo * full;
+  thrust_ *= lo;
   return lo;
 }
 

@@ -106,6 +106,18 @@ TEST(Battery, VoltageCollapsesAboveTheMaximumPower) {
   EXPECT_EQ(battery.energy_used_j(), 0.0);
 }
 
+TEST(Battery, PowerAtVoltageInvertsTheOperatingPoint) {
+  BatteryOptions o;
+  o.initial_state_of_charge = 0.6;
+  Battery battery(kCapacity, 12.0, o);
+  const double p = battery.power_at_voltage_w(10.5);
+  EXPECT_NEAR(p, 10.5 * (12.32 - 10.5) / 0.05, 1e-9);
+  EXPECT_NEAR(battery.operating_point(p).voltage_v, 10.5, 1e-9);
+  EXPECT_EQ(battery.power_at_voltage_w(13.0), 0.0);  // above V_oc
+  EXPECT_DOUBLE_EQ(battery.supply_floor_v(), 10.5);
+  EXPECT_DOUBLE_EQ(Battery(kCapacity, 24.0).supply_floor_v(), 21.0);  // scaled
+}
+
 TEST(Battery, NoResistanceMeansNoSag) {
   BatteryOptions o;
   o.internal_resistance_ohm = 0.0;
@@ -127,6 +139,10 @@ TEST(BatteryOptions, IsValidNamesTheBadField) {
   o.internal_resistance_ohm = -0.1;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("internal_resistance_ohm"), std::string::npos);
+  o = {};
+  o.supply_floor_v = NAN;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("supply_floor_v"), std::string::npos);
   EXPECT_THROW(Battery(0.0, 12.0), std::invalid_argument);
   EXPECT_THROW(Battery(1.0, 0.0), std::invalid_argument);
 }

@@ -136,6 +136,7 @@ TEST(Plant, EnergyUsedIsTheIntegralOfTruePower) {
 TEST(Plant, DepletedBatteryBrownsTheVesselOut) {
   PlantOptions o = test::ideal_options();
   o.battery.initial_state_of_charge = 0.02;  // 6,048 J: about 35 s at ~170 W
+  o.battery.supply_floor_v = 0.0;            // no ESC current limit: run down at full thrust
   SimulatedPlant plant(test::preset("waverley-asv"), o);
   const agent::SensorFrame all = test::run(plant, test::command({0.0, 0.35, 0.35}), 60.0);
   EXPECT_TRUE(plant.battery().depleted());
@@ -147,6 +148,32 @@ TEST(Plant, DepletedBatteryBrownsTheVesselOut) {
   EXPECT_EQ(all.power.back().voltage_v, 0.0);
   EXPECT_EQ(all.power.back().current_a, 0.0);
   EXPECT_GT(all.power.front().voltage_v, 9.0);
+}
+
+TEST(Plant, SupplyFloorHoldsTheBusUnderAFullAuthorityTurn) {
+  // Both aft thrusters at full duty in opposite directions: ~1.4 kW on the trial ASV's curves,
+  // past the 7 Ah battery's maximum power (~820 W at R = 0.05 ohm).
+  const protocol::Vessel vessel = test::preset("waverley-asv");
+  const agent::ActuatorCommand turn = test::command({1.0, -1.0, 1.0});
+  SimulatedPlant limited(vessel, test::ideal_options());
+  const agent::SensorFrame all = test::run(limited, turn, 20.0);
+  EXPECT_FALSE(limited.battery().depleted());
+  for (const agent::PowerSample& p : all.power) ASSERT_GE(p.voltage_v, 10.5 - 1e-9) << p.t_s;
+  EXPECT_NEAR(all.power.back().voltage_v, 10.5, 1e-6);  // at the floor: thrust is limited
+  EXPECT_LT(limited.thrusters().thrust_n()(2), limited.thrusters().commanded_n()(2));
+  EXPECT_GT(limited.thrusters().thrust_n()(2), 20.0);
+  EXPECT_GT(std::abs(limited.nu()(2)), 0.1);  // and it still turns
+  // The delivered thrust is what the hull gets: body force = T f with the limited f.
+  const energy::ThrusterSet set(vessel, AllocationMode::kAutopilot);
+  EXPECT_TRUE(limited.thrusters().body_force().isApprox(
+      set.configuration() * limited.thrusters().mean_thrust_n(), 1e-12));
+
+  PlantOptions o = test::ideal_options();
+  o.battery.supply_floor_v = 0.0;  // no ESC current limit
+  SimulatedPlant unlimited(vessel, o);
+  test::run(unlimited, turn, 2.0);
+  EXPECT_TRUE(unlimited.battery().depleted());  // the voltage collapsed
+  EXPECT_LT(unlimited.battery().energy_used_j(), 1000.0);
 }
 
 TEST(Plant, TrueModelIsOneDrawOfThePlannersUncertainty) {
@@ -253,6 +280,7 @@ TEST(PlantOptions, IsValidNamesTheBadField) {
        [](PlantOptions& o) { o.battery.initial_state_of_charge = 0.0; }},
       {"battery.internal_resistance_ohm",
        [](PlantOptions& o) { o.battery.internal_resistance_ohm = -1.0; }},
+      {"battery.supply_floor_v", [](PlantOptions& o) { o.battery.supply_floor_v = -1.0; }},
       {"sensors.imu_rate_hz", [](PlantOptions& o) { o.sensors.imu_rate_hz = -30; }},
       {"sensors.gps_std_m", [](PlantOptions& o) { o.sensors.gps_std_m = -1.5; }},
       {"sensors.current_std_a", [](PlantOptions& o) { o.sensors.current_std_a = NAN; }},

@@ -138,6 +138,28 @@ TEST(ThrusterBank, PowerIsTheCurvesAtTheMeanThrustTimesTheScale) {
   EXPECT_NEAR(bank.electrical_power_w(1.1), 1.1 * expected, 1e-9);
 }
 
+TEST(ThrusterBank, LimitPowerScalesTheDeliveredThrustToFit) {
+  const protocol::Vessel vessel = test::preset("waverley-asv");
+  ThrusterBank bank(vessel, kStep);
+  bank.command(AllocationMode::kAutopilot, {0.5, -0.8, 0.8});
+  for (int k = 0; k < 120; ++k) bank.step();
+  const double full_power = bank.electrical_power_w(1.0);
+  const energy::QpVector full = bank.mean_thrust_n();
+  const Eigen::Vector3d full_force = bank.body_force();
+  ASSERT_GT(full_power, 400.0);
+  EXPECT_EQ(bank.limit_power(2.0 * full_power, 1.0), 1.0);  // fits: untouched
+  EXPECT_EQ(bank.mean_thrust_n(), full);
+  const double factor = bank.limit_power(300.0, 1.0);
+  EXPECT_GT(factor, 0.0);
+  EXPECT_LT(factor, 1.0);
+  EXPECT_LE(bank.electrical_power_w(1.0), 300.0);
+  EXPECT_GT(bank.electrical_power_w(1.0), 299.0);
+  EXPECT_TRUE(bank.mean_thrust_n().isApprox(factor * full, 1e-12));
+  EXPECT_TRUE(bank.body_force().isApprox(factor * full_force, 1e-12));
+  // The lag state is held back too, so the reported thrust is the delivered one.
+  EXPECT_LT(bank.thrust_n()(2), bank.commanded_n()(2));
+}
+
 TEST(ThrusterBank, PowerOffIsForGood) {
   ThrusterBank bank(test::preset("waverley-asv"), kStep);
   bank.command(AllocationMode::kAutopilot, {0.0, 0.8, 0.8});

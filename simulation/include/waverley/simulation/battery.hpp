@@ -9,7 +9,9 @@
 // depleted. The state of charge falls by the terminal energy, soc = soc_0 - E / capacity (the
 // planner's and the supervisor's budget is terminal energy, E_m = integral V I dt), and the
 // battery is depleted when it reaches 0. Depletion latches: from then on the battery delivers
-// nothing (0 V, 0 A).
+// nothing (0 V, 0 A). With a supply floor (BatteryOptions::supply_floor_v, on by default) the
+// plant's ESCs limit the thrusters' power so that the terminal voltage stays at or above it, so
+// a collapse takes a hotel load alone beyond P_max.
 //
 // Open-circuit voltage of a 12 V sealed lead-acid battery (an assumption: typical rest-voltage
 // tables of SLA/AGM manufacturers, 12.8 V full to 11.8 V at 10 % and a knee below it), piecewise

@@ -100,7 +100,8 @@ class SimulatedPlant final : public agent::VehicleIo {
   const energy::HullModel& true_hull() const { return hull_; }
   double true_power_scale() const { return power_scale_; }
   double true_hotel_w() const { return hotel_w_; }
-  bool power_save() const { return thrusters_.powered_off() && !battery_.depleted(); }
+  // The agent commanded the emergency power save (motors off for good, hotel load on).
+  bool power_save() const { return power_save_; }
   const PlantOptions& options() const { return options_; }
 
  private:
@@ -121,6 +122,7 @@ class SimulatedPlant final : public agent::VehicleIo {
   double current_east_, current_north_;
   energy::EnvironmentState environment_;
   double power_w_ = 0.0;
+  bool power_save_ = false;
   GustProcess gust_;
   ThrusterBank thrusters_;
   Battery battery_;

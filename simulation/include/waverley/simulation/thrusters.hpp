@@ -38,9 +38,10 @@ class ThrusterBank {
   // lag under a constant command) is what body_force() and electrical_power_w() use.
   void step();
 
-  // Scales this step's delivered (mean) thrust down by one factor, the least it takes for the
-  // electrical power to fit in `max_w` (the ESCs' current limit). Returns the factor (1: no
-  // change).
+  // Scales this step's delivered thrust (its mean, and the lag state at its end: the current
+  // limit holds the propellers back, the lag then starts from there) down by one factor, the
+  // least it takes for the electrical power to fit in `max_w` (the ESCs' current limit).
+  // Returns the factor (1: no change).
   double limit_power(double max_w, double power_scale);
 
   int size() const { return static_cast<int>(thrusters_.size()); }
