@@ -96,18 +96,38 @@ double ThrusterBank::electrical_power_w(double power_scale) const {
 }
 
 double ThrusterBank::limit_power(double max_w, double power_scale) {
-  if (electrical_power_w(power_scale) <= max_w) return 1.0;
-  // Power rises monotonically with a common thrust factor: bisect it (only while limited).
+  const double full_power = electrical_power_w(power_scale);
+  if (full_power <= max_w) return 1.0;
   const energy::QpVector full = mean_;
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 30; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    mean_ = mid * full;
-    (electrical_power_w(power_scale) <= max_w ? lo : hi) = mid;
+  auto fits = [&](double factor) {
+    mean_ = factor * full;
+    return electrical_power_w(power_scale) <= max_w;
+  };
+  // Each curve is k |f|^e (0 in its dead band), so for a factor s < 1 the power is at most
+  // s^e_min times the full power: s = (max / P)^(1 / e_min) always fits, and is exact when the
+  // exponents agree (the presets). A few relative nudges absorb the curves' single-precision
+  // rounding; bisection below that guess is the fallback. This runs only while limited.
+  double e_min = 0.0;
+  for (int i = 0; i < size(); ++i) {
+    const double e = thrusters_[static_cast<std::size_t>(i)].power.exponent;
+    if (full(i) != 0.0 && (e_min == 0.0 || e < e_min)) e_min = e;
   }
-  mean_ = lo * full;
-  thrust_ *= lo;
-  return lo;
+  double factor = 0.0;
+  if (max_w > 0.0 && e_min > 0.0) {
+    factor = std::pow(max_w / full_power, 1.0 / e_min);
+    for (int k = 0; k < 8 && !fits(factor); ++k) factor *= 1.0 - 1e-6;
+    if (!fits(factor)) {
+      double lo = 0.0, hi = factor;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (fits(mid) ? lo : hi) = mid;
+      }
+      factor = lo;
+    }
+  }
+  mean_ = factor * full;
+  thrust_ *= factor;
+  return factor;
 }
 
 }  // namespace waverley::simulation

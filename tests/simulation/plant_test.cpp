@@ -159,7 +159,7 @@ TEST(Plant, SupplyFloorHoldsTheBusUnderAFullAuthorityTurn) {
   const agent::SensorFrame all = test::run(limited, turn, 20.0);
   EXPECT_FALSE(limited.battery().depleted());
   for (const agent::PowerSample& p : all.power) ASSERT_GE(p.voltage_v, 10.5 - 1e-9) << p.t_s;
-  EXPECT_NEAR(all.power.back().voltage_v, 10.5, 1e-6);  // at the floor: thrust is limited
+  EXPECT_NEAR(all.power.back().voltage_v, 10.5, 1e-4);  // at the floor: thrust is limited
   EXPECT_LT(limited.thrusters().thrust_n()(2), limited.thrusters().commanded_n()(2));
   EXPECT_GT(limited.thrusters().thrust_n()(2), 20.0);
   EXPECT_GT(std::abs(limited.nu()(2)), 0.1);  // and it still turns

@@ -153,11 +153,27 @@ TEST(ThrusterBank, LimitPowerScalesTheDeliveredThrustToFit) {
   EXPECT_GT(factor, 0.0);
   EXPECT_LT(factor, 1.0);
   EXPECT_LE(bank.electrical_power_w(1.0), 300.0);
-  EXPECT_GT(bank.electrical_power_w(1.0), 299.0);
+  EXPECT_GT(bank.electrical_power_w(1.0), 299.99);
   EXPECT_TRUE(bank.mean_thrust_n().isApprox(factor * full, 1e-12));
   EXPECT_TRUE(bank.body_force().isApprox(factor * full_force, 1e-12));
   // The lag state is held back too, so the reported thrust is the delivered one.
   EXPECT_LT(bank.thrust_n()(2), bank.commanded_n()(2));
+  EXPECT_EQ(bank.limit_power(0.0, 1.0), 0.0);
+  EXPECT_TRUE(bank.mean_thrust_n().isZero());
+}
+
+TEST(ThrusterBank, LimitPowerWithUnequalExponentsStillFits) {
+  protocol::Vessel vessel = test::preset("waverley-asv");
+  vessel.thrusters[0].power.exponent = 1.2;
+  vessel.thrusters[1].power.exponent = 1.9;
+  vessel.thrusters[2].power.dead_band_n = 30.0;
+  ThrusterBank bank(vessel, kStep);
+  bank.command(AllocationMode::kAutopilot, {0.9, -0.8, 0.8});
+  for (int k = 0; k < 120; ++k) bank.step();
+  ASSERT_GT(bank.electrical_power_w(1.0), 500.0);
+  const double factor = bank.limit_power(250.0, 1.0);
+  EXPECT_GT(factor, 0.0);
+  EXPECT_LE(bank.electrical_power_w(1.0), 250.0);
 }
 
 TEST(ThrusterBank, PowerOffIsForGood) {
