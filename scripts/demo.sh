@@ -68,7 +68,7 @@ curl -sS -N -H "Authorization: Bearer $operator" "$url/v1/missions/$id/events" |
     case "$line" in
       "event: "*) type=${line#event: } ;;
       "data: "*)
-        [[ "${type:-}" == telemetry ]] && continue
+        [[ "${type:-}" == telemetry || "${type:-}" == status ]] && continue
         jq -r --arg type "$type" '
           def r: . * 10 | round / 10;
           if $type == "vehicle_event" then
@@ -77,10 +77,10 @@ curl -sS -N -H "Authorization: Bearer $operator" "$url/v1/missions/$id/events" |
             + (if .energy_j then " (\(.energy_j | round) J, predicted \(.predicted_j | round) J)" else "" end)
             + (if .s_p then " plan survival \(.s_p | . * 1000 | round / 1000)" else "" end)
             + (if .s_t then " task survival \(.s_t | . * 1000 | round / 1000)" else "" end)
-            + (if .tasks then " -> \(.tasks | join(" -> "))" else "" end)
+            + (if (.tasks | type) == "array" then ": \(if (.tasks | length) > 0 then .tasks | join(" -> ") else "home" end)" else "" end)
             + (if .reason then " (\(.reason))" else "" end)
           elif $type == "replan" then "  shore: replanned \(.vehicle) -> plan v\(.plan_version)"
-          else "  shore: \($type) \(. | tostring)" end' <<<"${line#data: }" ;;
+          else "  shore: \($type) \(. | tostring)" end' <<<"${line#data: }" || true ;;
     esac
   done &
 pids+=($!)

@@ -35,6 +35,8 @@ waverley_test_suite(server_tests server waverley_server)
 waverley_test_suite(agent_tests agent waverley_agent)
 # The HTTP link against a real in-process server (the link itself links no server code).
 waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server)
+waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
+                    waverley_server)
 waverley_test_suite(simulation_tests simulation waverley_sim)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
@@ -46,4 +48,5 @@ if(TARGET server_tests)
 endif()
 if(TARGET agent_link_tests)
   waverley_regex_sanitizer_workaround(agent_link_tests)
+  waverley_regex_sanitizer_workaround(acceptance_tests)
 endif()

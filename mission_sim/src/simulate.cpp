@@ -18,6 +18,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 bool MissionSimOptions::IsValid(std::string* error) const {
+  if (plant_battery_capacity_j && !(*plant_battery_capacity_j > 0.0)) {
+    if (error) *error = "plant_battery_capacity_j must be > 0";
+    return false;
+  }
   return agent.IsValid(error) && plant.IsValid(error) && run.IsValid(error);
 }
 
@@ -60,7 +64,11 @@ MissionSimResult simulate_mission(const protocol::Mission& mission,
   const Eigen::Vector2d towards =
       (first.tasks.empty() ? first.home_m : first.tasks.front().position_m) - first.start_m;
   plant_options.initial_psi_rad = towards.norm() > 0.0 ? std::atan2(towards.y(), towards.x()) : 0.0;
-  simulation::SimulatedPlant plant(vehicle->vessel, plant_options);
+  protocol::Vessel real_vessel = vehicle->vessel;
+  if (options.plant_battery_capacity_j) {
+    real_vessel.battery.capacity_j = *options.plant_battery_capacity_j;
+  }
+  simulation::SimulatedPlant plant(real_vessel, plant_options);
 
   std::optional<agent::AgentLog> log;
   if (!options.log_dir.empty()) {

@@ -116,6 +116,7 @@ nlohmann::json AgentSummary::to_json() const {
           {"events", events},
           {"duration_s", duration_s},
           {"final_voltage_v", final_voltage_v},
+          {"telemetry_samples", telemetry_samples},
           {"telemetry_backlog", telemetry_backlog}};
 }
 
@@ -178,9 +179,9 @@ void Agent::tick(double t_s) {
   navigate(frame, t_s);
   if (activity_ == Activity::kStarting) {
     if (ekf_.initialized()) {
-      emit(t_s, {{"kind", "plan_started"},
-                 {"plan_version", plan_.plan_version},
-                 {"tasks", supervisor_.plan().tasks.size()}});
+      std::vector<std::string> ids;
+      for (const OnboardTask& t : plan_.tasks) ids.push_back(t.id);
+      emit(t_s, {{"kind", "plan_started"}, {"plan_version", plan_.plan_version}, {"tasks", ids}});
       monitor_.mark_plan_start();
       start_leg(t_s);
     }
@@ -453,7 +454,8 @@ void Agent::plan_received(const nlohmann::json& document, double t_s) {
              {"plan_version", plan_.plan_version},
              {"tasks", ids},
              {"energy_mean_j", plan_.energy_mean_j},
-             {"return_home", plan_.return_home}});
+             {"return_home", plan_.return_home},
+             {"held_s", t_s - replan_asked_s_}});
   start_leg(t_s);
 }
 
@@ -568,6 +570,7 @@ void Agent::telemetry(double t_s) {
     pending_events_.erase(pending_events_.begin(), pending_events_.begin() + static_cast<long>(n));
   }
   link_.queue_telemetry(std::move(sample));
+  ++telemetry_samples_;
 }
 
 void Agent::log_row(double t_s, const ThrustCommand& command) {
@@ -620,6 +623,7 @@ AgentSummary Agent::summary() const {
   s.events = event_counts_;
   s.duration_s = t_;
   s.final_voltage_v = monitor_.voltage_v();
+  s.telemetry_samples = telemetry_samples_;
   s.telemetry_backlog = link_.telemetry_backlog();
   return s;
 }

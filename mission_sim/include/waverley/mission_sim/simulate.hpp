@@ -11,6 +11,7 @@
 #include "waverley/simulation/plant.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace waverley::mission_sim {
@@ -24,6 +25,9 @@ struct MissionSimOptions {
   // true: the plant's weather is the mission's environment (the forecast was right); false:
   // plant.weather as given (weather the planner did not know).
   bool weather_from_mission = true;
+  // The real battery's capacity when it differs from the vessel file's: the file's capacity is
+  // the supervisor's usable capacity H_b, which may keep a reserve. Empty: the file's.
+  std::optional<double> plant_battery_capacity_j;
   agent::RunOptions run{0.0, 7200.0, nullptr};
   std::string log_dir;  // empty: no logs
   // Called with the link before the run, e.g. to script operator commands or a shore outage.

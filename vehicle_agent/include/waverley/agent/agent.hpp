@@ -86,7 +86,8 @@ struct AgentSummary {
   std::map<std::string, int> events;
   double duration_s = 0.0;
   double final_voltage_v = 0.0;
-  std::size_t telemetry_backlog = 0;  // samples the shore had not acknowledged at the end
+  std::size_t telemetry_samples = 0;  // queued for the shore
+  std::size_t telemetry_backlog = 0;  // of those, not acknowledged by the shore at the end
   nlohmann::json to_json() const;
 };
 
@@ -183,6 +184,7 @@ class Agent {
   std::vector<nlohmann::json> pending_events_;  // for the next telemetry sample
   std::map<std::string, int> event_counts_;
   int replans_received_ = 0;
+  std::size_t telemetry_samples_ = 0;
   bool stopped_ = false;
   double t_ = 0.0;
 };
