@@ -2,8 +2,9 @@
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(BENCH_SOURCES)
   add_executable(waverley-bench ${BENCH_SOURCES})
-  target_link_libraries(waverley-bench PRIVATE waverley_protocol waverley_energy waverley_optimisation waverley_solver CLI11::CLI11 Threads::Threads
+  target_link_libraries(waverley-bench PRIVATE waverley_protocol waverley_energy waverley_optimisation waverley_solver waverley_mission_sim CLI11::CLI11 Threads::Threads
                         waverley_flags)
+  target_compile_definitions(waverley-bench PRIVATE WAVERLEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # waverley-loadtest: a simulated fleet against a running waverley-server (issue 4's benchmark).
