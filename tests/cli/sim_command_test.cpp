@@ -1,0 +1,140 @@
+// The real `waverley sim` binary on the medium example: --help, the summary JSON on stdout and
+// the logs --out writes, and a bad --wind exiting 2 naming the option.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandRun {
+  int status;
+  std::string out;
+};
+
+// Runs the binary with stderr folded into a file, so that stdout holds the JSON only.
+CommandRun run(const std::string& args, const std::string& err_file = "/dev/null") {
+  const std::string command =
+      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_file;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::string medium() {
+  return std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-medium.geojson";
+}
+
+// A fresh directory path under the system's temp directory, removed with its files.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("waverley_sim_command_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+TEST(SimCommand, HelpExitsZeroAndListsTheThresholds) {
+  const CommandRun r = run("sim --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("--delta-p"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--wind"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+}
+
+TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
+  TempDir out("logs");
+  TempDir scratch("stderr");
+  fs::create_directories(scratch.path());
+  const std::string err = (scratch.path() / "stderr.txt").string();
+  const CommandRun r =
+      run("sim --mission " + medium() + " --samples 500 --scenarios 200 --quiet --out " +
+              out.path().string(),
+          err);
+  ASSERT_EQ(r.status, 0) << slurp(err);
+  const auto summary = nlohmann::json::parse(r.out);
+  for (const char* key : {"tasks_completed", "tasks_skipped", "reward", "energy_planned_j",
+                          "energy_used_j", "replans", "returned_home", "stranded", "events"}) {
+    EXPECT_TRUE(summary.contains(key)) << key << "\n" << r.out;
+  }
+  EXPECT_TRUE(summary["tasks_completed"].is_array());
+  EXPECT_TRUE(summary["tasks_skipped"].is_array());
+  EXPECT_TRUE(summary["events"].is_object());
+  EXPECT_TRUE(summary["returned_home"].is_boolean());
+  EXPECT_NE(summary["returned_home"].get<bool>(), summary["stranded"].get<bool>());
+  EXPECT_GT(summary["energy_planned_j"].get<double>(), 0.0);
+  EXPECT_GT(summary["energy_used_j"].get<double>(), 0.0);
+  EXPECT_EQ(summary["events"].value("plan_started", 0), 1) << summary["events"];
+  EXPECT_EQ(summary["events"].value("task_done", 0),
+            static_cast<int>(summary["tasks_completed"].size()));
+  EXPECT_EQ(summary.value("vehicle", ""), "asv-1");
+  // --quiet: no events on stderr.
+  EXPECT_EQ(slurp(err).find("\"kind\""), std::string::npos) << slurp(err);
+
+  const auto csv = lines(out.path() / "timeseries.csv");
+  ASSERT_GE(csv.size(), 2u);
+  EXPECT_EQ(csv[0].rfind("t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,", 0), 0u) << csv[0];
+  EXPECT_NE(csv[0].find(",V,I,P,E,S_b,S_p,S_t,mode,task"), std::string::npos) << csv[0];
+  const auto events = lines(out.path() / "events.jsonl");
+  ASSERT_FALSE(events.empty());
+  int task_done = 0;
+  for (const std::string& line : events) {
+    const auto e = nlohmann::json::parse(line);
+    EXPECT_TRUE(e.contains("kind")) << line;
+    if (e.value("kind", "") == "task_done") ++task_done;
+  }
+  EXPECT_EQ(nlohmann::json::parse(events.front())["kind"], "plan_started");
+  EXPECT_EQ(task_done, summary["events"].value("task_done", 0));
+  const auto written = nlohmann::json::parse(slurp(out.path() / "summary.json"));
+  EXPECT_EQ(written["tasks_completed"], summary["tasks_completed"]);
+  EXPECT_EQ(written["returned_home"], summary["returned_home"]);
+}
+
+TEST(SimCommand, WindWithoutDirectionExitsTwoNamingWind) {
+  TempDir scratch("wind");
+  fs::create_directories(scratch.path());
+  const std::string err = (scratch.path() / "stderr.txt").string();
+  const CommandRun r =
+      run("sim --mission " + medium() + " --samples 500 --scenarios 200 --quiet --wind 4", err);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(slurp(err).find("--wind"), std::string::npos) << slurp(err);
+}
+
+}  // namespace
