@@ -3,7 +3,6 @@
 #include "waverley/protocol/error.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -58,12 +57,10 @@ MissionSimResult simulate_mission(const protocol::Mission& mission,
   if (options.weather_from_mission) {
     plant_options.weather = simulation::WeatherOptions::from(mission.environment);
   }
-  const agent::OnboardPlan first = agent::parse_onboard_plan(document);
-  plant_options.initial_x_m = first.start_m.x();
-  plant_options.initial_y_m = first.start_m.y();
-  const Eigen::Vector2d towards =
-      (first.tasks.empty() ? first.home_m : first.tasks.front().position_m) - first.start_m;
-  plant_options.initial_psi_rad = towards.norm() > 0.0 ? std::atan2(towards.y(), towards.x()) : 0.0;
+  const Eigen::Vector3d pose = agent::launch_pose(agent::parse_onboard_plan(document));
+  plant_options.initial_x_m = pose.x();
+  plant_options.initial_y_m = pose.y();
+  plant_options.initial_psi_rad = pose.z();
   protocol::Vessel real_vessel = vehicle->vessel;
   if (options.plant_battery_capacity_j) {
     real_vessel.battery.capacity_j = *options.plant_battery_capacity_j;

@@ -14,6 +14,10 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 // Comma-separated finite numbers, between `least` and `most` of them.
 std::vector<double> numbers(const std::string& text, std::size_t least, std::size_t most,
                             const std::string& option, const std::string& form) {
+  // getline drops a trailing empty item: "4,270," must not read as "4,270".
+  if (!text.empty() && text.back() == ',') {
+    throw Error(ErrorCode::kInvalidField, "expected " + form + ", got \"" + text + "\"", option);
+  }
   std::vector<double> out;
   std::stringstream in(text);
   std::string item;

@@ -87,8 +87,10 @@ class ServerScenario : public ::testing::Test {
     agent::RangeLimitedLink link(http, Eigen::Vector2d::Zero(), options.shore_range_m);
     const nlohmann::json document = vehicle_plan();
     const agent::OnboardPlan plan = agent::parse_onboard_plan(document);
-    plant_options.initial_x_m = plan.start_m.x();
-    plant_options.initial_y_m = plan.start_m.y();
+    const Eigen::Vector3d pose = agent::launch_pose(plan);
+    plant_options.initial_x_m = pose.x();
+    plant_options.initial_y_m = pose.y();
+    plant_options.initial_psi_rad = pose.z();
     simulation::SimulatedPlant plant(vessel, plant_options);
     agent::Agent onboard(vessel, document, plant, link, options);
     onboard.set_event_sink([this](const nlohmann::json& e) { events_(e); });

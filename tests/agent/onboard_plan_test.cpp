@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <string>
 
 namespace waverley::agent {
@@ -202,6 +203,17 @@ TEST(OnboardPlan, SupervisorPlanTakesTheLegIntoEachTaskAndTheBattery) {
   EXPECT_DOUBLE_EQ(s.battery.std, 275.0);
   std::string error;
   EXPECT_TRUE(s.IsValid(&error)) << error;
+}
+
+TEST(OnboardPlan, LaunchPoseIsAtTheStartFacingTheFirstTask) {
+  const OnboardPlan plan = parse_onboard_plan(plan_document());
+  const Eigen::Vector3d pose = launch_pose(plan);
+  EXPECT_DOUBLE_EQ(pose.x(), 1.0);
+  EXPECT_DOUBLE_EQ(pose.y(), 2.0);
+  EXPECT_NEAR(pose.z(), std::atan2(-7.0 - 2.0, 12.5 - 1.0), 1e-12);
+  OnboardPlan home_only = plan;
+  home_only.tasks.clear();
+  EXPECT_NEAR(launch_pose(home_only).z(), std::atan2(-2.0, -1.0), 1e-12);  // towards home
 }
 
 }  // namespace

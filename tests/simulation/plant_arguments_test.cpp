@@ -46,8 +46,8 @@ TEST(PlantArguments, BadWindNamesTheOption) {
     WeatherOptions w;
     parse_wind_argument(text, w);
   };
-  for (const char* text :
-       {"4", "a,270", "-1,0", "4,270,1,2", "4,270,-1", "", "4,,1", "4,270x", "inf,0", "4,nan"}) {
+  for (const char* text : {"4", "a,270", "-1,0", "4,270,1,2", "4,270,-1", "", "4,,1", "4,270x",
+                           "inf,0", "4,nan", "4,270,", "4,270,1,"}) {
     expect_rejected(parse, text, "--wind");
   }
 }

@@ -3,8 +3,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/simulation/plant_arguments.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <fstream>
 
 namespace waverley::agent {
@@ -78,11 +78,10 @@ simulation::PlantOptions AgentArguments::plant_options(const OnboardPlan& plan) 
   if (!current.empty()) simulation::parse_current_argument(current, o.weather);
   if (!heading_bias.empty()) simulation::parse_heading_bias_argument(heading_bias, o.sensors);
   if (battery_soc) o.battery.initial_state_of_charge = *battery_soc;
-  o.initial_x_m = plan.start_m.x();
-  o.initial_y_m = plan.start_m.y();
-  const Eigen::Vector2d towards =
-      (plan.tasks.empty() ? plan.home_m : plan.tasks.front().position_m) - plan.start_m;
-  o.initial_psi_rad = towards.norm() > 0.0 ? std::atan2(towards.y(), towards.x()) : 0.0;
+  const Eigen::Vector3d pose = launch_pose(plan);
+  o.initial_x_m = pose.x();
+  o.initial_y_m = pose.y();
+  o.initial_psi_rad = pose.z();
   return o;
 }
 

@@ -3,6 +3,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/json_reader.hpp"
 
+#include <cmath>
+
 namespace waverley::agent {
 namespace {
 
@@ -84,6 +86,13 @@ OnboardPlan parse_onboard_plan(const nlohmann::json& document) {
   }
   if (auto r = v.optional("return_home")) p.return_home = r->boolean();
   return p;
+}
+
+Eigen::Vector3d launch_pose(const OnboardPlan& plan) {
+  const Eigen::Vector2d towards =
+      (plan.tasks.empty() ? plan.home_m : plan.tasks.front().position_m) - plan.start_m;
+  const double psi = towards.norm() > 0.0 ? std::atan2(towards.y(), towards.x()) : 0.0;
+  return {plan.start_m.x(), plan.start_m.y(), psi};
 }
 
 SupervisorPlan to_supervisor_plan(const OnboardPlan& plan) {

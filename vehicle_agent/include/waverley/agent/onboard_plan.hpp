@@ -51,6 +51,10 @@ struct OnboardPlan {
 // naming the field when the document is not a plan.
 OnboardPlan parse_onboard_plan(const nlohmann::json& document);
 
+// The pose a vehicle is launched in for this plan: at its start, facing the first task (home when
+// there is none), [x, y, psi].
+Eigen::Vector3d launch_pose(const OnboardPlan& plan);
+
 // The supervisor's view of the plan: each task's leg is the leg into it; battery H_b.
 SupervisorPlan to_supervisor_plan(const OnboardPlan& plan);
 
