@@ -18,6 +18,7 @@ namespace {
 struct SimArguments {
   MissionArguments mission;
   std::string vehicle, wind, current, heading_bias, out;
+  std::string los = "pure-pursuit";
   std::optional<double> delta_b, delta_p, delta_t, shore_range_m, battery_soc;
   double speedup = 0.0;
   double max_duration_s = 7200.0;
@@ -34,6 +35,7 @@ void run_sim(const SimArguments& a) {
   o.agent.delta_p = a.delta_p;
   o.agent.delta_t = a.delta_t;
   if (a.shore_range_m) o.agent.shore_range_m = *a.shore_range_m;
+  o.agent.los_law = a.los == "look-ahead" ? agent::LosLaw::kLookAhead : agent::LosLaw::kPurePursuit;
   o.plant.seed = a.mission.seed.value_or(mission.planner.seed);
   o.plant.draw_true_model = !a.nominal_plant;
   if (a.noiseless) o.plant.sensors.noise_scale = 0.0;
@@ -85,6 +87,9 @@ void add_sim_command(CLI::App& app) {
       ->check(CLI::Range(-1.0, 1.0));
   c->add_option("--delta-t", args->delta_t, "Task survival threshold: task-skip (< 0 disables)")
       ->check(CLI::Range(-1.0, 1.0));
+  c->add_option("--los", args->los,
+                "Guidance law: pure-pursuit (the paper's) or look-ahead (converges onto the leg)")
+      ->check(CLI::IsMember({"pure-pursuit", "look-ahead"}));
   c->add_option("--wind", args->wind,
                 "Real wind SPEED_MS,FROM_DEG[,GUST_MS] (default: the mission's forecast)");
   c->add_option("--current", args->current, "Real current SPEED_MS,TO_DEG (default: forecast)");

@@ -213,5 +213,21 @@ TEST(OperatorCommands, GotoReachesTheWaypointAndHoldsThere) {
   EXPECT_GT(std::hypot(x0 - 10.0, y0 + 10.0), std::hypot(x - 10.0, y + 10.0) + 5.0);
 }
 
+TEST(OperatorCommands, GotoWithAHoldTimeResumesThePlanAfterIt) {
+  const Outcome run = fly(options_with_command(
+      {{"command", "goto"}, {"x", 10.0}, {"y", -10.0}, {"hold_s", 15.0}}, 1800.0));
+  const int reached = run.events.index("goto_reached");
+  const int resumed = run.events.index("resumed");
+  ASSERT_GE(reached, 0) << run.events.dump();
+  ASSERT_GT(resumed, reached) << run.events.dump();
+  EXPECT_NEAR(run.events.list[static_cast<std::size_t>(resumed)]["t"].get<double>() -
+                  run.events.list[static_cast<std::size_t>(reached)]["t"].get<double>(),
+              15.0, 0.1);
+  // Then the plan as before: its tasks, and home.
+  EXPECT_GT(run.events.index("task_done"), resumed);
+  EXPECT_EQ(run.result.summary.tasks_completed, run.result.plan.vehicles.at(0).tasks);
+  EXPECT_TRUE(run.result.summary.returned_home) << run.events.dump();
+}
+
 }  // namespace
 }  // namespace waverley::acceptance

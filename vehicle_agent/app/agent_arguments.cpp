@@ -33,6 +33,9 @@ void AgentArguments::add_to(CLI::App& app) {
   app.add_option("--log", log_dir, "Directory for timeseries.csv, events.jsonl, summary.json");
   app.add_option("--shore-range", shore_range_m,
                  "Wi-Fi range from home in metres (default 55; <= 0: unlimited)");
+  app.add_option("--los", los,
+                 "Guidance law: pure-pursuit (the paper's) or look-ahead (converges onto the leg)")
+      ->check(CLI::IsMember({"pure-pursuit", "look-ahead"}));
   app.add_option("--delta-b", delta_b, "Override the plan's battery threshold (< 0 disables)")
       ->check(CLI::Range(-1.0, 1.0));
   app.add_option("--delta-p", delta_p, "Override the plan's replan threshold (< 0 disables)")
@@ -88,6 +91,7 @@ simulation::PlantOptions AgentArguments::plant_options(const OnboardPlan& plan) 
 AgentOptions AgentArguments::agent_options() const {
   AgentOptions o;
   o.shore_range_m = shore_range_m;
+  o.los_law = los == "look-ahead" ? LosLaw::kLookAhead : LosLaw::kPurePursuit;
   o.delta_b = delta_b;
   o.delta_p = delta_p;
   o.delta_t = delta_t;

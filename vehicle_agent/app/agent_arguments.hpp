@@ -23,6 +23,7 @@ struct AgentArguments {
   double speedup = 1.0;
   std::string log_dir;
   double shore_range_m = 55.0;
+  std::string los = "pure-pursuit";
   std::optional<double> delta_b, delta_p, delta_t, battery_soc;
   double max_duration_s = 7200.0;
   double plan_timeout_s = 120.0;

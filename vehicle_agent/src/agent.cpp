@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -41,6 +42,8 @@ std::string random_prefix() {
   out << std::hex << std::setw(8) << std::setfill('0') << device() << std::setw(8) << device();
   return out.str();
 }
+
+constexpr double kNever = std::numeric_limits<double>::infinity();
 
 bool is_holding(Activity a) {
   return a == Activity::kHoldingTask || a == Activity::kHoldingForReplan ||
@@ -183,7 +186,7 @@ void Agent::tick(double t_s) {
       for (const OnboardTask& t : plan_.tasks) ids.push_back(t.id);
       emit(t_s, {{"kind", "plan_started"}, {"plan_version", plan_.plan_version}, {"tasks", ids}});
       monitor_.mark_plan_start();
-      start_leg(t_s);
+      start_leg();
     }
   } else {
     link_.set_position(position());
@@ -199,8 +202,9 @@ void Agent::tick(double t_s) {
     ActuatorCommand out;
     out.mode = command.mode;
     out.duty.assign(command.duty.data(), command.duty.data() + command.duty.size());
-    if (activity_ == Activity::kStarting || activity_ == Activity::kDone)
+    if (activity_ == Activity::kStarting || activity_ == Activity::kDone) {
       out.duty.assign(static_cast<std::size_t>(allocator_.thrusters()), 0.0);
+    }
     io_.write(out);
   }
   log_row(t_s, command);
@@ -210,24 +214,18 @@ void Agent::tick(double t_s) {
 // Samples in time order; predict to each sample's time with the latest accelerations, then
 // update. Initialised at the first GPS fix once a heading has been seen.
 void Agent::navigate(const SensorFrame& frame, double t_s) {
-  struct Sample {
-    double t;
-    const GpsFix* gps;
-    const ImuSample* imu;
-  };
-  std::vector<Sample> samples;
-  samples.reserve(frame.gps.size() + frame.imu.size());
+  std::vector<NavSample>& samples = nav_samples_;  // kept: no allocation per tick
+  samples.clear();
   for (const GpsFix& g : frame.gps) samples.push_back({g.t_s, &g, nullptr});
   for (const ImuSample& i : frame.imu) samples.push_back({i.t_s, nullptr, &i});
   std::stable_sort(samples.begin(), samples.end(),
-                   [](const Sample& a, const Sample& b) { return a.t < b.t; });
-  for (const Sample& s : samples) {
+                   [](const NavSample& a, const NavSample& b) { return a.t < b.t; });
+  for (const NavSample& s : samples) {
     if (!ekf_.initialized()) {
       if (s.imu) {
-        heading_seen_ = true;
-        hold_pose_.z() = s.imu->heading_rad;
-      } else if (heading_seen_) {
-        ekf_.initialize({s.gps->position_m.x(), s.gps->position_m.y(), hold_pose_.z()});
+        first_heading_ = s.imu->heading_rad;
+      } else if (first_heading_) {
+        ekf_.initialize({s.gps->position_m.x(), s.gps->position_m.y(), *first_heading_});
         ekf_t_ = s.t;
       }
       continue;
@@ -256,8 +254,7 @@ void Agent::hold_here(Activity activity) {
   controller_fresh_ = true;
 }
 
-void Agent::start_leg(double t_s) {
-  (void)t_s;
+void Agent::start_leg() {
   leg_from_ = position();
   if (supervisor_.mode() == SupervisorMode::kReturningHome) {
     activity_ = Activity::kReturningHome;
@@ -290,9 +287,11 @@ void Agent::apply_commands(double t_s) {
         if (movable) resume_activity_ = activity_;
         supervisor_.set_operator_hold(true);
         if (what == "pause") {
+          goto_until_s_ = kNever;  // a pause waits for resume, whatever a go-to said
           hold_here(Activity::kPaused);
         } else {
           goto_m_ = {c.value("x", 0.0), c.value("y", 0.0)};
+          goto_hold_s_ = std::max(0.0, c.value("hold_s", 0.0));
           event["x"] = goto_m_.x();
           event["y"] = goto_m_.y();
           activity_ = Activity::kGoto;
@@ -303,14 +302,7 @@ void Agent::apply_commands(double t_s) {
       }
     } else if (what == "resume") {
       if (activity_ == Activity::kPaused || activity_ == Activity::kGoto) {
-        supervisor_.set_operator_hold(false);
-        if (resume_activity_ == Activity::kHoldingTask) {
-          activity_ = Activity::kHoldingTask;
-          hold_pose_.head<2>() = target();
-          controller_fresh_ = true;
-        } else {
-          start_leg(t_s);
-        }
+        resume_plan();
       } else {
         event["ignored"] = "not paused";
       }
@@ -323,6 +315,18 @@ void Agent::apply_commands(double t_s) {
       event["ignored"] = "unknown command";
     }
     emit(t_s, event);
+  }
+}
+
+void Agent::resume_plan() {
+  supervisor_.set_operator_hold(false);
+  goto_until_s_ = kNever;
+  if (resume_activity_ == Activity::kHoldingTask) {
+    activity_ = Activity::kHoldingTask;
+    hold_pose_.head<2>() = target();
+    controller_fresh_ = true;
+  } else {
+    start_leg();
   }
 }
 
@@ -370,7 +374,7 @@ void Agent::supervise(double t_s) {
                  {"energy_budget_j", d.skip->energy_budget_j},
                  {"reward_counted", d.skip->reward_counted}});
       monitor_.mark_task_start();
-      start_leg(t_s);
+      start_leg();
       break;
   }
 }
@@ -456,13 +460,15 @@ void Agent::plan_received(const nlohmann::json& document, double t_s) {
              {"energy_mean_j", plan_.energy_mean_j},
              {"return_home", plan_.return_home},
              {"held_s", t_s - replan_asked_s_}});
-  start_leg(t_s);
+  start_leg();
 }
 
 void Agent::arrived(double t_s) {
   if (activity_ == Activity::kGoto) {
     emit(t_s, {{"kind", "goto_reached"}, {"x", goto_m_.x()}, {"y", goto_m_.y()}});
     hold_here(Activity::kPaused);
+    // With a hold time the plan resumes after it; without, the vehicle waits for `resume`.
+    goto_until_s_ = goto_hold_s_ > 0.0 ? t_s + goto_hold_s_ : kNever;
     return;
   }
   const SupervisedTask* task = supervisor_.current_task();
@@ -498,7 +504,7 @@ void Agent::complete_leg(double t_s) {
     activity_ = Activity::kDone;
     return;
   }
-  start_leg(t_s);
+  start_leg();
 }
 
 ThrustCommand Agent::control(double dt) {
@@ -524,6 +530,11 @@ ThrustCommand Agent::control(double dt) {
     }
     return allocator_.allocate(AllocationMode::kAutopilot,
                                autopilot_.update(g.u_d, nu.x(), g.psi_d, eta.z(), nu.z(), dt));
+  }
+  if (activity_ == Activity::kPaused && t_ >= goto_until_s_) {
+    emit(t_, {{"kind", "resumed"}, {"reason", "goto hold time over"}});
+    resume_plan();
+    return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
   }
   if (activity_ == Activity::kHoldingTask && t_ >= hold_until_s_) {
     complete_leg(t_);

@@ -33,6 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -124,7 +125,8 @@ class Agent {
   void request_replan(double t_s);
   void poll_replan(double t_s);
   void plan_received(const nlohmann::json& document, double t_s);
-  void start_leg(double t_s);
+  void start_leg();
+  void resume_plan();  // after an operator pause or go-to
   void arrived(double t_s);
   void complete_leg(double t_s);
   void go_home(double t_s, const std::string& reason);
@@ -154,7 +156,13 @@ class Agent {
   EnergyMonitor monitor_;
   Ekf ekf_;
   double ekf_t_ = 0.0;
-  bool heading_seen_ = false;
+  std::optional<double> first_heading_;  // before the EKF starts
+  struct NavSample {
+    double t;
+    const GpsFix* gps;
+    const ImuSample* imu;
+  };
+  std::vector<NavSample> nav_samples_;
   Eigen::Vector2d last_accel_ = Eigen::Vector2d::Zero();
   LosGuidance los_;
   Autopilot autopilot_;
@@ -166,7 +174,9 @@ class Agent {
   Eigen::Vector2d leg_from_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d hold_pose_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d goto_m_ = Eigen::Vector2d::Zero();
-  double hold_until_s_ = 0.0;
+  double hold_until_s_ = 0.0;  // end of a hold task's station keeping
+  double goto_hold_s_ = 0.0;
+  double goto_until_s_ = std::numeric_limits<double>::infinity();  // a go-to's hold ends
   bool controller_fresh_ = true;  // reset the PIDs at the next control step
 
   // The replan in flight.
