@@ -128,6 +128,8 @@ TEST_F(ServerScenario, B_LikeRun7ReplansWhenPlanSurvivalFallsHoldsAndReturnsHome
   agent::AgentOptions o;
   o.delta_p = 0.85;
   o.delta_t = -1.0;
+  // 6 s of wall time at 100x: a sanitizer build's slower replan must not count as no answer.
+  o.replan_timeout_s = 600.0;
   const agent::AgentSummary s = fly(o, gusty(5.0, 1.5));
   const int asked = events_.index("replan_requested");
   ASSERT_GE(asked, 0) << events_.dump();
