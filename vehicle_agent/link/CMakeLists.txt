@@ -10,3 +10,5 @@ add_library(waverley_agent_link STATIC ${AGENT_LINK_SOURCES})
 target_include_directories(waverley_agent_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(waverley_agent_link PUBLIC waverley_agent PkgConfig::HTTPLIB
                       Threads::Threads PRIVATE waverley_flags)
+# httplib's client parses URLs with std::regex: the same GCC 12 false positive under sanitizers.
+waverley_regex_sanitizer_workaround(waverley_agent_link)
