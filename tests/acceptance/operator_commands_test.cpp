@@ -1,6 +1,7 @@
 // Operator commands through the in-process link: pause (the vehicle holds until the time limit),
 // return_home (home at once, no task done) and goto (to a local waypoint, then hold there). The
 // commands are queued before the run; the agent takes them at its first tick after the start.
+#include "../support/temp_dir.hpp"
 #include "acceptance_support.hpp"
 #include "waverley/mission_sim/simulate.hpp"
 
@@ -21,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using mission_sim::MissionSimOptions;
 using mission_sim::MissionSimResult;
+using waverley::testing::TempDir;
 
 struct Outcome {
   MissionSimResult result;
@@ -52,28 +54,6 @@ Outcome fly(MissionSimOptions options) {
                                              [&](const nlohmann::json& e) { out.events(e); });
   return out;
 }
-
-// A fresh log directory, removed with its files.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ =
-        fs::temp_directory_path() / ("waverley_operator_commands_test_" +
-                                     std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string string() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

@@ -3,6 +3,8 @@
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/protocol/error.hpp"
 
+#include "../support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -18,28 +20,9 @@
 namespace waverley::agent {
 namespace {
 
+using waverley::testing::TempDir;
+
 namespace fs = std::filesystem;
-
-// A fresh directory under the system's temp directory, removed with everything in it.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("waverley_agent_log_test_" + std::to_string(::getpid()) +
-                                         "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 std::vector<std::string> lines(const fs::path& file) {
   std::ifstream in(file);

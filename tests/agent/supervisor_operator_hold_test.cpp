@@ -1,6 +1,6 @@
 // The supervisor under an operator hold (pause, goto): the plan and task checks (3, 4) pause,
 // the voltage and battery checks (1, 2) still fire; return_home() clears the hold.
-#include "waverley/agent/supervisor.hpp"
+#include "supervisor_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,38 +9,15 @@
 namespace waverley::agent {
 namespace {
 
-// As in supervisor_test.cpp: battery H_b = N(302,400, 275^2); legs start -> T1 -> T2 -> T3 ->
-// home with means 1000, 2000, 1500, 1200 J and sigmas 100, 150, 120, 100 J, so H_p = N(5700,
-// 56,900) (sigma 238.5 J).
-SupervisorPlan plan() {
-  SupervisorPlan p;
-  p.tasks = {{"T1", 1.0, {1000.0, 100.0, {}}},
-             {"T2", 2.0, {2000.0, 150.0, {}}},
-             {"T3", 3.0, {1500.0, 120.0, {}}}};
-  p.home_leg = {1200.0, 100.0, {}};
-  p.battery = {302400.0, 275.0};
-  return p;
-}
-
+// supervisor_test_support.hpp's plan and thresholds, with the task check off.
 SupervisorOptions options() {
-  SupervisorOptions o;
-  o.limit_voltage_v = 10.2;
-  o.delta_b = 0.6;
-  o.delta_p = 0.85;
+  SupervisorOptions o = test::options();
   o.delta_t = -1.0;
   return o;
 }
 
-SupervisorInput healthy() {
-  SupervisorInput in;
-  in.voltage_v = 12.0;
-  in.battery_energy_j = 1000.0;
-  in.plan_energy_j = 1000.0;
-  in.task_energy_j = 500.0;
-  in.distance_remaining_m = 30.0;
-  in.trajectory_length_m = 60.0;
-  return in;
-}
+using test::healthy;
+using test::plan;
 
 // E_p = 6000 J: z = 300 / 238.5 = 1.258, S_p = 0.104 < delta_p = 0.85.
 SupervisorInput plan_overrun() {

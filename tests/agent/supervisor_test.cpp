@@ -1,4 +1,4 @@
-#include "waverley/agent/supervisor.hpp"
+#include "supervisor_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,38 +10,9 @@
 namespace waverley::agent {
 namespace {
 
-// Trial battery H_b = N(302,400, 275^2); legs start -> T1 -> T2 -> T3 -> home with means
-// 1000, 2000, 1500, 1200 J and sigmas 100, 150, 120, 100 J, so H_p = N(5700, 56,900) (sigma
-// 238.5 J). Rewards 1, 2, 3.
-SupervisorPlan plan() {
-  SupervisorPlan p;
-  p.tasks = {{"T1", 1.0, {1000.0, 100.0, {}}},
-             {"T2", 2.0, {2000.0, 150.0, {}}},
-             {"T3", 3.0, {1500.0, 120.0, {}}}};
-  p.home_leg = {1200.0, 100.0, {}};
-  p.battery = {302400.0, 275.0};
-  return p;
-}
-
-SupervisorOptions options() {
-  SupervisorOptions o;
-  o.limit_voltage_v = 10.2;
-  o.delta_b = 0.6;
-  o.delta_p = 0.85;
-  o.delta_t = 0.5;
-  return o;
-}
-
-SupervisorInput healthy() {
-  SupervisorInput in;
-  in.voltage_v = 12.0;
-  in.battery_energy_j = 1000.0;
-  in.plan_energy_j = 1000.0;
-  in.task_energy_j = 500.0;
-  in.distance_remaining_m = 30.0;
-  in.trajectory_length_m = 60.0;
-  return in;
-}
+using test::healthy;
+using test::options;
+using test::plan;
 
 // Every check fires at once:
 //   V = 10.0 < 10.2;

@@ -1,5 +1,7 @@
 // The real `waverley` binary on the example missions: `energy` writes a well-formed matrix,
 // `plan` a plan within budget, and bad input exits 2 naming the field, with nothing on stdout.
+#include "cli_test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,27 +15,9 @@
 
 namespace {
 
-struct CommandRun {
-  int status;
-  std::string out;
-};
-
-// Runs the binary with stderr folded into a file, so that stdout holds the JSON only.
-CommandRun run(const std::string& args, const std::string& err_file = "/dev/null") {
-  const std::string command =
-      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_file;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using waverley::cli::testing::CommandRun;
+using waverley::cli::testing::run;
+using waverley::cli::testing::slurp;
 
 std::string example(const std::string& name) {
   return std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/" + name;

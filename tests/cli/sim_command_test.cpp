@@ -1,5 +1,8 @@
 // The real `waverley sim` binary on the medium example: --help, the summary JSON on stdout and
 // the logs --out writes, and a bad --wind exiting 2 naming the option.
+#include "../support/temp_dir.hpp"
+#include "cli_test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -15,29 +18,12 @@
 
 namespace {
 
+using waverley::cli::testing::CommandRun;
+using waverley::cli::testing::run;
+using waverley::cli::testing::slurp;
+using waverley::testing::TempDir;
+
 namespace fs = std::filesystem;
-
-struct CommandRun {
-  int status;
-  std::string out;
-};
-
-// Runs the binary with stderr folded into a file, so that stdout holds the JSON only.
-CommandRun run(const std::string& args, const std::string& err_file = "/dev/null") {
-  const std::string command =
-      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_file;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::string> lines(const fs::path& path) {
   std::ifstream in(path);
@@ -50,26 +36,6 @@ std::string medium() {
   return std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-medium.geojson";
 }
 
-// A fresh directory path under the system's temp directory, removed with its files.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("waverley_sim_command_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 TEST(SimCommand, HelpExitsZeroAndListsTheThresholds) {
   const CommandRun r = run("sim --help");
   EXPECT_EQ(r.status, 0);
@@ -79,8 +45,8 @@ TEST(SimCommand, HelpExitsZeroAndListsTheThresholds) {
 }
 
 TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
-  TempDir out("logs");
-  TempDir scratch("stderr");
+  TempDir out;
+  TempDir scratch;
   fs::create_directories(scratch.path());
   const std::string err = (scratch.path() / "stderr.txt").string();
   const CommandRun r =
@@ -127,7 +93,7 @@ TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
 }
 
 TEST(SimCommand, WindWithoutDirectionExitsTwoNamingWind) {
-  TempDir scratch("wind");
+  TempDir scratch;
   fs::create_directories(scratch.path());
   const std::string err = (scratch.path() / "stderr.txt").string();
   const CommandRun r =
