@@ -43,14 +43,14 @@ protocol::Environment breezy() {
   return env;
 }
 
-struct Row {
+struct MatrixTiming {
   double seconds, sample_legs_per_s;
   std::size_t bytes;
 };
 
-Row measure(const std::vector<energy::MatrixNode>& nodes, const protocol::Vessel& vessel,
-            const protocol::Environment& env, protocol::TrajectoryMode mode, int samples,
-            int threads) {
+MatrixTiming measure(const std::vector<energy::MatrixNode>& nodes, const protocol::Vessel& vessel,
+                     const protocol::Environment& env, protocol::TrajectoryMode mode, int samples,
+                     int threads) {
   protocol::PlannerOptions planner;
   planner.mode = mode;
   const auto trajectory =
@@ -90,8 +90,8 @@ void run(const EnergyBenchArguments& a) {
     std::printf("| mode | samples | threads | wall s | sample-legs/s |\n|---|---|---|---|---|\n");
     for (auto mode : modes) {
       for (int threads : {1, 2}) {
-        const Row r = measure(nodes, m.vehicles.at(0).vessel, m.environment, mode,
-                              samples_for(mode), threads);
+        const MatrixTiming r = measure(nodes, m.vehicles.at(0).vessel, m.environment, mode,
+                                       samples_for(mode), threads);
         std::printf("| %s | %d | %d | %.3f | %.3g |\n", name(mode), samples_for(mode), threads,
                     r.seconds, r.sample_legs_per_s);
         std::fflush(stdout);
@@ -109,7 +109,7 @@ void run(const EnergyBenchArguments& a) {
   for (auto mode : modes) {
     double one = 0.0;
     for (int threads : {1, 2}) {
-      const Row r = measure(nodes, vessel, env, mode, samples_for(mode), threads);
+      const MatrixTiming r = measure(nodes, vessel, env, mode, samples_for(mode), threads);
       if (threads == 1) one = r.seconds;
       const double n = nodes.size();
       std::printf("| %s | %d | %d | %.3f | %.3g | %.2f | %.2f | %.2f |\n", name(mode),

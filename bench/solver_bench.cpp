@@ -115,7 +115,7 @@ std::vector<Entry> OpEntries(const SolverBenchArgs& a) {
   return out;
 }
 
-struct Row {
+struct InstanceRow {
   Entry entry;
   double reward = 0.0;
   double gap = 0.0;  // percent, reference - reward over reference
@@ -160,7 +160,7 @@ void RunSolverBench(const SolverBenchArgs& a) {
   }
   std::printf("solver bench: %zu instances, %.3g s each, %d thread(s), seed %llu\n", entries.size(),
               a.time_limit, a.threads, static_cast<unsigned long long>(a.seed));
-  std::vector<Row> rows;
+  std::vector<InstanceRow> rows;
   for (size_t k = 0; k < entries.size(); ++k) {
     const Entry& e = entries[k];
     std::ifstream in(e.path);
@@ -177,7 +177,7 @@ void RunSolverBench(const SolverBenchArgs& a) {
     if (!solver::CheckSolution(p, r, &why)) {
       throw std::runtime_error(e.name + ": infeasible answer: " + why);
     }
-    Row row;
+    InstanceRow row;
     row.entry = e;
     row.reward = r.reward;
     row.seconds = wall;
@@ -213,7 +213,7 @@ void RunSolverBench(const SolverBenchArgs& a) {
     }
     rows.push_back(row);
   }
-  std::map<std::string, std::vector<const Row*>> groups;
+  std::map<std::string, std::vector<const InstanceRow*>> groups;
   for (const auto& row : rows) groups[row.entry.group].push_back(&row);
   groups["all"] = {};
   for (const auto& row : rows) groups["all"].push_back(&row);
@@ -222,7 +222,7 @@ void RunSolverBench(const SolverBenchArgs& a) {
   for (const auto& [name, list] : groups) {
     int with_ref = 0, matched = 0, beaten = 0;
     double sum_gap = 0.0, max_gap = 0.0, sum_s = 0.0, max_s = 0.0;
-    for (const Row* row : list) {
+    for (const InstanceRow* row : list) {
       sum_s += row->seconds;
       max_s = std::max(max_s, row->seconds);
       if (!row->has_reference) continue;

@@ -19,7 +19,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+scripts/configure.sh build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)" --target waverley-server waverley-agent
 
 out=$(mktemp -d /tmp/waverley-demo.XXXXXX)

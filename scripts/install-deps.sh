@@ -2,7 +2,7 @@
 # Installs the Debian packages waverley builds with, only those missing. Needs root or sudo.
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
   libcpp-httplib-dev nlohmann-json3-dev libgeographiclib-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libgtest-dev libgmock-dev

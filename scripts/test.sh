@@ -9,9 +9,12 @@ build_dir=build
 flags=(-DCMAKE_BUILD_TYPE=Release)
 if [[ "${1:-}" == "--sanitize" ]]; then
   build_dir=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DWAVERLEY_SANITIZE=ON -DWAVERLEY_BUILD_BENCH=OFF)
+  # -O1 with line tables: what the sanitizers' documentation recommends for reasonable speed
+  # with usable stack traces, and far quicker to compile than -O2 -g.
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
+         -DWAVERLEY_SANITIZE=ON -DWAVERLEY_BUILD_BENCH=OFF)
 fi
 [[ "${CI:-}" == "true" ]] && flags+=(-DWAVERLEY_WERROR=ON)
-cmake -S . -B "$build_dir" "${flags[@]}" >/dev/null
+scripts/configure.sh "$build_dir" "${flags[@]}"
 cmake --build "$build_dir" -j "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"

@@ -1,5 +1,7 @@
 #include "waverley/simulation/battery.hpp"
 
+#include "waverley/protocol/invalid.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,11 +11,6 @@
 
 namespace waverley::simulation {
 namespace {
-
-bool fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
 
 // The 12 V SLA curve documented in battery.hpp.
 constexpr std::array<double, 12> kSoc = {0.00, 0.05, 0.10, 0.20, 0.30, 0.40,
@@ -25,13 +22,13 @@ constexpr std::array<double, 12> kVoc = {10.50, 11.40, 11.80, 11.92, 12.02, 12.1
 
 bool BatteryOptions::IsValid(std::string* error) const {
   if (!(initial_state_of_charge > 0.0 && initial_state_of_charge <= 1.0)) {
-    return fail(error, "battery.initial_state_of_charge must be in (0, 1]");
+    return invalid(error, "battery.initial_state_of_charge must be in (0, 1]");
   }
   if (!(std::isfinite(internal_resistance_ohm) && internal_resistance_ohm >= 0.0)) {
-    return fail(error, "battery.internal_resistance_ohm must be finite and >= 0");
+    return invalid(error, "battery.internal_resistance_ohm must be finite and >= 0");
   }
   if (!(std::isfinite(supply_floor_v) && supply_floor_v >= 0.0)) {
-    return fail(error, "battery.supply_floor_v must be finite and >= 0");
+    return invalid(error, "battery.supply_floor_v must be finite and >= 0");
   }
   return true;
 }

@@ -2,6 +2,7 @@
 
 #include "waverley/energy_model/random.hpp"
 #include "waverley/energy_model/scenario.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <Eigen/LU>
 
@@ -18,11 +19,6 @@ namespace {
 constexpr std::uint64_t kCapacityStream = kTrueModelStream + 1;
 constexpr std::uint64_t kGustStream = kTrueModelStream + 2;
 constexpr std::uint64_t kSensorStream = kTrueModelStream + 3;
-
-bool fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
 
 const PlantOptions& validated(const PlantOptions& options) {
   std::string why;
@@ -75,28 +71,29 @@ bool WeatherOptions::IsValid(std::string* error) const {
       {"weather.current_speed_mps", current_speed_mps}};
   for (const auto& [name, value] : nonnegative) {
     if (!(std::isfinite(value) && value >= 0.0)) {
-      return fail(error, std::string(name) + " must be finite and >= 0");
+      return invalid(error, std::string(name) + " must be finite and >= 0");
     }
   }
-  if (!std::isfinite(wind_from_deg)) return fail(error, "weather.wind_from_deg must be finite");
-  if (!std::isfinite(current_to_deg)) return fail(error, "weather.current_to_deg must be finite");
+  if (!std::isfinite(wind_from_deg)) return invalid(error, "weather.wind_from_deg must be finite");
+  if (!std::isfinite(current_to_deg))
+    return invalid(error, "weather.current_to_deg must be finite");
   if (!(std::isfinite(gust_time_constant_s) && gust_time_constant_s > 0.0)) {
-    return fail(error, "weather.gust_time_constant_s must be finite and > 0");
+    return invalid(error, "weather.gust_time_constant_s must be finite and > 0");
   }
   return true;
 }
 
 bool PlantOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(initial_x_m) && std::isfinite(initial_y_m))) {
-    return fail(error, "initial_x_m and initial_y_m must be finite");
+    return invalid(error, "initial_x_m and initial_y_m must be finite");
   }
-  if (!std::isfinite(initial_psi_rad)) return fail(error, "initial_psi_rad must be finite");
-  if (steps_per_second <= 0) return fail(error, "steps_per_second must be > 0");
+  if (!std::isfinite(initial_psi_rad)) return invalid(error, "initial_psi_rad must be finite");
+  if (steps_per_second <= 0) return invalid(error, "steps_per_second must be > 0");
   if (!weather.IsValid(error) || !battery.IsValid(error) || !sensors.IsValid(error)) return false;
   for (int rate : {sensors.gps_rate_hz, sensors.imu_rate_hz, sensors.power_rate_hz}) {
     if (steps_per_second % rate != 0) {
-      return fail(error, "steps_per_second must be a multiple of every sensor rate (" +
-                             std::to_string(rate) + " Hz)");
+      return invalid(error, "steps_per_second must be a multiple of every sensor rate (" +
+                                std::to_string(rate) + " Hz)");
     }
   }
   return true;

@@ -1,27 +1,19 @@
 #include "waverley/simulation/sensors.hpp"
 
 #include "waverley/energy_model/dynamics.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace waverley::simulation {
-namespace {
-
-bool fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
-
-}  // namespace
-
 bool SensorOptions::IsValid(std::string* error) const {
   const std::pair<const char*, int> rates[] = {{"sensors.gps_rate_hz", gps_rate_hz},
                                                {"sensors.imu_rate_hz", imu_rate_hz},
                                                {"sensors.power_rate_hz", power_rate_hz}};
   for (const auto& [name, rate] : rates) {
-    if (rate <= 0) return fail(error, std::string(name) + " must be > 0");
+    if (rate <= 0) return invalid(error, std::string(name) + " must be > 0");
   }
   const std::pair<const char*, double> sigmas[] = {{"sensors.gps_std_m", gps_std_m},
                                                    {"sensors.heading_std_rad", heading_std_rad},
@@ -32,12 +24,13 @@ bool SensorOptions::IsValid(std::string* error) const {
                                                    {"sensors.noise_scale", noise_scale}};
   for (const auto& [name, sigma] : sigmas) {
     if (!(std::isfinite(sigma) && sigma >= 0.0)) {
-      return fail(error, std::string(name) + " must be finite and >= 0");
+      return invalid(error, std::string(name) + " must be finite and >= 0");
     }
   }
   if (!std::isfinite(heading_bias_rad))
-    return fail(error, "sensors.heading_bias_rad must be finite");
-  if (std::isnan(heading_bias_start_s)) return fail(error, "sensors.heading_bias_start_s is NaN");
+    return invalid(error, "sensors.heading_bias_rad must be finite");
+  if (std::isnan(heading_bias_start_s))
+    return invalid(error, "sensors.heading_bias_start_s is NaN");
   return true;
 }
 

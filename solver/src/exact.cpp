@@ -11,8 +11,6 @@
 namespace waverley::solver::internal {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 // Held-Karp from `start` over subsets of `nodes`, ending at `end`. Returns, per subset, the
 // cheapest cost of a route covering exactly it (kInf when above `limit`); with `order`, also
 // the best order of the full set.

@@ -9,8 +9,6 @@
 namespace waverley::solver::internal {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 double Eps(double cost) { return 1e-10 * (1.0 + std::abs(cost)); }
 
 // Top-3 cheapest insertion edges of one node into one route: removing one customer kills at

@@ -2,12 +2,15 @@
 // budget, unreachable customers dropped, and the risk check as one function.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "waverley/solver/options.hpp"
 #include "waverley/solver/problem.hpp"
 
 namespace waverley::solver::internal {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Relative slack on budgets: the search keeps a route when cost <= budget * (1 + kBudgetRelTol),
 // which is tighter than the 1e-9 the product promises, leaving room for summation order.

@@ -1,7 +1,8 @@
 // Shared by the acceptance scenarios of issue 5: the example missions (edited per scenario),
-// and what a run's events say.
+// what a run's events say, and one in-process run.
 #pragma once
 
+#include "waverley/mission_sim/simulate.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
 #include <nlohmann/json.hpp>
@@ -55,5 +56,25 @@ struct Events {
     return out;
   }
 };
+
+// The medium example with a small Monte Carlo budget (the plan is what matters, not its tails).
+inline nlohmann::json medium() {
+  nlohmann::json m = example_mission("waverley-medium");
+  m["planner"] = {{"samples", 1000}, {"scenarios", 500}};
+  return m;
+}
+
+// One in-process run (plan, agent, plant) and its events.
+struct Outcome {
+  mission_sim::MissionSimResult result;
+  Events events;
+};
+
+inline Outcome fly(const nlohmann::json& document, mission_sim::MissionSimOptions options) {
+  Outcome out;
+  out.result = mission_sim::simulate_mission(parse(document), options,
+                                             [&](const nlohmann::json& e) { out.events(e); });
+  return out;
+}
 
 }  // namespace waverley::acceptance

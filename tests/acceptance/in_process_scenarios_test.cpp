@@ -13,25 +13,6 @@ namespace {
 using mission_sim::MissionSimOptions;
 using mission_sim::MissionSimResult;
 
-struct Outcome {
-  MissionSimResult result;
-  Events events;
-};
-
-Outcome fly(const nlohmann::json& document, MissionSimOptions options) {
-  Outcome out;
-  out.result = mission_sim::simulate_mission(parse(document), options,
-                                             [&](const nlohmann::json& e) { out.events(e); });
-  return out;
-}
-
-// The medium example with a small Monte Carlo budget (the plan is what matters, not its tails).
-nlohmann::json medium() {
-  nlohmann::json m = example_mission("waverley-medium");
-  m["planner"] = {{"samples", 1000}, {"scenarios", 500}};
-  return m;
-}
-
 TEST(Acceptance, A_CalmWaterAmpleBatteryEveryTaskNoRecourse) {
   nlohmann::json m = medium();
   m["environment"] = nlohmann::json::object();  // calm, and the plant gets the same

@@ -24,18 +24,6 @@ using mission_sim::MissionSimOptions;
 using mission_sim::MissionSimResult;
 using waverley::testing::TempDir;
 
-struct Outcome {
-  MissionSimResult result;
-  Events events;
-};
-
-// The medium example with a small Monte Carlo budget (the plan is what matters, not its tails).
-nlohmann::json medium() {
-  nlohmann::json m = example_mission("waverley-medium");
-  m["planner"] = {{"samples", 1000}, {"scenarios", 500}};
-  return m;
-}
-
 // Every survival check off: only the operator changes what the vehicle does.
 MissionSimOptions options_with_command(const nlohmann::json& command, double max_duration_s) {
   MissionSimOptions o;
@@ -48,12 +36,7 @@ MissionSimOptions options_with_command(const nlohmann::json& command, double max
   return o;
 }
 
-Outcome fly(MissionSimOptions options) {
-  Outcome out;
-  out.result = mission_sim::simulate_mission(parse(medium()), options,
-                                             [&](const nlohmann::json& e) { out.events(e); });
-  return out;
-}
+Outcome fly(MissionSimOptions options) { return acceptance::fly(medium(), options); }
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

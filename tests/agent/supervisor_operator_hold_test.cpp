@@ -16,18 +16,15 @@ SupervisorOptions options() {
   return o;
 }
 
-using test::healthy;
-using test::plan;
-
 // E_p = 6000 J: z = 300 / 238.5 = 1.258, S_p = 0.104 < delta_p = 0.85.
 SupervisorInput plan_overrun() {
-  SupervisorInput in = healthy();
+  SupervisorInput in = test::healthy();
   in.plan_energy_j = 6000.0;
   return in;
 }
 
 TEST(SupervisorOperatorHold, PlanCheckPausedWhileHeldAndFiresOnceReleased) {
-  Supervisor s(plan(), options());
+  Supervisor s(test::plan(), options());
   EXPECT_FALSE(s.operator_hold());
   s.set_operator_hold(true);
   EXPECT_TRUE(s.operator_hold());
@@ -51,9 +48,9 @@ TEST(SupervisorOperatorHold, TaskSkipPausedWhileHeld) {
   o.delta_t = 0.5;
   // E_t = 1200 J on T1 (N(1000, 100^2)): S_t = 0.0228 < 0.5 and Alg. 1 skips (see
   // supervisor_test.cpp).
-  SupervisorInput in = healthy();
+  SupervisorInput in = test::healthy();
   in.task_energy_j = 1200.0;
-  Supervisor s(plan(), o);
+  Supervisor s(test::plan(), o);
   s.set_operator_hold(true);
   const SupervisorDecision held = s.tick(in);
   EXPECT_EQ(held.recourse, Recourse::kContinue);
@@ -67,7 +64,7 @@ TEST(SupervisorOperatorHold, TaskSkipPausedWhileHeld) {
 }
 
 TEST(SupervisorOperatorHold, BatteryCheckStillFiresWhileHeld) {
-  Supervisor s(plan(), options());
+  Supervisor s(test::plan(), options());
   s.set_operator_hold(true);
   SupervisorInput in = plan_overrun();
   in.battery_energy_j = 302400.0;  // S_b = 0.5 < delta_b = 0.6
@@ -78,9 +75,9 @@ TEST(SupervisorOperatorHold, BatteryCheckStillFiresWhileHeld) {
 }
 
 TEST(SupervisorOperatorHold, VoltageCheckStillFiresWhileHeld) {
-  Supervisor s(plan(), options());
+  Supervisor s(test::plan(), options());
   s.set_operator_hold(true);
-  SupervisorInput in = healthy();
+  SupervisorInput in = test::healthy();
   in.voltage_v = 10.0;
   const SupervisorDecision d = s.tick(in);
   EXPECT_EQ(d.recourse, Recourse::kEmergency);
@@ -88,7 +85,7 @@ TEST(SupervisorOperatorHold, VoltageCheckStillFiresWhileHeld) {
 }
 
 TEST(SupervisorOperatorHold, ReturnHomeClearsTheHold) {
-  Supervisor s(plan(), options());
+  Supervisor s(test::plan(), options());
   s.set_operator_hold(true);
   s.return_home();
   EXPECT_FALSE(s.operator_hold());

@@ -1,45 +1,20 @@
 // Runs the real `waverley` binary for fit-power and cruise-speed: JSON on stdout, --help exits 0,
 // bad input exits 2 with the offending field named on stderr.
+#include "cli_test_support.hpp"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using waverley::cli::testing::CommandRun;
 
-CommandRun run_waverley(const std::string& args) {
-  static int counter = 0;
-  const auto err_path =
-      std::filesystem::temp_directory_path() / ("waverley_cli_test_" + std::to_string(::getpid()) +
-                                                "_" + std::to_string(counter++) + ".err");
-  const std::string command =
-      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_path.string();
-  CommandRun r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_path);
-  return r;
-}
+CommandRun run_waverley(const std::string& args) { return waverley::cli::testing::run(args); }
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /
@@ -50,7 +25,7 @@ std::filesystem::path write_temp(const std::string& name, const std::string& tex
 
 TEST(FitPowerCommand, FitsTheT200TableWithinFivePercent) {
   const CommandRun r = run_waverley("fit-power --table t200-12v");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j.at("converged").get<bool>());
   EXPECT_LT(j.at("max_relative_error").get<double>(), 0.05);
@@ -77,7 +52,7 @@ TEST(FitPowerCommand, FixedExponentDeadBandAndCsv) {
   const CommandRun r =
       run_waverley("fit-power --table " + csv.string() + " --fix-exponent 1.5 --dead-band 0.5");
   std::filesystem::remove(csv);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("exponent").get<double>(), 1.5);
   EXPECT_FALSE(j.at("exponent_fitted").get<bool>());
@@ -90,28 +65,28 @@ TEST(FitPowerCommand, BadInputExitsTwoNamingTheField) {
   const auto csv = write_temp("bad.csv", "3.0,5.0\n8.0,-2.0\n12.0,40.0\n");
   CommandRun r = run_waverley("fit-power --table " + csv.string());
   std::filesystem::remove(csv);
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("/table/1/power_w"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("line 2"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << "no partial JSON on failure";
 
   r = run_waverley("fit-power --dead-band -1");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--dead-band"), std::string::npos) << r.err;
 
   r = run_waverley("fit-power --fix-exponent 7");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--fix-exponent"), std::string::npos) << r.err;
 
   r = run_waverley("fit-power --table /nonexistent/table.csv");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--table"), std::string::npos) << r.err;
 }
 
 TEST(CruiseSpeedCommand, PrintsTheOptimumAndATable) {
   for (const std::string vessel : {"waverley-asv", "otter"}) {
     const CommandRun r = run_waverley("cruise-speed --vessel " + vessel);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     const double u = j.at("speed_mps").get<double>();
     const double jm = j.at("energy_per_m_j").get<double>();
@@ -132,7 +107,7 @@ TEST(CruiseSpeedCommand, PrintsTheOptimumAndATable) {
 
 TEST(CruiseSpeedCommand, BadInputExitsTwoNamingTheField) {
   CommandRun r = run_waverley("cruise-speed --vessel no-such-vessel");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no-such-vessel"), std::string::npos) << r.err;
 
   std::ifstream preset(std::string(WAVERLEY_SOURCE_DIR) + "/examples/vessels/waverley-asv.json");
@@ -141,23 +116,23 @@ TEST(CruiseSpeedCommand, BadInputExitsTwoNamingTheField) {
   const auto file = write_temp("bad-vessel.json", asv.dump());
   r = run_waverley("cruise-speed --vessel " + file.string());
   std::filesystem::remove(file);
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("/hull/mass_kg"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 
   r = run_waverley("cruise-speed --vessel otter --min-speed 2 --max-speed 1");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--max-speed"), std::string::npos) << r.err;
 
   r = run_waverley("cruise-speed");  // --vessel is required
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("--vessel"), std::string::npos) << r.err;
 }
 
 TEST(EnergyCommands, HelpExitsZero) {
   for (const std::string command : {"fit-power", "cruise-speed"}) {
     const CommandRun r = run_waverley(command + " --help");
-    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_EQ(r.status, 0) << command;
     EXPECT_NE(r.out.find("--"), std::string::npos) << command;
   }
 }

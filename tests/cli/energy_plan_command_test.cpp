@@ -81,11 +81,10 @@ TEST(PlanCommand, BadMissionNamesTheFieldAndPrintsNothing) {
     out << R"({"version": 1, "home": {"lat": -41.43, "lon": 147.18},
                "tasks": [{"id": "a", "position": {"lat": 95.0, "lon": 147.18}, "reward": 1}]})";
   }
-  const std::string err = (std::filesystem::temp_directory_path() / "waverley_err.txt").string();
-  const CommandRun r = run("plan --vessel waverley-asv --mission " + path.string(), err);
+  const CommandRun r = run("plan --vessel waverley-asv --mission " + path.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(r.out.empty());
-  EXPECT_NE(slurp(err).find("/tasks/0/position/lat"), std::string::npos) << slurp(err);
+  EXPECT_NE(r.err.find("/tasks/0/position/lat"), std::string::npos) << r.err;
 }
 
 TEST(PlanCommand, MissingFileAndHelp) {

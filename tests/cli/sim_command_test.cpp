@@ -46,14 +46,9 @@ TEST(SimCommand, HelpExitsZeroAndListsTheThresholds) {
 
 TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
   TempDir out;
-  TempDir scratch;
-  fs::create_directories(scratch.path());
-  const std::string err = (scratch.path() / "stderr.txt").string();
-  const CommandRun r =
-      run("sim --mission " + medium() + " --samples 500 --scenarios 200 --quiet --out " +
-              out.path().string(),
-          err);
-  ASSERT_EQ(r.status, 0) << slurp(err);
+  const CommandRun r = run("sim --mission " + medium() +
+                           " --samples 500 --scenarios 200 --quiet --out " + out.path().string());
+  ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   for (const char* key : {"tasks_completed", "tasks_skipped", "reward", "energy_planned_j",
                           "energy_used_j", "replans", "returned_home", "stranded", "events"}) {
@@ -71,7 +66,7 @@ TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
             static_cast<int>(summary["tasks_completed"].size()));
   EXPECT_EQ(summary.value("vehicle", ""), "asv-1");
   // --quiet: no events on stderr.
-  EXPECT_EQ(slurp(err).find("\"kind\""), std::string::npos) << slurp(err);
+  EXPECT_EQ(r.err.find("\"kind\""), std::string::npos) << r.err;
 
   const auto csv = lines(out.path() / "timeseries.csv");
   ASSERT_GE(csv.size(), 2u);
@@ -93,14 +88,11 @@ TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
 }
 
 TEST(SimCommand, WindWithoutDirectionExitsTwoNamingWind) {
-  TempDir scratch;
-  fs::create_directories(scratch.path());
-  const std::string err = (scratch.path() / "stderr.txt").string();
   const CommandRun r =
-      run("sim --mission " + medium() + " --samples 500 --scenarios 200 --quiet --wind 4", err);
+      run("sim --mission " + medium() + " --samples 500 --scenarios 200 --quiet --wind 4");
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_NE(slurp(err).find("--wind"), std::string::npos) << slurp(err);
+  EXPECT_NE(r.err.find("--wind"), std::string::npos) << r.err;
 }
 
 }  // namespace

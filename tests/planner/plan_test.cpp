@@ -6,6 +6,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include "planner_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,38 +16,8 @@
 namespace waverley::planner {
 namespace {
 
-protocol::Mission mission(int tasks, double budget_j, int vehicles = 1) {
-  protocol::Mission m;
-  m.name = "test";
-  m.home_geo = {-41.431043, 147.188485};
-  const protocol::LocalFrame frame(m.home_geo);
-  for (int k = 0; k < tasks; ++k) {
-    protocol::Task t;
-    t.id = "t" + std::to_string(k);
-    const double a = 2.4 * k, r = 8.0 + 3.0 * k;
-    t.position.local = {r * std::cos(a), r * std::sin(a)};
-    t.position.geo = frame.to_latlon(t.position.local);
-    t.reward = 1 + (k * 7) % 5;
-    m.tasks.push_back(t);
-  }
-  const protocol::Vessel asv =
-      protocol::parse_vessel(protocol::default_vessel_resolver(".")("waverley-asv"));
-  for (int v = 0; v < vehicles; ++v) {
-    protocol::Vehicle vehicle;
-    vehicle.id = "asv-" + std::to_string(v + 1);
-    vehicle.vessel = asv;
-    vehicle.budget_j = budget_j;
-    vehicle.start.geo = m.home_geo;
-    m.vehicles.push_back(vehicle);
-  }
-  m.environment.wind_speed_mps = 3.0;
-  m.environment.wind_from_deg = 270.0;
-  m.environment.gust_mps = 1.0;
-  m.planner.samples = 600;
-  m.planner.scenarios = 300;
-  m.planner.threads = 2;
-  m.planner.time_limit_s = 0.5;
-  return m;
+protocol::Mission plan_test_mission(int tasks, double budget_j, int vehicles = 1) {
+  return test::spiral_mission("test", tasks, budget_j, vehicles);
 }
 
 void expect_consistent(const protocol::Mission& m, const Plan& plan) {
@@ -68,7 +40,7 @@ void expect_consistent(const protocol::Mission& m, const Plan& plan) {
 }
 
 TEST(PlanMission, RoutesFitTheBudgetAndLeaveSomeTasks) {
-  const protocol::Mission m = mission(12, 20000.0);
+  const protocol::Mission m = plan_test_mission(12, 20000.0);
   const Plan plan = plan_mission(m);
   expect_consistent(m, plan);
   EXPECT_EQ(plan.method, "top");
@@ -78,13 +50,13 @@ TEST(PlanMission, RoutesFitTheBudgetAndLeaveSomeTasks) {
 }
 
 TEST(PlanMission, MoreBudgetNeverLessReward) {
-  const Plan small = plan_mission(mission(10, 12000.0));
-  const Plan large = plan_mission(mission(10, 40000.0));
+  const Plan small = plan_mission(plan_test_mission(10, 12000.0));
+  const Plan large = plan_mission(plan_test_mission(10, 40000.0));
   EXPECT_GE(large.reward, small.reward);
 }
 
 TEST(PlanMission, ScenarioRiskModeKeepsEmpiricalExceedanceBelowAlpha) {
-  protocol::Mission m = mission(12, 20000.0);
+  protocol::Mission m = plan_test_mission(12, 20000.0);
   m.planner.risk.mode = protocol::RiskMode::kScenarios;
   m.planner.risk.alpha = 0.05;
   const Plan plan = plan_mission(m);
@@ -97,7 +69,7 @@ TEST(PlanMission, ScenarioRiskModeKeepsEmpiricalExceedanceBelowAlpha) {
 }
 
 TEST(PlanMission, TwoVehiclesShareTheTasks) {
-  const protocol::Mission m = mission(14, 15000.0, 2);
+  const protocol::Mission m = plan_test_mission(14, 15000.0, 2);
   const Plan plan = plan_mission(m);
   expect_consistent(m, plan);
   ASSERT_EQ(plan.vehicles.size(), 2u);
@@ -106,7 +78,7 @@ TEST(PlanMission, TwoVehiclesShareTheTasks) {
 }
 
 TEST(PlanMission, OrderedMissionKeepsTheListedOrder) {
-  protocol::Mission m = mission(10, 15000.0);
+  protocol::Mission m = plan_test_mission(10, 15000.0);
   m.ordered = true;
   const Plan plan = plan_mission(m);
   expect_consistent(m, plan);
@@ -121,7 +93,7 @@ TEST(PlanMission, OrderedMissionKeepsTheListedOrder) {
 }
 
 TEST(PlanMission, VehicleAwayFromHomeStartsWhereItIs) {
-  protocol::Mission m = mission(8, 30000.0);
+  protocol::Mission m = plan_test_mission(8, 30000.0);
   m.vehicles[0].start.local = {20.0, -15.0};
   const Plan plan = plan_mission(m);
   ASSERT_FALSE(plan.vehicles[0].legs.empty());
@@ -130,13 +102,13 @@ TEST(PlanMission, VehicleAwayFromHomeStartsWhereItIs) {
 }
 
 TEST(PlanMission, BudgetBelowAnyTaskGivesAnEmptyRoute) {
-  const Plan plan = plan_mission(mission(6, 10.0));
+  const Plan plan = plan_mission(plan_test_mission(6, 10.0));
   EXPECT_EQ(plan.reward, 0.0);
   EXPECT_EQ(plan.unassigned.size(), 6u);
 }
 
 TEST(PlanMission, NoVehiclesIsAnError) {
-  protocol::Mission m = mission(3, 1000.0);
+  protocol::Mission m = plan_test_mission(3, 1000.0);
   m.vehicles.clear();
   EXPECT_THROW(plan_mission(m), Error);
 }

@@ -8,6 +8,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include "planner_test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,42 +19,8 @@
 namespace waverley::planner {
 namespace {
 
-protocol::Mission mission(int tasks, double budget_j, int vehicles = 1) {
-  protocol::Mission m;
-  m.name = "replan";
-  m.home_geo = {-41.431043, 147.188485};
-  const protocol::LocalFrame frame(m.home_geo);
-  for (int k = 0; k < tasks; ++k) {
-    protocol::Task t;
-    t.id = "t" + std::to_string(k);
-    const double a = 2.4 * k, r = 8.0 + 3.0 * k;
-    t.position.local = {r * std::cos(a), r * std::sin(a)};
-    t.position.geo = frame.to_latlon(t.position.local);
-    t.reward = 1 + (k * 7) % 5;
-    if (k == 3) {
-      t.kind = protocol::TaskKind::kHold;
-      t.hold_s = 20.0;
-    }
-    m.tasks.push_back(t);
-  }
-  const protocol::Vessel asv =
-      protocol::parse_vessel(protocol::default_vessel_resolver(".")("waverley-asv"));
-  for (int v = 0; v < vehicles; ++v) {
-    protocol::Vehicle vehicle;
-    vehicle.id = "asv-" + std::to_string(v + 1);
-    vehicle.vessel = asv;
-    vehicle.budget_j = budget_j;
-    vehicle.start.geo = m.home_geo;
-    m.vehicles.push_back(vehicle);
-  }
-  m.environment.wind_speed_mps = 3.0;
-  m.environment.wind_from_deg = 270.0;
-  m.environment.gust_mps = 1.0;
-  m.planner.samples = 600;
-  m.planner.scenarios = 300;
-  m.planner.threads = 2;
-  m.planner.time_limit_s = 0.5;
-  return m;
+protocol::Mission replan_test_mission(int tasks, double budget_j, int vehicles = 1) {
+  return test::spiral_mission("replan", tasks, budget_j, vehicles, /*hold_task=*/3);
 }
 
 const protocol::Task& task(const protocol::Mission& m, const std::string& id) {
@@ -77,7 +45,7 @@ ReplanRequest after_first_task(const protocol::Mission& m, const VehiclePlan& v)
 }
 
 TEST(PlanState, RebuiltFromTheMissionAloneEqualsThePlanningOne) {
-  const protocol::Mission m = mission(10, 20000.0, 2);
+  const protocol::Mission m = replan_test_mission(10, 20000.0, 2);
   const PlannedMission planned = plan_mission_with_state(m);
   ASSERT_TRUE(planned.state);
   EXPECT_EQ(planned.state->method, "top");
@@ -99,7 +67,7 @@ TEST(PlanState, RebuiltFromTheMissionAloneEqualsThePlanningOne) {
 }
 
 TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
-  const protocol::Mission m = mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 25000.0);
   PlannedMission planned = plan_mission_with_state(m);
   const VehiclePlan& before = planned.plan.vehicles[0];
   ASSERT_GE(before.tasks.size(), 3u);
@@ -138,7 +106,7 @@ TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
 }
 
 TEST(Replan, RebuiltStateGivesAReplanToo) {
-  const protocol::Mission m = mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 25000.0);
   const PlannedMission planned = plan_mission_with_state(m);
   auto rebuilt = plan_state_layout(m);
   EXPECT_FALSE(rebuilt->groups[0]);  // built on demand
@@ -149,7 +117,7 @@ TEST(Replan, RebuiltStateGivesAReplanToo) {
 }
 
 TEST(Replan, NoEnergyLeftMeansStraightHome) {
-  const protocol::Mission m = mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 25000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.energy_consumed_j = r.replan_basis_j + 1.0;
@@ -172,7 +140,7 @@ TEST(Replan, NoEnergyLeftMeansStraightHome) {
 }
 
 TEST(Replan, AtACompletedTaskUsesItsMatrixRow) {
-  const protocol::Mission m = mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 25000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.location_geo = task(m, r.completed[0]).position.geo;
@@ -193,7 +161,7 @@ TEST(Replan, AtACompletedTaskUsesItsMatrixRow) {
 }
 
 TEST(Replan, OtherVehiclesKeepTheirTasks) {
-  const protocol::Mission m = mission(14, 15000.0, 2);
+  const protocol::Mission m = replan_test_mission(14, 15000.0, 2);
   PlannedMission planned = plan_mission_with_state(m);
   const VehiclePlan& mine = planned.plan.vehicles[0];
   const VehiclePlan& theirs = planned.plan.vehicles[1];
@@ -210,7 +178,7 @@ TEST(Replan, OtherVehiclesKeepTheirTasks) {
 }
 
 TEST(Replan, SkippedTasksAreDroppedAndUnknownIdsNameTheField) {
-  const protocol::Mission m = mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 25000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.skipped = {planned.plan.vehicles[0].tasks.at(1)};
@@ -230,7 +198,7 @@ TEST(Replan, SkippedTasksAreDroppedAndUnknownIdsNameTheField) {
 }
 
 TEST(Replan, SequentialMissionReplansOnARebuiltGroup) {
-  protocol::Mission m = mission(12, 15000.0, 2);
+  protocol::Mission m = replan_test_mission(12, 15000.0, 2);
   m.vehicles[1].cruise_speed_mps = 0.9;  // another speed: planned one after the other
   const PlannedMission planned = plan_mission_with_state(m);
   ASSERT_EQ(planned.state->method, "sequential");
@@ -248,7 +216,7 @@ TEST(Replan, SequentialMissionReplansOnARebuiltGroup) {
 }
 
 TEST(PlanJson, VehiclePartsCarryWhatTheSupervisorNeeds) {
-  const protocol::Mission m = mission(8, 25000.0);
+  const protocol::Mission m = replan_test_mission(8, 25000.0);
   const nlohmann::json j = to_json(plan_mission(m));
   const nlohmann::json& v = j["vehicles"][0];
   ASSERT_FALSE(v["tasks"].empty());

@@ -90,16 +90,6 @@ TEST(GeoJsonMission, DefaultVesselWhenNoVehicles) {
   EXPECT_DOUBLE_EQ(m.vehicles[0].start.local.east_m, 0.0);
 }
 
-struct BadCase {
-  const char* name;
-  const char* patch;  // RFC 6902 JSON patch applied to geojson_mission()
-  ErrorCode code;
-  const char* field;
-  const char* contains;
-};
-// gtest prints the case name instead of the struct's bytes.
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
 class BadGeoJsonMission : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadGeoJsonMission, ErrorNamesField) {
@@ -108,7 +98,7 @@ TEST_P(BadGeoJsonMission, ErrorNamesField) {
   EXPECT_TRUE(fails_with([&] { parse(doc); }, c.code, c.field, c.contains));
 }
 
-const BadCase kBadCases[] = {
+const BadCase kBadGeoJsonCases[] = {
     {"LatOutOfRange",
      R"([{"op":"replace","path":"/features/3/geometry/coordinates/1","value":-95}])",
      ErrorCode::kInvalidField, "/features/3/geometry/coordinates/1",
@@ -174,7 +164,7 @@ const BadCase kBadCases[] = {
      ErrorCode::kInvalidField, "/features/1/properties", "expected an object, got null"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Cases, BadGeoJsonMission, ::testing::ValuesIn(kBadCases),
+INSTANTIATE_TEST_SUITE_P(Cases, BadGeoJsonMission, ::testing::ValuesIn(kBadGeoJsonCases),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace

@@ -115,15 +115,6 @@ TEST(NativeMission, DefaultVesselWhenNoVehicles) {
 }
 
 // Each case breaks one thing in the valid document; the error must name that field.
-struct BadCase {
-  const char* name;
-  const char* patch;  // RFC 6902 JSON patch applied to native_mission()
-  ErrorCode code;
-  const char* field;
-  const char* contains;
-};
-// gtest prints the case name instead of the struct's bytes.
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class BadNativeMission : public ::testing::TestWithParam<BadCase> {};
 
@@ -133,7 +124,7 @@ TEST_P(BadNativeMission, ErrorNamesField) {
   EXPECT_TRUE(fails_with([&] { parse(doc); }, c.code, c.field, c.contains));
 }
 
-const BadCase kBadCases[] = {
+const BadCase kBadNativeCases[] = {
     {"LatWrongType", R"([{"op":"replace","path":"/tasks/0/position/lat","value":"-41.43"}])",
      ErrorCode::kInvalidField, "/tasks/0/position/lat", "expected a number in [-90, 90]"},
     {"LatOutOfRange", R"([{"op":"replace","path":"/tasks/0/position/lat","value":-91}])",
@@ -206,7 +197,7 @@ const BadCase kBadCases[] = {
      ErrorCode::kInvalidField, "/type", "FeatureCollection"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Cases, BadNativeMission, ::testing::ValuesIn(kBadCases),
+INSTANTIATE_TEST_SUITE_P(Cases, BadNativeMission, ::testing::ValuesIn(kBadNativeCases),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(NativeMission, RootMustBeObject) {

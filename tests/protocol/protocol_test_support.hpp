@@ -95,4 +95,16 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
+// A table-driven bad-input case: a JSON patch that breaks one thing in a valid document, and the
+// error that must come back naming the field.
+struct BadCase {
+  const char* name;
+  const char* patch;  // RFC 6902 JSON patch applied to the valid document
+  ErrorCode code;
+  const char* field;
+  const char* contains;
+};
+// gtest prints the case name instead of the struct's bytes.
+inline void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 }  // namespace waverley::protocol::test

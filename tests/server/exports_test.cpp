@@ -11,16 +11,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string post_and_wait(const TestServer& server) {
-  auto cli = server.client();
-  auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
-  EXPECT_EQ(created->status, 201) << created->body;
-  const std::string id = body_json(created)["id"];
-  auto status = cli.Get("/v1/missions/" + id + "?wait=20");
-  EXPECT_EQ(body_json(status)["status"], "ready") << status->body;
-  return id;
-}
-
 std::string task_id(const json& entry) { return entry.is_string() ? entry : entry["id"]; }
 
 // id -> [lon, lat] from the posted mission file.

@@ -7,26 +7,6 @@
 namespace waverley::server::testing {
 namespace {
 
-// Posts the medium mission and waits until planning finishes; returns the mission id.
-std::string post_and_wait(const TestServer& server) {
-  auto cli = server.client();
-  auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
-  EXPECT_TRUE(created);
-  EXPECT_EQ(created->status, 201) << created->body;
-  const auto c = body_json(created);
-  EXPECT_EQ(c["status"], "queued");
-  const std::string id = c["id"];
-  auto status = cli.Get("/v1/missions/" + id + "?wait=20");
-  EXPECT_TRUE(status);
-  EXPECT_EQ(status->status, 200);
-  const auto s = body_json(status);
-  EXPECT_EQ(s["status"], "ready") << s.dump();
-  EXPECT_EQ(s["progress"], 1.0);
-  EXPECT_EQ(s["plan_version"], 1);
-  EXPECT_TRUE(s["error"].is_null());
-  return id;
-}
-
 void expect_plan_within_budget(const nlohmann::json& plan) {
   EXPECT_EQ(plan["plan_version"], 1);
   ASSERT_EQ(plan["vehicles"].size(), 1u);

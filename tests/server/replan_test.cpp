@@ -22,18 +22,6 @@ nlohmann::json two_vehicle_mission() {
   return j;
 }
 
-std::string post_and_wait(const TestServer& server, const nlohmann::json& mission) {
-  auto cli = server.client();
-  auto created = cli.Post("/v1/missions", mission.dump(), "application/json");
-  EXPECT_TRUE(created);
-  EXPECT_EQ(created->status, 201) << created->body;
-  const std::string id = body_json(created)["id"];
-  auto status = cli.Get("/v1/missions/" + id + "?wait=30");
-  EXPECT_TRUE(status);
-  EXPECT_EQ(body_json(status)["status"], "ready") << status->body;
-  return id;
-}
-
 nlohmann::json vehicle_plan(const TestServer& server, const std::string& id,
                             const std::string& vehicle) {
   auto r = server.client().Get("/v1/missions/" + id + "/vehicles/" + vehicle + "/plan");

@@ -4,6 +4,7 @@
 
 #include "waverley/server/server.hpp"
 
+#include <gtest/gtest.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -114,6 +115,28 @@ inline nlohmann::json medium_mission() {
 }
 
 inline nlohmann::json body_json(const httplib::Result& r) { return nlohmann::json::parse(r->body); }
+
+// Posts `mission`, waits until planning finishes and checks the way there (queued, then ready
+// with progress 1 and plan version 1); returns the mission id.
+inline std::string post_and_wait(const TestServer& server,
+                                 const nlohmann::json& mission = medium_mission()) {
+  auto cli = server.client();
+  auto created = cli.Post("/v1/missions", mission.dump(), "application/json");
+  EXPECT_TRUE(created);
+  EXPECT_EQ(created->status, 201) << created->body;
+  const auto c = body_json(created);
+  EXPECT_EQ(c["status"], "queued");
+  const std::string id = c["id"];
+  auto status = cli.Get("/v1/missions/" + id + "?wait=30");
+  EXPECT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  const auto s = body_json(status);
+  EXPECT_EQ(s["status"], "ready") << s.dump();
+  EXPECT_EQ(s["progress"], 1.0);
+  EXPECT_EQ(s["plan_version"], 1);
+  EXPECT_TRUE(s["error"].is_null());
+  return id;
+}
 
 // Forks a child serving `db` on an ephemeral port (so that a SIGKILL is a real one); returns its
 // pid and port. Fork only while the test process is single-threaded (earlier tests have joined

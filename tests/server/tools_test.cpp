@@ -241,7 +241,9 @@ TEST(ServerTools, OneComputationAtATimeAndReadsStillServed) {
   const std::string id = body_json(created)["id"];
 
   json heavy = medium_mission();
-  heavy["planner"] = {{"samples", 100000}, {"scenarios", 10}};
+  // Heavy enough to hold the slot for a second (Release) to several (sanitizers), well inside
+  // the client's 30 s timeout under the sanitizers.
+  heavy["planner"] = {{"samples", 30000}, {"scenarios", 10}};
   std::atomic<bool> done{false};
   auto first = std::async(std::launch::async, [&] {
     // It may itself arrive while one of the small solves below holds the slot: retry those.

@@ -10,7 +10,7 @@
 namespace waverley::simulation {
 namespace {
 
-constexpr double kStep = 1.0 / 120.0;
+using test::kStep;
 
 TEST(GustProcess, LongRunMeanAndStdAreTheOptions) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {

@@ -12,6 +12,9 @@
 
 namespace waverley::simulation::test {
 
+// The plant's default internal step (120 steps per second).
+inline constexpr double kStep = 1.0 / 120.0;
+
 inline protocol::Vessel preset(const std::string& name) {
   return protocol::parse_vessel(protocol::default_vessel_resolver()(name), name);
 }

@@ -14,7 +14,7 @@ namespace {
 
 using energy::AllocationMode;
 
-constexpr double kStep = 1.0 / 120.0;
+using test::kStep;
 
 TEST(ThrustFromDuty, InvertsTheAllocatorsDutyCycle) {
   for (const char* name : {"waverley-asv", "otter"}) {

@@ -11,11 +11,7 @@
 namespace waverley::solver {
 namespace {
 
-Problem LoadChao(const std::string& name) {
-  std::ifstream in(std::string(WAVERLEY_SHARED_DIR) + "/benchmarks/top/chao/" + name + ".txt");
-  EXPECT_TRUE(in.good()) << name;
-  return ReadChaoTop(in);
-}
+using testing::LoadChao;
 
 SolverOptions Quick(std::uint64_t seed = 1) {
   SolverOptions o;

@@ -8,6 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "waverley/solver/instance.hpp"
 #include "waverley/solver/problem.hpp"
 
 namespace waverley::solver::testing {
@@ -73,6 +78,13 @@ inline Problem RandomProblem(std::uint64_t seed, const RandomSpec& s) {
   // Vehicles of different budgets make the partition part of the DP matter.
   for (int v = 0; v < s.vehicles; ++v) p.vehicles[v].budget *= 1.0 - 0.15 * v;
   return p;
+}
+
+// A Chao TOP benchmark instance from the shared data, by name (e.g. "p4.2.e").
+inline Problem LoadChao(const std::string& name) {
+  std::ifstream in(std::string(WAVERLEY_SHARED_DIR) + "/benchmarks/top/chao/" + name + ".txt");
+  EXPECT_TRUE(in.good()) << name;
+  return ReadChaoTop(in);
 }
 
 }  // namespace waverley::solver::testing

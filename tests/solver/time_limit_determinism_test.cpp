@@ -6,16 +6,14 @@
 #include <cmath>
 #include <fstream>
 
+#include "solver_test_util.hpp"
 #include "waverley/solver/instance.hpp"
 #include "waverley/solver/solver.hpp"
 
 namespace waverley::solver {
 namespace {
 
-Problem LoadChao(const std::string& name) {
-  std::ifstream in(std::string(WAVERLEY_SHARED_DIR) + "/benchmarks/top/chao/" + name + ".txt");
-  return ReadChaoTop(in);
-}
+using testing::LoadChao;
 
 // The one timed assertion allowed: behaviour of the time limit, with generous CI slack.
 TEST(TimeLimit, IsHonouredOnALargeInstance) {

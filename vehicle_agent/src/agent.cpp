@@ -2,6 +2,7 @@
 
 #include "waverley/agent/angles.hpp"
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,11 +16,6 @@ namespace waverley::agent {
 namespace {
 
 using energy::AllocationMode;
-
-bool fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
 
 SupervisorOptions supervisor_options(const OnboardPlan& plan, const AgentOptions& o) {
   SupervisorOptions s;
@@ -54,32 +50,32 @@ bool is_holding(Activity a) {
 
 bool AgentOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(rate_hz) && rate_hz >= 0.0 && rate_hz <= 1000.0)) {
-    return fail(error, "rate_hz must be in [0, 1000] (0: the vessel's rate)");
+    return invalid(error, "rate_hz must be in [0, 1000] (0: the vessel's rate)");
   }
   if (!(std::isfinite(telemetry_period_s) && telemetry_period_s > 0.0)) {
-    return fail(error, "telemetry_period_s must be > 0");
+    return invalid(error, "telemetry_period_s must be > 0");
   }
   if (!(std::isfinite(log_period_s) && log_period_s >= 0.0)) {
-    return fail(error, "log_period_s must be >= 0");
+    return invalid(error, "log_period_s must be >= 0");
   }
-  if (!std::isfinite(shore_range_m)) return fail(error, "shore_range_m must be finite");
-  if (!shore_station_m.allFinite()) return fail(error, "shore_station_m must be finite");
+  if (!std::isfinite(shore_range_m)) return invalid(error, "shore_range_m must be finite");
+  if (!shore_station_m.allFinite()) return invalid(error, "shore_station_m must be finite");
   if (!(std::isfinite(replan_timeout_s) && replan_timeout_s > 0.0)) {
-    return fail(error, "replan_timeout_s must be > 0");
+    return invalid(error, "replan_timeout_s must be > 0");
   }
   if (!(replan_backoff_initial_s > 0.0 && replan_backoff_max_s >= replan_backoff_initial_s &&
         std::isfinite(replan_backoff_max_s))) {
-    return fail(error, "replan back-off: 0 < replan_backoff_initial_s <= replan_backoff_max_s");
+    return invalid(error, "replan back-off: 0 < replan_backoff_initial_s <= replan_backoff_max_s");
   }
   for (const auto& d : {delta_b, delta_p, delta_t}) {
     if (d && !(std::isfinite(*d) && *d <= 1.0)) {
-      return fail(error, "delta_b, delta_p, delta_t must be <= 1 (< 0 disables the check)");
+      return invalid(error, "delta_b, delta_p, delta_t must be <= 1 (< 0 disables the check)");
     }
   }
   if (limit_voltage_v && !std::isfinite(*limit_voltage_v)) {
-    return fail(error, "limit_voltage_v must be finite");
+    return invalid(error, "limit_voltage_v must be finite");
   }
-  if (!std::isfinite(telemetry_epoch_s)) return fail(error, "telemetry_epoch_s must be finite");
+  if (!std::isfinite(telemetry_epoch_s)) return invalid(error, "telemetry_epoch_s must be finite");
   return true;
 }
 

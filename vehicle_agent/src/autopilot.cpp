@@ -22,15 +22,8 @@ AutopilotOptions AutopilotOptions::FromVessel(const protocol::Vessel& vessel) {
   return o;
 }
 
-namespace {
-PidOptions with_angle(PidOptions o) {
-  o.angle_error = true;
-  return o;
-}
-}  // namespace
-
 Autopilot::Autopilot(AutopilotOptions options)
-    : surge_(options.surge), yaw_(with_angle(options.yaw)) {}
+    : surge_(options.surge), yaw_(options.yaw.with_angle_error()) {}
 
 Eigen::Vector3d Autopilot::update(double u_d, double u, double psi_d, double psi, double r,
                                   double dt) {

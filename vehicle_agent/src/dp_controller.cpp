@@ -7,11 +7,6 @@
 namespace waverley::agent {
 namespace {
 
-PidOptions with_angle(PidOptions o) {
-  o.angle_error = true;
-  return o;
-}
-
 bool check(const PidOptions& o, const char* name, std::string* error) {
   std::string why;
   if (o.IsValid(&why)) return true;
@@ -42,7 +37,7 @@ Eigen::Vector3d body_frame_error(const Eigen::Vector3d& eta_d, const Eigen::Vect
 }
 
 DpController::DpController(DpOptions options)
-    : surge_(options.surge), sway_(options.sway), yaw_(with_angle(options.yaw)) {}
+    : surge_(options.surge), sway_(options.sway), yaw_(options.yaw.with_angle_error()) {}
 
 Eigen::Vector3d DpController::update(const Eigen::Vector3d& eta_d, const Eigen::Vector3d& eta,
                                      const Eigen::Vector3d& nu, double dt) {

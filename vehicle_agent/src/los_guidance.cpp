@@ -1,32 +1,24 @@
 #include "waverley/agent/los_guidance.hpp"
 
 #include "waverley/agent/angles.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <cmath>
 #include <utility>
 
 namespace waverley::agent {
-namespace {
-
-bool fail(std::string* error, const char* message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-}  // namespace
-
 bool LosOptions::IsValid(std::string* error) const {
   if (!(cruise_speed_mps >= 0.0 && std::isfinite(cruise_speed_mps))) {
-    return fail(error, "cruise_speed_mps must be finite and >= 0");
+    return invalid(error, "cruise_speed_mps must be finite and >= 0");
   }
   if (!(acceptance_radius_m > 0.0 && std::isfinite(acceptance_radius_m))) {
-    return fail(error, "acceptance_radius_m must be finite and > 0");
+    return invalid(error, "acceptance_radius_m must be finite and > 0");
   }
   if (!(heading_gate_rad > 0.0 && heading_gate_rad <= kPi)) {
-    return fail(error, "heading_gate_rad must be in (0, pi]");
+    return invalid(error, "heading_gate_rad must be in (0, pi]");
   }
   if (law == LosLaw::kLookAhead && !(lookahead_m > 0.0 && std::isfinite(lookahead_m))) {
-    return fail(error, "lookahead_m must be finite and > 0");
+    return invalid(error, "lookahead_m must be finite and > 0");
   }
   return true;
 }

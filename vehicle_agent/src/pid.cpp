@@ -1,6 +1,7 @@
 #include "waverley/agent/pid.hpp"
 
 #include "waverley/agent/angles.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,22 +9,17 @@
 namespace waverley::agent {
 namespace {
 
-bool fail(std::string* error, const char* message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
 bool finite_nonnegative(double v) { return v >= 0.0 && std::isfinite(v); }
 
 }  // namespace
 
 bool PidOptions::IsValid(std::string* error) const {
   if (!finite_nonnegative(kp) || !finite_nonnegative(ki) || !finite_nonnegative(kd)) {
-    return fail(error, "kp, ki and kd must be finite and >= 0");
+    return invalid(error, "kp, ki and kd must be finite and >= 0");
   }
-  if (!(output_limit > 0.0)) return fail(error, "output_limit must be > 0 (or infinity)");
-  if (!(integral_limit > 0.0)) return fail(error, "integral_limit must be > 0 (or infinity)");
-  if (!finite_nonnegative(tracking_gain)) return fail(error, "tracking_gain must be >= 0");
+  if (!(output_limit > 0.0)) return invalid(error, "output_limit must be > 0 (or infinity)");
+  if (!(integral_limit > 0.0)) return invalid(error, "integral_limit must be > 0 (or infinity)");
+  if (!finite_nonnegative(tracking_gain)) return invalid(error, "tracking_gain must be >= 0");
   return true;
 }
 

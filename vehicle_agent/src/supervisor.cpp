@@ -1,5 +1,7 @@
 #include "waverley/agent/supervisor.hpp"
 
+#include "waverley/protocol/invalid.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,11 +11,6 @@ namespace waverley::agent {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-bool fail(std::string* error, std::string message) {
-  if (error != nullptr) *error = std::move(message);
-  return false;
-}
 
 bool valid_leg(const LegBelief& leg) {
   return std::isfinite(leg.mean_j) && leg.mean_j >= 0.0 && std::isfinite(leg.std_j) &&
@@ -27,16 +24,16 @@ bool below(double survival, double threshold) { return threshold >= 0.0 && survi
 bool SupervisorPlan::IsValid(std::string* error) const {
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (!valid_leg(tasks[i].leg)) {
-      return fail(error, "tasks[" + std::to_string(i) + "].leg: mean and std must be >= 0");
+      return invalid(error, "tasks[" + std::to_string(i) + "].leg: mean and std must be >= 0");
     }
     if (!std::isfinite(tasks[i].reward)) {
-      return fail(error, "tasks[" + std::to_string(i) + "].reward must be finite");
+      return invalid(error, "tasks[" + std::to_string(i) + "].reward must be finite");
     }
   }
-  if (!valid_leg(home_leg)) return fail(error, "home_leg: mean and std must be >= 0");
+  if (!valid_leg(home_leg)) return invalid(error, "home_leg: mean and std must be >= 0");
   if (!(std::isfinite(battery.mean) && battery.mean > 0.0 && std::isfinite(battery.std) &&
         battery.std >= 0.0)) {
-    return fail(error, "battery: mean must be > 0 and std >= 0");
+    return invalid(error, "battery: mean must be > 0 and std >= 0");
   }
   return true;
 }
@@ -44,10 +41,10 @@ bool SupervisorPlan::IsValid(std::string* error) const {
 bool SupervisorOptions::IsValid(std::string* error) const {
   for (double d : {delta_b, delta_p, delta_t}) {
     if (!std::isfinite(d) || d > 1.0) {
-      return fail(error, "thresholds must be finite and <= 1 (< 0 disables a check)");
+      return invalid(error, "thresholds must be finite and <= 1 (< 0 disables a check)");
     }
   }
-  if (!std::isfinite(limit_voltage_v)) return fail(error, "limit_voltage_v must be finite");
+  if (!std::isfinite(limit_voltage_v)) return invalid(error, "limit_voltage_v must be finite");
   return true;
 }
 

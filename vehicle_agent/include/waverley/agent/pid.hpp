@@ -35,6 +35,12 @@ struct PidOptions {
   bool IsValid(std::string* error) const;
   // The vessel's gains and output limit (protocol::Pid), clamping anti-windup.
   static PidOptions FromGains(const protocol::Pid& gains, bool angle_error = false);
+  // The same options with angle_error on (a yaw loop).
+  PidOptions with_angle_error() const {
+    PidOptions o = *this;
+    o.angle_error = true;
+    return o;
+  }
 };
 
 struct PidTerms {
