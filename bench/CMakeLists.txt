@@ -2,7 +2,8 @@
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(BENCH_SOURCES)
   add_executable(waverley-bench ${BENCH_SOURCES})
-  target_link_libraries(waverley-bench PRIVATE waverley_protocol waverley_energy waverley_optimisation waverley_solver waverley_mission_sim CLI11::CLI11 Threads::Threads
+  target_link_libraries(waverley-bench PRIVATE waverley_protocol waverley_energy waverley_optimisation
+                        waverley_solver waverley_mission_sim CLI11::CLI11 Threads::Threads
                         waverley_flags)
   target_compile_definitions(waverley-bench PRIVATE WAVERLEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -17,4 +18,8 @@ target_compile_definitions(waverley-loadtest PRIVATE
 # The server tests run it (a short smoke run), so build it with them.
 if(TARGET server_tests)
   add_dependencies(server_tests waverley-loadtest)
+endif()
+# The CLI tests run the calibration benchmark at small N.
+if(TARGET cli_tests AND TARGET waverley-bench)
+  add_dependencies(cli_tests waverley-bench)
 endif()

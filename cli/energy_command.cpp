@@ -4,6 +4,7 @@
 #include "progress.hpp"
 #include "waverley/energy_model/energy_document.hpp"
 #include "waverley/energy_model/mission_matrix.hpp"
+#include "waverley/flight_model/mode_matrix.hpp"
 
 #include <iostream>
 #include <memory>
@@ -25,7 +26,7 @@ void run_energy(const EnergyArguments& a) {
   energy::ScenarioMatrix matrix;
   {
     ProgressBar bar("energy legs");
-    matrix = energy::build_mission_matrix(
+    matrix = flight::build_mission_matrix(
         mission, v, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   }
   // The same document POST /v1/energy answers.

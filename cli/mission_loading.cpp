@@ -21,8 +21,10 @@ void MissionArguments::add_to(CLI::App& c) {
       ->check(CLI::PositiveNumber);
   c.add_option("--scenarios", scenarios, "Scenario vectors kept per leg (<= samples)")
       ->check(CLI::NonNegativeNumber);
-  c.add_option("--mode", mode, "Trajectory model: paper (constant speed) or realistic")
-      ->check(CLI::IsMember({"paper", "realistic"}));
+  c.add_option("--mode", mode,
+               "Leg model: flight (the agent's guidance and control flown over the vessel "
+               "model; the default), paper (straight legs at constant speed) or realistic")
+      ->check(CLI::IsMember({"flight", "paper", "realistic"}));
   c.add_option("--seed", seed, "Random seed of the Monte Carlo draws");
   c.add_option("--threads", threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
@@ -58,9 +60,7 @@ protocol::Mission MissionArguments::load() const {
   }
   if (threads) p.threads = *threads;
   if (seed) p.seed = *seed;
-  if (mode)
-    p.mode = *mode == "realistic" ? protocol::TrajectoryMode::kRealistic
-                                  : protocol::TrajectoryMode::kPaper;
+  if (mode) p.mode = *protocol::trajectory_mode(*mode);
   return mission;
 }
 

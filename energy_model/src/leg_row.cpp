@@ -1,6 +1,6 @@
 #include "waverley/energy_model/leg_row.hpp"
 
-#include "parallel_for.hpp"
+#include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <algorithm>
@@ -81,7 +81,7 @@ LegRow LegRowBuilder::row(protocol::LocalPoint from) const {
     for (int s = 0; s < scenarios_; ++s) dst[s] = static_cast<float>(energies[s]);
   };
 
-  detail::parallel_for(static_cast<std::size_t>(n), std::clamp(threads_, 1, std::max(1, n)), leg);
+  parallel_for(static_cast<std::size_t>(n), std::clamp(threads_, 1, std::max(1, n)), leg);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

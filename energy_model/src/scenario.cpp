@@ -56,13 +56,17 @@ SampleModel make_sample_model(const protocol::Vessel& vessel, const protocol::En
   s.power_scale = std::exp(u.power_curve_sigma * d.power);
   s.hotel_w = std::max(0.0, vessel.hotel.mean_w + vessel.hotel.std_w * d.hotel);
 
+  s.environment = EnvironmentState::nominal(drawn_environment(env, d));
+  return s;
+}
+
+protocol::Environment drawn_environment(const protocol::Environment& env, const ScenarioDraw& d) {
   protocol::Environment e = env;
   e.wind_speed_mps *= std::exp(env.wind_speed_sigma * d.wind_speed);
   e.wind_from_deg += env.wind_direction_sigma_deg * d.wind_direction;
   e.current_speed_mps *= std::exp(env.current_speed_sigma * d.current_speed);
   e.current_to_deg += env.current_direction_sigma_deg * d.current_direction;
-  s.environment = EnvironmentState::nominal(e);
-  return s;
+  return e;
 }
 
 }  // namespace waverley::energy

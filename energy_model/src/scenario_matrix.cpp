@@ -1,10 +1,10 @@
 #include "waverley/energy_model/scenario_matrix.hpp"
 
 #include "heading_power_table.hpp"
-#include "parallel_for.hpp"
 
 #include "waverley/energy_model/leg_energy.hpp"
 #include "waverley/energy_model/normality.hpp"
+#include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/energy_model/scenario.hpp"
 #include "waverley/protocol/error.hpp"
 
@@ -16,6 +16,7 @@
 #include <exception>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 namespace waverley::energy {
@@ -226,7 +227,7 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
   threads = std::clamp(threads, 1, std::max(1, n));
   const auto size = static_cast<std::size_t>(n);
   std::vector<Trajectory> trajectories(size * size);
-  detail::parallel_for(size, threads, [&](std::size_t i) {
+  parallel_for(size, threads, [&](std::size_t i) {
     for (std::size_t j = 0; j < size; ++j) {
       if (i != j) trajectories[i * size + j] = leg_with_hold(nodes[i], nodes[j], trajectory);
     }
@@ -247,8 +248,8 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
     if (tables->empty()) {
       tables.reset();
     } else {
-      detail::parallel_for(samples.size(), threads,
-                           [&](std::size_t k) { tables->fill(model, samples[k], k); });
+      parallel_for(samples.size(), threads,
+                   [&](std::size_t k) { tables->fill(model, samples[k], k); });
     }
   }
   if (n > 1) {
@@ -272,6 +273,18 @@ ScenarioMatrix build_scenario_matrix(const std::vector<MatrixNode>& nodes,
                                      const ScenarioMatrixOptions& options,
                                      const ProgressCallback& progress) {
   return ScenarioMatrixBuilder::build(nodes, vessel, environment, trajectory, options, progress);
+}
+
+void ScenarioMatrix::scale_legs(const std::vector<double>& factor) {
+  if (factor.size() != mean_.size()) {
+    throw std::invalid_argument("scale_legs: expected one factor per leg");
+  }
+  for (std::size_t k = 0; k < factor.size(); ++k) {
+    mean_[k] *= factor[k];
+    std_[k] *= factor[k];
+    float* s = scenarios_data_.data() + k * static_cast<std::size_t>(scenarios_);
+    for (int i = 0; i < scenarios_; ++i) s[i] = static_cast<float>(s[i] * factor[k]);
+  }
 }
 
 }  // namespace waverley::energy

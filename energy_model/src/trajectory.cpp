@@ -8,7 +8,10 @@ namespace waverley::energy {
 TrajectoryOptions TrajectoryOptions::from(const protocol::Vessel& vessel, double speed_mps,
                                           const protocol::PlannerOptions& planner) {
   TrajectoryOptions o;
-  o.mode = planner.mode;
+  // Flight mode's legs are flown by flight_model/, which scales the energy model's paper legs
+  // (their spread across scenarios) to its own: paper legs are what this model gives it.
+  o.mode = planner.mode == protocol::TrajectoryMode::kFlight ? protocol::TrajectoryMode::kPaper
+                                                             : planner.mode;
   o.speed_mps = speed_mps;
   o.max_accel_mps2 = vessel.control.max_accel_mps2;
   o.max_yaw_rate_rps = vessel.control.max_yaw_rate_rps;

@@ -14,6 +14,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The vehicle named (the first when `id` is empty).
+const protocol::Vehicle* find_vehicle(const protocol::Mission& mission, const std::string& id) {
+  if (mission.vehicles.empty()) throw Error(ErrorCode::kInvalidField, "no vehicles", "/vehicles");
+  if (id.empty()) return &mission.vehicles.front();
+  for (const protocol::Vehicle& v : mission.vehicles) {
+    if (v.id == id) return &v;
+  }
+  throw Error(ErrorCode::kNotFound, "the mission has no vehicle \"" + id + "\"", "--vehicle");
+}
+
 }  // namespace
 
 bool MissionSimOptions::IsValid(std::string* error) const {
@@ -30,24 +40,27 @@ MissionSimResult simulate_mission(const protocol::Mission& mission,
                                   const planner::PlanProgress& progress) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("simulation options: " + error);
-  if (mission.vehicles.empty()) throw Error(ErrorCode::kInvalidField, "no vehicles", "/vehicles");
-  const protocol::Vehicle* vehicle = &mission.vehicles.front();
-  if (!options.vehicle.empty()) {
-    vehicle = nullptr;
-    for (const protocol::Vehicle& v : mission.vehicles) {
-      if (v.id == options.vehicle) vehicle = &v;
-    }
-    if (!vehicle) {
-      throw Error(ErrorCode::kNotFound, "the mission has no vehicle \"" + options.vehicle + "\"",
-                  "--vehicle");
-    }
-  }
+  const protocol::Vehicle* vehicle = find_vehicle(mission, options.vehicle);
 
-  MissionSimResult result;
   const auto plan_start = std::chrono::steady_clock::now();
   auto shared = std::make_shared<const protocol::Mission>(mission);
   planner::PlannedMission planned = planner::plan_mission_with_state(*shared, progress);
-  result.planning_s = seconds_since(plan_start);
+  const double planning_s = seconds_since(plan_start);
+  MissionSimOptions fly = options;
+  fly.vehicle = vehicle->id;
+  MissionSimResult result = fly_plan(shared, std::move(planned), fly, events);
+  result.planning_s = planning_s;
+  return result;
+}
+
+MissionSimResult fly_plan(std::shared_ptr<const protocol::Mission> shared,
+                          planner::PlannedMission planned, const MissionSimOptions& options,
+                          const agent::Agent::EventSink& events) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("simulation options: " + error);
+  const protocol::Mission& mission = *shared;
+  const protocol::Vehicle* vehicle = find_vehicle(mission, options.vehicle);
+  MissionSimResult result;
   result.plan = planned.plan;
   InProcessLink link(shared, std::move(planned), vehicle->id);
   if (options.prepare_link) options.prepare_link(link);

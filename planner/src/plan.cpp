@@ -1,8 +1,10 @@
 #include "waverley/planner/plan.hpp"
 
 #include "planner_support.hpp"
+#include "route_plan.hpp"
 
 #include "waverley/energy_model/mission_matrix.hpp"
+#include "waverley/flight_model/mode_matrix.hpp"
 #include "waverley/planner/replan.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace waverley::planner {
@@ -87,10 +90,16 @@ std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
     }
   }
 
-  g.trajectory = energy::TrajectoryOptions::from(lead.vessel, lead.speed_mps(), mission.planner);
+  g.mode = mission.planner.mode;
   g.matrix_options = energy::matrix_options(mission.planner);
-  g.matrix = energy::build_scenario_matrix(nodes, lead.vessel, mission.environment, g.trajectory,
-                                           g.matrix_options, progress);
+  std::vector<bool> at_rest(nodes.size(), true);
+  for (int i = 1; i < g.first_start; ++i) {
+    at_rest[static_cast<std::size_t>(i)] = nodes[static_cast<std::size_t>(i)].hold_s > 0.0;
+  }
+  flight::ModeMatrix built = flight::build_mode_matrix(nodes, at_rest, lead, mission, progress);
+  g.matrix = std::move(built.matrix);
+  g.trajectory = built.trajectory;
+  g.turns = std::move(built.turns);
   const energy::ScenarioMatrix& m = g.matrix;
 
   const int n = m.size();
@@ -187,6 +196,23 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
   }
   out.timings.solve_s = detail::seconds_since(solve_start);
 
+  // Flight mode: every route flown in every scenario, and repaired where the flights break the
+  // budget or the risk bound.
+  const auto routes_start = std::chrono::steady_clock::now();
+  std::vector<std::optional<flight::RouteEvaluation>> flown(g.vehicles.size());
+  std::vector<int> dropped(g.vehicles.size(), 0);
+  if (g.mode == protocol::TrajectoryMode::kFlight) {
+    const detail::LegCost matrix_cost = [&](int a, int b) { return m.mean(a, b); };
+    for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
+      if (routes[k].size() < 2) continue;
+      detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position};
+      flown[k] = detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
+                                        problem.vehicles[k].budget, matrix_cost, &dropped[k]);
+      routes[k] = route.nodes;
+    }
+  }
+  out.timings.routes_s = detail::seconds_since(routes_start);
+
   for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
     const protocol::Vehicle& vehicle = mission.vehicles[g.vehicles[k]];
     VehiclePlan plan;
@@ -199,7 +225,7 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
     double variance = 0.0;
     for (std::size_t r = 0; r + 1 < route.size(); ++r) {
       const int a = route[r], b = route[r + 1];
-      plan.legs.push_back({nodes[a].id, nodes[b].id, m.mean(a, b), m.stddev(a, b)});
+      plan.legs.push_back(PlannedLeg::of(nodes[a].id, nodes[b].id, m.mean(a, b), m.stddev(a, b)));
       plan.energy_mean_j += m.mean(a, b);
       variance += m.stddev(a, b) * m.stddev(a, b);
       if (b > 0 && b < first_start) {
@@ -224,6 +250,12 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
                 : (plan.energy_mean_j > plan.budget_j ? 1.0 : 0.0);
         plan.p_exceed_scenarios = std::numeric_limits<double>::quiet_NaN();
       }
+    }
+    plan.cruise_speed_mps = vehicle.speed_mps();
+    if (flown[k]) {
+      detail::apply_flights(plan, *flown[k], plan.budget_j);
+      plan.repairs = dropped[k];
+      plan.replan_basis_j = plan.energy_mean_j;
     }
     out.plans.push_back(std::move(plan));
   }
@@ -321,6 +353,7 @@ PlannedMission plan_mission_with_state(const protocol::Mission& mission,
     plan.normality_rejected_fraction = r.rejected;
     plan.timings.matrix_s += r.timings.matrix_s;
     plan.timings.solve_s += r.timings.solve_s;
+    plan.timings.routes_s += r.timings.routes_s;
     for (VehiclePlan& v : r.plans) {
       plan.reward += v.reward;
       plan.vehicles.push_back(std::move(v));
@@ -377,8 +410,14 @@ nlohmann::json to_json(const protocol::Position& p) {
 nlohmann::json to_json(const VehiclePlan& v) {
   nlohmann::json legs = nlohmann::json::array();
   for (const PlannedLeg& leg : v.legs) {
-    legs.push_back(
-        {{"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}});
+    nlohmann::json l = {
+        {"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}};
+    if (std::isfinite(leg.p50_j)) {
+      l["p05_j"] = leg.p05_j;
+      l["p50_j"] = leg.p50_j;
+      l["p95_j"] = leg.p95_j;
+    }
+    legs.push_back(std::move(l));
   }
   nlohmann::json stops = nlohmann::json::array();
   for (const PlannedTask& t : v.stops) {
@@ -390,6 +429,14 @@ nlohmann::json to_json(const VehiclePlan& v) {
     stops.push_back(std::move(stop));
   }
   const SupervisorSettings& s = v.supervisor;
+  nlohmann::json energy = {
+      {"evaluation", v.evaluation}, {"route_scenarios", v.route_scenarios}, {"repairs", v.repairs}};
+  if (v.evaluation == "route_flights") {
+    energy["p05_j"] = number_or_null(v.energy_p05_j);
+    energy["p50_j"] = number_or_null(v.energy_p50_j);
+    energy["p95_j"] = number_or_null(v.energy_p95_j);
+    energy["duration_mean_s"] = number_or_null(v.duration_mean_s);
+  }
   return {{"id", v.vehicle},
           {"budget_j", v.budget_j},
           {"tasks", v.tasks},
@@ -407,7 +454,9 @@ nlohmann::json to_json(const VehiclePlan& v) {
             {"capacity_std_j", s.battery_capacity_std_j},
             {"limit_voltage_v", s.limit_voltage_v}}},
           {"thresholds", {{"delta_b", s.delta_b}, {"delta_p", s.delta_p}, {"delta_t", s.delta_t}}},
-          {"replan_basis_j", v.replan_basis_j}};
+          {"replan_basis_j", v.replan_basis_j},
+          {"cruise_speed_mps", v.cruise_speed_mps},
+          {"energy", energy}};
 }
 
 nlohmann::json to_json(const Plan& plan) {
@@ -424,7 +473,10 @@ nlohmann::json to_json(const Plan& plan) {
            {{"samples", plan.samples},
             {"scenarios", plan.scenarios},
             {"normality_rejected_fraction", plan.normality_rejected_fraction}}},
-          {"timings", {{"matrix_s", plan.timings.matrix_s}, {"solve_s", plan.timings.solve_s}}}};
+          {"timings",
+           {{"matrix_s", plan.timings.matrix_s},
+            {"solve_s", plan.timings.solve_s},
+            {"routes_s", plan.timings.routes_s}}}};
 }
 
 namespace detail {

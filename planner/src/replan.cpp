@@ -1,6 +1,7 @@
 #include "waverley/planner/replan.hpp"
 
 #include "planner_support.hpp"
+#include "route_plan.hpp"
 
 #include "waverley/protocol/error.hpp"
 #include "waverley/solver/replan.hpp"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -88,6 +90,10 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   energy::LegRow row;
   if (location_node < 0) {
     row = g.rows->row(location.local);
+    if (g.turns) {  // flight mode: the row's legs flown from rest at the location
+      flight::scale_row_to_flights(row, location.local, g.nodes, spec.vessel, mission.environment,
+                                   g.trajectory, *g.turns, {});
+    }
     out.row_samples = row.samples;
     out.row_s = row.seconds;
   } else {
@@ -160,6 +166,17 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     out.status = "infeasible";
     out.return_home = true;
   }
+  // Flight mode: the new route flown in every scenario from rest at the location, and repaired
+  // where the flights break the energy left or the risk bound.
+  std::optional<flight::RouteEvaluation> flown;
+  int dropped = 0;
+  if (g.mode == protocol::TrajectoryMode::kFlight) {
+    detail::GroupRoute flying{route, from == solver::ReplanProblem::kLocation
+                                         ? location.local
+                                         : g.nodes[static_cast<std::size_t>(from)].position};
+    flown = detail::fly_and_repair(mission, spec, g, flying, out.budget_j, leg_mean, &dropped);
+    route = flying.nodes;
+  }
 
   VehiclePlan& plan = out.plan;
   plan.vehicle = spec.id;
@@ -181,8 +198,8 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     const std::string from_id = a == solver::ReplanProblem::kLocation
                                     ? "location"
                                     : g.nodes[static_cast<std::size_t>(a)].id;
-    plan.legs.push_back(
-        {from_id, g.nodes[static_cast<std::size_t>(b)].id, leg_mean(a, b), leg_std(a, b)});
+    plan.legs.push_back(PlannedLeg::of(from_id, g.nodes[static_cast<std::size_t>(b)].id,
+                                       leg_mean(a, b), leg_std(a, b)));
     plan.energy_mean_j += leg_mean(a, b);
     variance += leg_std(a, b) * leg_std(a, b);
     const float* samples = leg_samples(a, b);
@@ -207,6 +224,11 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     plan.p_exceed_scenarios = static_cast<double>(over) / ns;
   } else {
     plan.p_exceed_scenarios = std::numeric_limits<double>::quiet_NaN();
+  }
+  plan.cruise_speed_mps = spec.speed_mps();
+  if (flown) {
+    detail::apply_flights(plan, *flown, out.budget_j);
+    plan.repairs = dropped;
   }
   out.total_s = detail::seconds_since(start);
   return out;

@@ -19,8 +19,18 @@ std::string_view to_string(TrajectoryMode m) {
       return "paper";
     case TrajectoryMode::kRealistic:
       return "realistic";
+    case TrajectoryMode::kFlight:
+      return "flight";
   }
   return "paper";
+}
+
+std::optional<TrajectoryMode> trajectory_mode(std::string_view name) {
+  for (TrajectoryMode m :
+       {TrajectoryMode::kPaper, TrajectoryMode::kRealistic, TrajectoryMode::kFlight}) {
+    if (to_string(m) == name) return m;
+  }
+  return std::nullopt;
 }
 
 std::string_view to_string(RiskMode m) {

@@ -232,8 +232,9 @@ PlannerOptions parse_planner(const JsonReader& r) {
   PlannerOptions p;
   ObjectReader o = r.object();
   if (const auto mode = o.optional("mode")) {
-    p.mode = mode->choice<TrajectoryMode>(
-        {{"paper", TrajectoryMode::kPaper}, {"realistic", TrajectoryMode::kRealistic}});
+    p.mode = mode->choice<TrajectoryMode>({{"flight", TrajectoryMode::kFlight},
+                                           {"paper", TrajectoryMode::kPaper},
+                                           {"realistic", TrajectoryMode::kRealistic}});
   }
   if (const auto samples = o.optional("samples")) {
     p.samples = static_cast<int>(samples->integer(1, 10'000'000));
@@ -242,6 +243,9 @@ PlannerOptions parse_planner(const JsonReader& r) {
     p.scenarios = static_cast<int>(scenarios->integer(1, p.samples));
   } else {
     p.scenarios = std::min(p.scenarios, p.samples);
+  }
+  if (const auto routes = o.optional("route_scenarios")) {
+    p.route_scenarios = static_cast<int>(routes->integer(1, 100'000));
   }
   if (const auto seed = o.optional("seed")) p.seed = seed->unsigned_integer();
   if (const auto threads = o.optional("threads")) {

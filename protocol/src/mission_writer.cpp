@@ -42,6 +42,7 @@ json planner_to_json(const PlannerOptions& p) {
   return {{"mode", to_string(p.mode)},
           {"samples", p.samples},
           {"scenarios", p.scenarios},
+          {"route_scenarios", p.route_scenarios},
           {"seed", p.seed},
           {"threads", p.threads},
           {"time_limit_s", p.time_limit_s},

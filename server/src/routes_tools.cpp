@@ -6,6 +6,7 @@
 #include "context.hpp"
 #include "waverley/energy_model/energy_document.hpp"
 #include "waverley/energy_model/mission_matrix.hpp"
+#include "waverley/flight_model/mode_matrix.hpp"
 #include "waverley/planner/solve_json.hpp"
 
 #include <algorithm>
@@ -153,7 +154,7 @@ void add_tool_routes(ServerContext& ctx) {
               threads = threads <= 0 ? cores : std::min(threads, cores);
 
               ToolSlot slot(*slots, res);
-              const energy::ScenarioMatrix matrix = energy::build_mission_matrix(mission, vehicle);
+              const energy::ScenarioMatrix matrix = flight::build_mission_matrix(mission, vehicle);
               send_json(res, 200, energy::energy_document(mission, vehicle, matrix, scenarios));
             });
 

@@ -4,8 +4,6 @@
 #include "waverley/energy_model/scenario.hpp"
 #include "waverley/protocol/invalid.hpp"
 
-#include <Eigen/LU>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -42,46 +40,24 @@ double true_capacity_j(const protocol::Vessel& vessel, const PlantOptions& optio
   return std::max(0.01 * b.capacity_j, b.capacity_j + b.capacity_std_j * rng.normal());
 }
 
-protocol::Environment as_environment(const WeatherOptions& w) {
-  protocol::Environment env;
-  env.wind_speed_mps = w.wind_speed_mps;
-  env.wind_from_deg = w.wind_from_deg;
-  env.gust_mps = w.gust_std_mps;
-  env.current_speed_mps = w.current_speed_mps;
-  env.current_to_deg = w.current_to_deg;
-  return env;
-}
-
-}  // namespace
-
-WeatherOptions WeatherOptions::from(const protocol::Environment& env) {
-  WeatherOptions w;
-  w.wind_speed_mps = env.wind_speed_mps;
-  w.wind_from_deg = env.wind_from_deg;
-  w.gust_std_mps = env.gust_mps;
-  w.current_speed_mps = env.current_speed_mps;
-  w.current_to_deg = env.current_to_deg;
+WorldSpec true_world(const protocol::Vessel& vessel, const PlantOptions& options) {
+  WorldSpec w;
+  w.vessel = true_model(vessel, options);
+  w.weather = options.weather;
+  w.battery_capacity_j = true_capacity_j(vessel, options);
+  w.battery = options.battery;
+  w.gust_seed = options.seed;
+  w.gust_stream = kGustStream;
   return w;
 }
 
-bool WeatherOptions::IsValid(std::string* error) const {
-  const std::pair<const char*, double> nonnegative[] = {
-      {"weather.wind_speed_mps", wind_speed_mps},
-      {"weather.gust_std_mps", gust_std_mps},
-      {"weather.current_speed_mps", current_speed_mps}};
-  for (const auto& [name, value] : nonnegative) {
-    if (!(std::isfinite(value) && value >= 0.0)) {
-      return invalid(error, std::string(name) + " must be finite and >= 0");
-    }
-  }
-  if (!std::isfinite(wind_from_deg)) return invalid(error, "weather.wind_from_deg must be finite");
-  if (!std::isfinite(current_to_deg))
-    return invalid(error, "weather.current_to_deg must be finite");
-  if (!(std::isfinite(gust_time_constant_s) && gust_time_constant_s > 0.0)) {
-    return invalid(error, "weather.gust_time_constant_s must be finite and > 0");
-  }
-  return true;
+energy::VesselState initial_state(const PlantOptions& options) {
+  energy::VesselState s;
+  s.eta = {options.initial_x_m, options.initial_y_m, options.initial_psi_rad};
+  return s;
 }
+
+}  // namespace
 
 bool PlantOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(initial_x_m) && std::isfinite(initial_y_m))) {
@@ -101,47 +77,17 @@ bool PlantOptions::IsValid(std::string* error) const {
 
 SimulatedPlant::SimulatedPlant(const protocol::Vessel& vessel, PlantOptions options)
     : options_(validated(options)),
-      hull_geometry_(vessel.hull),
-      step_s_(1.0 / options_.steps_per_second),
-      gust_(options_.weather.wind_speed_mps, options_.weather.gust_std_mps,
-            options_.weather.gust_time_constant_s, step_s_, options_.seed, kGustStream),
-      thrusters_(vessel, step_s_),
-      battery_(true_capacity_j(vessel, options_), vessel.battery.nominal_voltage_v,
-               options_.battery),
-      sensors_(options_.sensors, options_.steps_per_second, options_.seed, kSensorStream) {
-  const energy::SampleModel model = true_model(vessel, options_);
-  hull_ = model.hull;
-  power_scale_ = model.power_scale;
-  hotel_w_ = model.hotel_w;
-  mass_inverse_ = hull_.mass_matrix().inverse();
-
-  environment_ = energy::EnvironmentState::nominal(as_environment(options_.weather));
-  const double wind_to = energy::compass_to_enu(options_.weather.wind_from_deg + 180.0);
-  wind_to_east_ = std::cos(wind_to);
-  wind_to_north_ = std::sin(wind_to);
-  environment_.wind_east = gust_.speed_mps() * wind_to_east_;
-  environment_.wind_north = gust_.speed_mps() * wind_to_north_;
-  current_east_ = environment_.current_east;
-  current_north_ = environment_.current_north;
-
-  state_.eta = {options_.initial_x_m, options_.initial_y_m,
-                energy::wrap_angle(options_.initial_psi_rad)};
-  state_.nu.setZero();
-}
-
-Eigen::Vector2d SimulatedPlant::wind_velocity() const {
-  return {environment_.wind_east, environment_.wind_north};
-}
-
-Eigen::Vector2d SimulatedPlant::current_velocity() const { return {current_east_, current_north_}; }
+      physics_(vessel, true_world(vessel, options_), 1.0 / options_.steps_per_second,
+               initial_state(options_)),
+      sensors_(options_.sensors, options_.steps_per_second, options_.seed, kSensorStream) {}
 
 void SimulatedPlant::write(const agent::ActuatorCommand& command) {
   if (command.power_save) {
     power_save_ = true;
-    thrusters_.power_off();
+    physics_.power_off();
     return;
   }
-  thrusters_.command(command.mode, command.duty);
+  physics_.command(command.mode, command.duty);
 }
 
 agent::SensorFrame SimulatedPlant::read(double t_s) {
@@ -162,43 +108,20 @@ agent::SensorFrame SimulatedPlant::read(double t_s) {
 }
 
 void SimulatedPlant::advance_one_step(agent::SensorFrame* frame) {
-  // Thrust (mean over the step, after the lag) and wind, held over the step.
-  thrusters_.step();
-  // The ESCs' current limit: no more thrust than the battery delivers above its supply floor.
-  if (!battery_.depleted() && battery_.supply_floor_v() > 0.0) {
-    const double available = battery_.power_at_voltage_w(battery_.supply_floor_v()) - hotel_w_;
-    thrusters_.limit_power(std::max(0.0, available), power_scale_);
-  }
-  tau_ = thrusters_.body_force();
-  const double wind = gust_.step();
-  environment_.wind_east = wind * wind_to_east_;
-  environment_.wind_north = wind * wind_to_north_;
-  tau_wind_ = energy::wind_load(hull_geometry_, environment_, state_.eta[2], state_.nu);
-  state_ = energy::rk4_step(hull_, mass_inverse_, state_, tau_, tau_wind_, current_east_,
-                            current_north_, step_s_);
-
-  // Electrical power at the terminals; a battery that cannot deliver browns the vessel out.
-  power_w_ = 0.0;
-  if (!battery_.depleted()) {
-    const double demand = thrusters_.electrical_power_w(power_scale_) + hotel_w_;
-    if (battery_.draw(demand, step_s_)) power_w_ = demand;
-    if (battery_.depleted()) thrusters_.power_off();
-  }
+  physics_.step();
   ++step_;
 
   const bool gps = sensors_.gps_due(step_), imu = sensors_.imu_due(step_),
              power = sensors_.power_due(step_);
   if (!(gps || imu || power)) return;
   SensorTruth truth;
-  truth.eta = state_.eta;
-  truth.nu = state_.nu;
-  truth.voltage_v = battery_.terminal_voltage_v();
-  truth.current_a = battery_.current_a();
+  truth.eta = physics_.state().eta;
+  truth.nu = physics_.state().nu;
+  truth.voltage_v = physics_.battery().terminal_voltage_v();
+  truth.current_a = physics_.battery().current_a();
   if (gps) frame->gps.push_back(sensors_.gps(step_, truth));
   if (imu) {
-    truth.nu_dot = energy::state_derivative(hull_, mass_inverse_, state_, tau_, tau_wind_,
-                                            current_east_, current_north_)
-                       .nu_dot;
+    truth.nu_dot = physics_.derivative().nu_dot;
     frame->imu.push_back(sensors_.imu(step_, truth));
   }
   if (power) frame->power.push_back(sensors_.power(step_, truth));

@@ -49,7 +49,7 @@ ThrusterBank::ThrusterBank(const protocol::Vessel& vessel, double step_s)
   }
 }
 
-void ThrusterBank::command(energy::AllocationMode mode, const std::vector<double>& duty) {
+void ThrusterBank::command(energy::AllocationMode mode, std::span<const double> duty) {
   if (off_) return;
   const int n = size();
   if (!duty.empty() && static_cast<int>(duty.size()) != n) {
@@ -61,9 +61,8 @@ void ThrusterBank::command(energy::AllocationMode mode, const std::vector<double
   }
   mode_ = mode;
   for (int i = 0; i < n; ++i) {
-    commanded_(i) = duty.empty() ? 0.0
-                                 : thrust_from_duty(thrusters_[static_cast<std::size_t>(i)],
-                                                    duty[static_cast<std::size_t>(i)]);
+    const auto k = static_cast<std::size_t>(i);
+    commanded_(i) = duty.empty() ? 0.0 : thrust_from_duty(thrusters_[k], duty[k]);
   }
 }
 
@@ -73,6 +72,7 @@ void ThrusterBank::power_off() {
   commanded_.setZero();
   thrust_.setZero();
   mean_.setZero();
+  curve_power_w_ = 0.0;
 }
 
 void ThrusterBank::step() {
@@ -81,6 +81,15 @@ void ThrusterBank::step() {
     mean_(i) = commanded_(i) + delta * mean_gain_(i);
     thrust_(i) = commanded_(i) + delta * decay_(i);
   }
+  curve_power_w_ = curve_power(mean_);
+}
+
+double ThrusterBank::curve_power(const energy::QpVector& thrust) const {
+  double sum = 0.0;
+  for (int i = 0; i < size(); ++i) {
+    sum += energy::thruster_power_w(thrusters_[static_cast<std::size_t>(i)].power, thrust(i));
+  }
+  return sum;
 }
 
 Eigen::Vector3d ThrusterBank::body_force() const {
@@ -88,21 +97,14 @@ Eigen::Vector3d ThrusterBank::body_force() const {
 }
 
 double ThrusterBank::electrical_power_w(double power_scale) const {
-  double sum = 0.0;
-  for (int i = 0; i < size(); ++i) {
-    sum += energy::thruster_power_w(thrusters_[static_cast<std::size_t>(i)].power, mean_(i));
-  }
-  return sum * power_scale;
+  return curve_power_w_ * power_scale;
 }
 
 double ThrusterBank::limit_power(double max_w, double power_scale) {
   const double full_power = electrical_power_w(power_scale);
   if (full_power <= max_w) return 1.0;
   const energy::QpVector full = mean_;
-  auto fits = [&](double factor) {
-    mean_ = factor * full;
-    return electrical_power_w(power_scale) <= max_w;
-  };
+  auto fits = [&](double factor) { return curve_power(factor * full) * power_scale <= max_w; };
   // Each curve is k |f|^e (0 in its dead band), so for a factor s < 1 the power is at most
   // s^e_min times the full power: s = (max / P)^(1 / e_min) always fits, and is exact when the
   // exponents agree (the presets). A few relative nudges absorb the curves' single-precision
@@ -127,6 +129,7 @@ double ThrusterBank::limit_power(double max_w, double power_scale) {
   }
   mean_ = factor * full;
   thrust_ *= factor;
+  curve_power_w_ = curve_power(mean_);
   return factor;
 }
 

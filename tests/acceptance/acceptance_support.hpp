@@ -64,6 +64,14 @@ inline nlohmann::json medium() {
   return m;
 }
 
+// The mission planned as the paper's trial was (paper mode: straight legs, no turns), for the
+// scenarios that replay the trial's runs, where the vehicle spends more than such a plan says and
+// the supervisor's recourse is what is under test.
+inline nlohmann::json paper_planned(nlohmann::json m) {
+  m["planner"]["mode"] = "paper";
+  return m;
+}
+
 // One in-process run (plan, agent, plant) and its events.
 struct Outcome {
   mission_sim::MissionSimResult result;

@@ -37,7 +37,7 @@ class ServerScenario : public ::testing::Test {
 
   // Creates the mission and waits for its plan.
   void submit(nlohmann::json mission) {
-    mission["planner"] = {{"samples", 1000}, {"scenarios", 500}, {"time_limit_s", 0.5}};
+    mission["planner"].update({{"samples", 1000}, {"scenarios", 500}, {"time_limit_s", 0.5}});
     auto op = server_->client();
     auto created = op.Post("/v1/missions", mission.dump(), "application/json");
     ASSERT_TRUE(created);
@@ -124,7 +124,7 @@ class ServerScenario : public ::testing::Test {
 
 TEST_F(ServerScenario, B_LikeRun7ReplansWhenPlanSurvivalFallsHoldsAndReturnsHome) {
   start_server();
-  ASSERT_NO_FATAL_FAILURE(submit(example_mission("waverley-medium")));
+  ASSERT_NO_FATAL_FAILURE(submit(paper_planned(example_mission("waverley-medium"))));
   agent::AgentOptions o;
   o.delta_p = 0.85;
   o.delta_t = -1.0;
@@ -152,7 +152,7 @@ TEST_F(ServerScenario, B_LikeRun7ReplansWhenPlanSurvivalFallsHoldsAndReturnsHome
 
 TEST_F(ServerScenario, D_ReplanBeyondShoreRangeReturnsHomeAndTelemetryCatchesUp) {
   start_server();
-  ASSERT_NO_FATAL_FAILURE(submit(example_mission("waverley-long")));
+  ASSERT_NO_FATAL_FAILURE(submit(paper_planned(example_mission("waverley-long"))));
   agent::AgentOptions o;
   o.delta_p = 0.85;
   o.shore_range_m = 55.0;

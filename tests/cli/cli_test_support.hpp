@@ -1,4 +1,4 @@
-// Running the real `waverley` binary from the CLI tests.
+// Running the real `waverley` binaries from the CLI tests.
 #pragma once
 
 #include <sys/wait.h>
@@ -25,14 +25,15 @@ inline std::string slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Runs the binary with stderr folded into a file of its own, so that stdout holds the JSON only.
-inline CommandRun run(const std::string& args) {
+// Runs the binary (`waverley`, or another of the build's, e.g. `waverley-bench`) with stderr
+// folded into a file of its own, so that stdout holds the JSON only.
+inline CommandRun run(const std::string& args, const std::string& binary = "waverley") {
   static std::atomic<int> counter{0};
   const std::filesystem::path err_path =
       std::filesystem::temp_directory_path() / ("waverley_cli_test_" + std::to_string(::getpid()) +
                                                 "_" + std::to_string(counter++) + ".err");
   const std::string command =
-      std::string(WAVERLEY_BIN_DIR) + "/waverley " + args + " 2>" + err_path.string();
+      std::string(WAVERLEY_BIN_DIR) + "/" + binary + " " + args + " 2>" + err_path.string();
   CommandRun r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return r;

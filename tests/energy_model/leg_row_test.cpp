@@ -7,6 +7,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,11 +17,6 @@
 
 namespace waverley::energy {
 namespace {
-
-protocol::Vessel asv() {
-  std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/vessels/waverley-asv.json");
-  return protocol::parse_vessel(nlohmann::json::parse(in));
-}
 
 protocol::Environment windy() {
   protocol::Environment env;
@@ -56,7 +53,7 @@ ScenarioMatrixOptions exact_options() {
 class LegRowModes : public ::testing::TestWithParam<protocol::TrajectoryMode> {};
 
 TEST_P(LegRowModes, RowFromANodeEqualsThatRowOfTheExactMatrix) {
-  const protocol::Vessel vessel = asv();
+  const protocol::Vessel vessel = test::load_preset("waverley-asv");
   protocol::PlannerOptions planner;
   planner.mode = GetParam();
   const TrajectoryOptions trajectory =
@@ -92,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, LegRowModes,
                                            protocol::TrajectoryMode::kRealistic));
 
 TEST(LegRow, CoarseRealisticStepStaysWithinAPercentOfTheExactLegs) {
-  const protocol::Vessel vessel = asv();
+  const protocol::Vessel vessel = test::load_preset("waverley-asv");
   protocol::PlannerOptions planner;
   planner.mode = protocol::TrajectoryMode::kRealistic;
   const TrajectoryOptions trajectory =
@@ -119,7 +116,7 @@ TEST(LegRow, CoarseRealisticStepStaysWithinAPercentOfTheExactLegs) {
 }
 
 TEST(LegRow, FewerDrawsKeepTheScenarioVectorsAndStayClose) {
-  const protocol::Vessel vessel = asv();
+  const protocol::Vessel vessel = test::load_preset("waverley-asv");
   const TrajectoryOptions trajectory =
       TrajectoryOptions::from(vessel, vessel.control.cruise_speed_mps, {});
   ScenarioMatrixOptions options = exact_options();
@@ -148,7 +145,7 @@ TEST(LegRow, FewerDrawsKeepTheScenarioVectorsAndStayClose) {
 }
 
 TEST(LegRow, PointBetweenTwoNodesCostsBetweenTheirLegs) {
-  const protocol::Vessel vessel = asv();
+  const protocol::Vessel vessel = test::load_preset("waverley-asv");
   const TrajectoryOptions trajectory =
       TrajectoryOptions::from(vessel, vessel.control.cruise_speed_mps, {});
   const auto n = nodes();
@@ -168,7 +165,7 @@ TEST(LegRow, PointBetweenTwoNodesCostsBetweenTheirLegs) {
 }
 
 TEST(LegRow, InvalidOptionsNameTheField) {
-  const protocol::Vessel vessel = asv();
+  const protocol::Vessel vessel = test::load_preset("waverley-asv");
   const TrajectoryOptions trajectory =
       TrajectoryOptions::from(vessel, vessel.control.cruise_speed_mps, {});
   ScenarioMatrixOptions bad = exact_options();

@@ -5,6 +5,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,11 +15,6 @@
 
 namespace waverley::energy {
 namespace {
-
-protocol::Vessel asv() {
-  std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/vessels/waverley-asv.json");
-  return protocol::parse_vessel(nlohmann::json::parse(in));
-}
 
 protocol::Environment calm() {
   protocol::Environment env;
@@ -73,7 +70,7 @@ double r_squared_through_origin(const std::vector<double>& x, const std::vector<
 }
 
 TEST(ScenarioMatrix, DiagonalIsZeroAndStorageIsCompact) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   const auto nodes = star();
   const ScenarioMatrix m =
       build_scenario_matrix(nodes, vessel, westerly(3), paper(vessel), small());
@@ -92,7 +89,7 @@ TEST(ScenarioMatrix, DiagonalIsZeroAndStorageIsCompact) {
 }
 
 TEST(ScenarioMatrix, PaperModeIsSymmetricWithoutWind) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   const ScenarioMatrix m = build_scenario_matrix(star(), vessel, calm(), paper(vessel), small());
   for (int i = 0; i < m.size(); ++i) {
     for (int j = i + 1; j < m.size(); ++j) {
@@ -105,7 +102,7 @@ TEST(ScenarioMatrix, PaperModeIsSymmetricWithoutWind) {
 // The paper's Fig. 22: mean leg energy grows in proportion to length and its spread linearly
 // with the leg's duration.
 TEST(ScenarioMatrix, PaperModeMeanProportionalToLengthStdLinearInDuration) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   const auto nodes = star();
   const TrajectoryOptions options = paper(vessel);
   const ScenarioMatrix m = build_scenario_matrix(nodes, vessel, calm(), options, small());
@@ -125,7 +122,7 @@ TEST(ScenarioMatrix, PaperModeMeanProportionalToLengthStdLinearInDuration) {
 }
 
 TEST(ScenarioMatrix, HeadwindLegsCostMoreThanDownwindLegs) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   std::vector<MatrixNode> nodes{{"home", {0, 0}, 0}, {"east", {40, 0}, 0}};
   const ScenarioMatrix m =
       build_scenario_matrix(nodes, vessel, westerly(6), paper(vessel), small());
@@ -134,7 +131,7 @@ TEST(ScenarioMatrix, HeadwindLegsCostMoreThanDownwindLegs) {
 }
 
 TEST(ScenarioMatrix, IdenticalForOneAndTwoThreads) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   protocol::Environment env = westerly(3);
   env.wind_speed_sigma = 0.2;
   env.wind_direction_sigma_deg = 15;
@@ -153,7 +150,7 @@ TEST(ScenarioMatrix, IdenticalForOneAndTwoThreads) {
 }
 
 TEST(ScenarioMatrix, AnotherSeedGivesOtherScenarios) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   ScenarioMatrixOptions other = small();
   other.seed = 8;
   const ScenarioMatrix a = build_scenario_matrix(star(), vessel, calm(), paper(vessel), small());
@@ -165,7 +162,7 @@ TEST(ScenarioMatrix, AnotherSeedGivesOtherScenarios) {
 // Common random numbers: scenario s is one vessel and one weather on every leg, so two legs'
 // scenario energies are strongly correlated (independent draws would give ~0).
 TEST(ScenarioMatrix, ScenariosShareOneDrawAcrossLegs) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   const ScenarioMatrix m = build_scenario_matrix(star(), vessel, calm(), paper(vessel), small());
   const float* x = m.scenario_row(0, 2);
   const float* y = m.scenario_row(3, 5);
@@ -183,7 +180,7 @@ TEST(ScenarioMatrix, ScenariosShareOneDrawAcrossLegs) {
 }
 
 TEST(ScenarioMatrix, HoldTaskAddsStationKeepingEnergy) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   std::vector<MatrixNode> nodes{{"home", {0, 0}, 0}, {"pass", {30, 10}, 0}, {"hold", {30, 10}, 60}};
   const ScenarioMatrix m =
       build_scenario_matrix(nodes, vessel, westerly(3), paper(vessel), small());
@@ -195,7 +192,7 @@ TEST(ScenarioMatrix, HoldTaskAddsStationKeepingEnergy) {
 }
 
 TEST(ScenarioMatrix, RealisticModeCostsMoreThanPaperMode) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   TrajectoryOptions realistic = paper(vessel);
   realistic.mode = protocol::TrajectoryMode::kRealistic;
   const ScenarioMatrix p = build_scenario_matrix(star(), vessel, calm(), paper(vessel), small());
@@ -204,7 +201,7 @@ TEST(ScenarioMatrix, RealisticModeCostsMoreThanPaperMode) {
 }
 
 TEST(ScenarioMatrix, RejectsBadOptions) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   ScenarioMatrixOptions o = small();
   o.scenarios = o.samples + 1;
   EXPECT_THROW(build_scenario_matrix(star(), vessel, calm(), paper(vessel), o), Error);
@@ -215,7 +212,7 @@ TEST(ScenarioMatrix, RejectsBadOptions) {
 }
 
 TEST(ScenarioMatrix, ReportsProgressUpToTheLegCount) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   std::size_t last_done = 0, last_total = 0;
   build_scenario_matrix(star(), vessel, calm(), paper(vessel), small(2),
                         [&](std::size_t done, std::size_t total) {
@@ -236,7 +233,7 @@ namespace {
 // The heading tables are an approximation: bound its error against the exact evaluation, in wind
 // with gusts and a current, for both trajectory modes.
 TEST(ScenarioMatrix, HeadingTablesAgreeWithExactEvaluation) {
-  const auto vessel = asv();
+  const auto vessel = test::load_preset("waverley-asv");
   protocol::Environment env = westerly(5);
   env.current_speed_mps = 0.1;
   env.current_to_deg = 30;

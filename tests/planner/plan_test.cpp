@@ -69,7 +69,7 @@ TEST(PlanMission, ScenarioRiskModeKeepsEmpiricalExceedanceBelowAlpha) {
 }
 
 TEST(PlanMission, TwoVehiclesShareTheTasks) {
-  const protocol::Mission m = plan_test_mission(14, 15000.0, 2);
+  const protocol::Mission m = plan_test_mission(14, 30000.0, 2);
   const Plan plan = plan_mission(m);
   expect_consistent(m, plan);
   ASSERT_EQ(plan.vehicles.size(), 2u);

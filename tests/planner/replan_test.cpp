@@ -67,7 +67,7 @@ TEST(PlanState, RebuiltFromTheMissionAloneEqualsThePlanningOne) {
 }
 
 TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
-  const protocol::Mission m = replan_test_mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 50000.0);
   PlannedMission planned = plan_mission_with_state(m);
   const VehiclePlan& before = planned.plan.vehicles[0];
   ASSERT_GE(before.tasks.size(), 3u);
@@ -93,11 +93,6 @@ TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
   EXPECT_NEAR(legs, after.energy_mean_j, 1e-6 * legs);
   EXPECT_EQ(after.stops.size(), after.tasks.size());
   for (std::size_t k = 0; k < after.tasks.size(); ++k) EXPECT_EQ(after.stops[k].id, after.tasks[k]);
-  // A third of the way along a leg the rest of it costs about two thirds of it.
-  if (after.tasks.front() == before.tasks[1]) {
-    EXPECT_NEAR(after.legs.front().mean_j, 2.0 / 3.0 * before.legs[1].mean_j,
-                0.05 * before.legs[1].mean_j);
-  }
   EXPECT_GE(out.plan.p_exceed_gaussian, 0.0);
   EXPECT_LE(out.plan.p_exceed_scenarios, 1.0);
   EXPECT_GT(out.time_limit_s, 0.0);
@@ -105,8 +100,24 @@ TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
   EXPECT_DOUBLE_EQ(after.replan_basis_j, before.replan_basis_j);
 }
 
+TEST(Replan, PaperLegFromAThirdOfTheWayCostsTwoThirdsOfIt) {
+  // Paper legs are straight at constant speed: the rest of a leg costs its share of the length.
+  // (Flight legs from a location start from rest, with a turn of unknown size.)
+  protocol::Mission m = replan_test_mission(12, 25000.0);
+  m.planner.mode = protocol::TrajectoryMode::kPaper;
+  PlannedMission planned = plan_mission_with_state(m);
+  const VehiclePlan& before = planned.plan.vehicles[0];
+  ASSERT_GE(before.tasks.size(), 3u);
+  const ReplanOutcome out = replan_vehicle(m, *planned.state, after_first_task(m, before));
+  ASSERT_FALSE(out.plan.tasks.empty());
+  ASSERT_EQ(out.plan.tasks.front(), before.tasks[1]) << "the replan keeps the next task first";
+  EXPECT_EQ(out.plan.evaluation, "matrix");
+  EXPECT_NEAR(out.plan.legs.front().mean_j, 2.0 / 3.0 * before.legs[1].mean_j,
+              0.05 * before.legs[1].mean_j);
+}
+
 TEST(Replan, RebuiltStateGivesAReplanToo) {
-  const protocol::Mission m = replan_test_mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 50000.0);
   const PlannedMission planned = plan_mission_with_state(m);
   auto rebuilt = plan_state_layout(m);
   EXPECT_FALSE(rebuilt->groups[0]);  // built on demand
@@ -117,7 +128,7 @@ TEST(Replan, RebuiltStateGivesAReplanToo) {
 }
 
 TEST(Replan, NoEnergyLeftMeansStraightHome) {
-  const protocol::Mission m = replan_test_mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 50000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.energy_consumed_j = r.replan_basis_j + 1.0;
@@ -140,7 +151,7 @@ TEST(Replan, NoEnergyLeftMeansStraightHome) {
 }
 
 TEST(Replan, AtACompletedTaskUsesItsMatrixRow) {
-  const protocol::Mission m = replan_test_mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 50000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.location_geo = task(m, r.completed[0]).position.geo;
@@ -161,7 +172,7 @@ TEST(Replan, AtACompletedTaskUsesItsMatrixRow) {
 }
 
 TEST(Replan, OtherVehiclesKeepTheirTasks) {
-  const protocol::Mission m = replan_test_mission(14, 15000.0, 2);
+  const protocol::Mission m = replan_test_mission(14, 30000.0, 2);
   PlannedMission planned = plan_mission_with_state(m);
   const VehiclePlan& mine = planned.plan.vehicles[0];
   const VehiclePlan& theirs = planned.plan.vehicles[1];
@@ -178,7 +189,7 @@ TEST(Replan, OtherVehiclesKeepTheirTasks) {
 }
 
 TEST(Replan, SkippedTasksAreDroppedAndUnknownIdsNameTheField) {
-  const protocol::Mission m = replan_test_mission(12, 25000.0);
+  const protocol::Mission m = replan_test_mission(12, 50000.0);
   PlannedMission planned = plan_mission_with_state(m);
   ReplanRequest r = after_first_task(m, planned.plan.vehicles[0]);
   r.skipped = {planned.plan.vehicles[0].tasks.at(1)};

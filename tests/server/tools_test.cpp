@@ -3,6 +3,7 @@
 #include "test_server.hpp"
 #include "waverley/energy_model/energy_document.hpp"
 #include "waverley/energy_model/mission_matrix.hpp"
+#include "waverley/flight_model/mode_matrix.hpp"
 #include "waverley/planner/solve_json.hpp"
 #include "waverley/server/missions.hpp"
 
@@ -84,7 +85,7 @@ TEST(ServerTools, EnergyGivesTheCliDocument) {
 
   // The library call the CLI makes, in-process.
   const protocol::Mission m = parse_mission_body(mission.dump());
-  const json expected = energy::energy_document(m, 0, energy::build_mission_matrix(m, 0), false);
+  const json expected = energy::energy_document(m, 0, flight::build_mission_matrix(m, 0), false);
   EXPECT_EQ(without(got, "timings"), without(expected, "timings"));
 
   // And the CLI itself, when built.

@@ -193,7 +193,7 @@ TEST(ThrusterBank, RejectsAWrongNumberOfDuties) {
   ThrusterBank bank(test::preset("waverley-asv"), kStep);
   EXPECT_THROW(bank.command(AllocationMode::kAutopilot, {0.1, 0.2}), std::invalid_argument);
   EXPECT_THROW(bank.command(AllocationMode::kAutopilot, {0.1, NAN, 0.0}), std::invalid_argument);
-  EXPECT_NO_THROW(bank.command(AllocationMode::kAutopilot, {}));
+  EXPECT_NO_THROW(bank.command(AllocationMode::kAutopilot, std::vector<double>{}));
 }
 
 }  // namespace

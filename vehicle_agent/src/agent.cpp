@@ -46,6 +46,12 @@ bool is_holding(Activity a) {
          a == Activity::kPaused || a == Activity::kDone || a == Activity::kStarting;
 }
 
+// The vessel flown at the speed the plan was made for.
+protocol::Vessel at_plan_speed(protocol::Vessel vessel, const OnboardPlan& plan) {
+  if (plan.cruise_speed_mps > 0.0) vessel.control.cruise_speed_mps = plan.cruise_speed_mps;
+  return vessel;
+}
+
 }  // namespace
 
 bool AgentOptions::IsValid(std::string* error) const {
@@ -132,14 +138,7 @@ Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document
       frame_(plan_.home_geo),
       energy_planned_j_(plan_.energy_mean_j),
       supervisor_(to_supervisor_plan(plan_), supervisor_options(plan_, options_)),
-      los_([&] {
-        LosOptions o = LosOptions::FromVessel(vessel);
-        o.law = options_.los_law;
-        return o;
-      }()),
-      autopilot_(AutopilotOptions::FromVessel(vessel)),
-      dp_(DpOptions::FromVessel(vessel)),
-      allocator_(vessel),
+      pilot_(at_plan_speed(vessel, plan_), options_.los_law),
       request_prefix_(random_prefix()) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("agent options: " + error);
@@ -175,9 +174,9 @@ void Agent::tick(double t_s) {
   t_ = t_s;
   const SensorFrame frame = io_.read(t_s);
   for (const PowerSample& p : frame.power) monitor_.add_sample(p.t_s, p.voltage_v, p.current_a);
-  navigate(frame, t_s);
+  navigator_.update(frame, t_s);
   if (activity_ == Activity::kStarting) {
-    if (ekf_.initialized()) {
+    if (navigator_.initialized()) {
       std::vector<std::string> ids;
       for (const OnboardTask& t : plan_.tasks) ids.push_back(t.id);
       emit(t_s, {{"kind", "plan_started"}, {"plan_version", plan_.plan_version}, {"tasks", ids}});
@@ -199,7 +198,7 @@ void Agent::tick(double t_s) {
     out.mode = command.mode;
     out.duty.assign(command.duty.data(), command.duty.data() + command.duty.size());
     if (activity_ == Activity::kStarting || activity_ == Activity::kDone) {
-      out.duty.assign(static_cast<std::size_t>(allocator_.thrusters()), 0.0);
+      out.duty.assign(static_cast<std::size_t>(pilot_.thrusters()), 0.0);
     }
     io_.write(out);
   }
@@ -207,47 +206,11 @@ void Agent::tick(double t_s) {
   telemetry(t_s);
 }
 
-// Samples in time order; predict to each sample's time with the latest accelerations, then
-// update. Initialised at the first GPS fix once a heading has been seen.
-void Agent::navigate(const SensorFrame& frame, double t_s) {
-  std::vector<NavSample>& samples = nav_samples_;  // kept: no allocation per tick
-  samples.clear();
-  for (const GpsFix& g : frame.gps) samples.push_back({g.t_s, &g, nullptr});
-  for (const ImuSample& i : frame.imu) samples.push_back({i.t_s, nullptr, &i});
-  std::stable_sort(samples.begin(), samples.end(),
-                   [](const NavSample& a, const NavSample& b) { return a.t < b.t; });
-  for (const NavSample& s : samples) {
-    if (!ekf_.initialized()) {
-      if (s.imu) {
-        first_heading_ = s.imu->heading_rad;
-      } else if (first_heading_) {
-        ekf_.initialize({s.gps->position_m.x(), s.gps->position_m.y(), *first_heading_});
-        ekf_t_ = s.t;
-      }
-      continue;
-    }
-    if (s.t > ekf_t_) {
-      ekf_.predict(s.t - ekf_t_, last_accel_);
-      ekf_t_ = s.t;
-    }
-    if (s.gps) {
-      ekf_.update_position(s.gps->position_m);
-    } else {
-      ekf_.update_heading(s.imu->heading_rad);
-      ekf_.update_yaw_rate(s.imu->yaw_rate_rps);
-      last_accel_ = s.imu->accel_mps2;
-    }
-  }
-  if (ekf_.initialized() && t_s > ekf_t_) {
-    ekf_.predict(t_s - ekf_t_, last_accel_);
-    ekf_t_ = t_s;
-  }
-}
-
-void Agent::hold_here(Activity activity) {
-  hold_pose_ = ekf_.eta();
+void Agent::hold_here(Activity activity, const std::optional<Eigen::Vector2d>& at) {
+  Eigen::Vector3d pose = navigator_.eta();
+  if (at) pose.head<2>() = *at;
+  pilot_.hold(pose);
   activity_ = activity;
-  controller_fresh_ = true;
 }
 
 void Agent::start_leg() {
@@ -257,8 +220,7 @@ void Agent::start_leg() {
   } else {
     activity_ = Activity::kTransit;
   }
-  los_.set_target(leg_from_, target());
-  controller_fresh_ = true;
+  pilot_.transit(leg_from_, target());
 }
 
 void Agent::go_home(double t_s, const std::string& reason) {
@@ -266,8 +228,7 @@ void Agent::go_home(double t_s, const std::string& reason) {
   emit(t_s, {{"kind", "return_home"}, {"reason", reason}});
   activity_ = Activity::kReturningHome;
   leg_from_ = position();
-  los_.set_target(leg_from_, plan_.home_m);
-  controller_fresh_ = true;
+  pilot_.transit(leg_from_, plan_.home_m);
 }
 
 void Agent::apply_commands(double t_s) {
@@ -292,8 +253,7 @@ void Agent::apply_commands(double t_s) {
           event["y"] = goto_m_.y();
           activity_ = Activity::kGoto;
           leg_from_ = position();
-          los_.set_target(leg_from_, goto_m_);
-          controller_fresh_ = true;
+          pilot_.transit(leg_from_, goto_m_);
         }
       }
     } else if (what == "resume") {
@@ -318,9 +278,11 @@ void Agent::resume_plan() {
   supervisor_.set_operator_hold(false);
   goto_until_s_ = kNever;
   if (resume_activity_ == Activity::kHoldingTask) {
+    // At the task, with the heading the vehicle held while paused.
+    Eigen::Vector3d pose = pilot_.hold_pose();
+    pose.head<2>() = target();
+    pilot_.hold(pose);
     activity_ = Activity::kHoldingTask;
-    hold_pose_.head<2>() = target();
-    controller_fresh_ = true;
   } else {
     start_leg();
   }
@@ -347,8 +309,7 @@ void Agent::supervise(double t_s) {
       emit(t_s, {{"kind", "return_home"}, {"reason", "battery"}, {"s_b", d.s_b}});
       activity_ = Activity::kReturningHome;
       leg_from_ = position();
-      los_.set_target(leg_from_, plan_.home_m);
-      controller_fresh_ = true;
+      pilot_.transit(leg_from_, plan_.home_m);
       break;
     case Recourse::kReplan: {
       const double from_shore = (position() - options_.shore_station_m).norm();
@@ -471,8 +432,7 @@ void Agent::arrived(double t_s) {
   if (activity_ == Activity::kTransit && task != nullptr) {
     const OnboardTask& t = plan_.tasks[static_cast<std::size_t>(supervisor_.current_index())];
     if (t.hold && t.hold_s > 0.0) {
-      hold_here(Activity::kHoldingTask);
-      hold_pose_.head<2>() = t.position_m;
+      hold_here(Activity::kHoldingTask, t.position_m);
       hold_until_s_ = t_s + t.hold_s;
       emit(t_s, {{"kind", "hold_started"}, {"task", t.id}, {"hold_s", t.hold_s}});
       return;
@@ -504,43 +464,30 @@ void Agent::complete_leg(double t_s) {
 }
 
 ThrustCommand Agent::control(double dt) {
-  if (controller_fresh_) {
-    autopilot_.reset();
-    dp_.reset();
-    controller_fresh_ = false;
-  }
-  const Eigen::Vector3d eta = ekf_.eta();
-  const Eigen::Vector3d nu = ekf_.nu();
+  const Eigen::Vector3d eta = navigator_.eta();
+  const Eigen::Vector3d nu = navigator_.nu();
   if (activity_ == Activity::kTransit || activity_ == Activity::kReturningHome ||
       activity_ == Activity::kGoto) {
-    const LosOutput g = los_.update(eta.head<2>(), eta.z(), nu.x());
-    if (g.reached || g.finished) {
-      arrived(t_);
-      if (!running())
-        return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
-      if (is_holding(activity_)) {
-        return allocator_.allocate(AllocationMode::kDynamicPositioning,
-                                   dp_.update(hold_pose_, eta, nu, dt));
-      }
-      return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
-    }
-    return allocator_.allocate(AllocationMode::kAutopilot,
-                               autopilot_.update(g.u_d, nu.x(), g.psi_d, eta.z(), nu.z(), dt));
+    const PilotStep s = pilot_.step(eta, nu, dt);
+    if (!s.arrived) return s.command;
+    arrived(t_);
+    // A hold starts on the arrival tick; a next leg on the tick after.
+    if (running() && is_holding(activity_)) return pilot_.step(eta, nu, dt).command;
+    return pilot_.idle();
   }
   if (activity_ == Activity::kPaused && t_ >= goto_until_s_) {
     emit(t_, {{"kind", "resumed"}, {"reason", "goto hold time over"}});
     resume_plan();
-    return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
+    return pilot_.idle();
   }
   if (activity_ == Activity::kHoldingTask && t_ >= hold_until_s_) {
     complete_leg(t_);
-    if (!running()) return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
+    if (!running()) return pilot_.idle();
   }
   if (is_holding(activity_) && activity_ != Activity::kStarting && activity_ != Activity::kDone) {
-    return allocator_.allocate(AllocationMode::kDynamicPositioning,
-                               dp_.update(hold_pose_, eta, nu, dt));
+    return pilot_.step(eta, nu, dt).command;
   }
-  return allocator_.allocate(AllocationMode::kAutopilot, Eigen::Vector3d::Zero());
+  return pilot_.idle();
 }
 
 void Agent::telemetry(double t_s) {
@@ -550,9 +497,9 @@ void Agent::telemetry(double t_s) {
                            {"mode", to_string(activity_)},
                            {"energy_j", monitor_.battery_energy_j()},
                            {"power_w", monitor_.power_w()}};
-  if (ekf_.initialized()) {
-    const Eigen::Vector3d eta = ekf_.eta();
-    const Eigen::Vector3d nu = ekf_.nu();
+  if (navigator_.initialized()) {
+    const Eigen::Vector3d eta = navigator_.eta();
+    const Eigen::Vector3d nu = navigator_.nu();
     const protocol::LatLon geo = frame_.to_latlon({eta.x(), eta.y()});
     sample["x"] = eta.x();
     sample["y"] = eta.y();
@@ -585,7 +532,7 @@ void Agent::log_row(double t_s, const ThrustCommand& command) {
   next_log_s_ = t_s + options_.log_period_s;
   LogRow row;
   row.t_s = t_s;
-  const EkfState& s = ekf_.state();
+  const EkfState& s = navigator_.ekf().state();
   row.x = s(0);
   row.y = s(1);
   row.psi = s(2);

@@ -85,6 +85,7 @@ OnboardPlan parse_onboard_plan(const nlohmann::json& document) {
     p.delta_t = t.number("delta_t", Bound::closed(-1e9, 1));
   }
   if (auto r = v.optional("return_home")) p.return_home = r->boolean();
+  p.cruise_speed_mps = v.number_or("cruise_speed_mps", 0.0, Bound::closed(0.0, 100.0));
   return p;
 }
 

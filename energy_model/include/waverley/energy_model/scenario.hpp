@@ -41,6 +41,9 @@ struct SampleModel {
 
 SampleModel make_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env,
                               const ScenarioDraw& draw);
+// The scenario's weather: the forecast's mean wind and current with the draw's forecast errors
+// (speeds scaled by exp(sigma z), directions turned by sigma z); the gust level as forecast.
+protocol::Environment drawn_environment(const protocol::Environment& env, const ScenarioDraw& draw);
 // The identified (nominal) vessel in the mean environment.
 SampleModel nominal_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env);
 

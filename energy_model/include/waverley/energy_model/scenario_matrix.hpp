@@ -72,6 +72,10 @@ class ScenarioMatrix {
   std::size_t scenario_bytes() const { return scenarios_data_.size() * sizeof(float); }
 
   const NormalitySummary& normality() const { return normality_; }
+  // Scales each leg's energies (mean, std and stored scenarios) by factor[i * size() + j] > 0;
+  // skewness and the normality statistic do not change. Flight mode calibrates a paper-mode
+  // matrix to the flown legs with it (flight_model/flight_matrix.hpp).
+  void scale_legs(const std::vector<double>& factor);
   const MatrixTimings& timings() const { return timings_; }
 
  private:

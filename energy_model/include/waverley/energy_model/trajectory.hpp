@@ -41,6 +41,7 @@ struct TrajectoryOptions {
   double arrival_radius_m = 2.5;    // realistic: the leg ends on entering this radius
   double expected_turn_rad = 1.5707963267948966;  // realistic: heading change at leg start
 
+  // The planner's mode, except flight mode, whose base is paper legs (flight_model/).
   static TrajectoryOptions from(const protocol::Vessel& vessel, double speed_mps,
                                 const protocol::PlannerOptions& planner);
   bool IsValid(std::string* error) const;

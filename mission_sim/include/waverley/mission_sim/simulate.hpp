@@ -11,6 +11,7 @@
 #include "waverley/simulation/plant.hpp"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -50,5 +51,12 @@ MissionSimResult simulate_mission(const protocol::Mission& mission,
                                   const MissionSimOptions& options,
                                   const agent::Agent::EventSink& events = {},
                                   const planner::PlanProgress& progress = {});
+
+// Flies an existing plan (planned once, flown many times: campaigns, calibration); replans are
+// answered from `planned`'s state, which flights of one plan may share (replans only read a
+// built state). planning_s is 0.
+MissionSimResult fly_plan(std::shared_ptr<const protocol::Mission> mission,
+                          planner::PlannedMission planned, const MissionSimOptions& options,
+                          const agent::Agent::EventSink& events = {});
 
 }  // namespace waverley::mission_sim

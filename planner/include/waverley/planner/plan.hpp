@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace waverley::planner {
@@ -17,6 +19,22 @@ namespace waverley::planner {
 struct PlannedLeg {
   std::string from, to;
   double mean_j = 0.0, std_j = 0.0;
+  // Flight mode, where the route was flown in every scenario: the leg's 5 %, 50 % and 95 %
+  // quantiles, and its energy per scenario (in memory only, not in the JSON document). NaN and
+  // empty otherwise.
+  double p05_j = std::numeric_limits<double>::quiet_NaN();
+  double p50_j = std::numeric_limits<double>::quiet_NaN();
+  double p95_j = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> scenarios_j;
+
+  static PlannedLeg of(std::string from, std::string to, double mean_j, double std_j) {
+    PlannedLeg leg;
+    leg.from = std::move(from);
+    leg.to = std::move(to);
+    leg.mean_j = mean_j;
+    leg.std_j = std_j;
+    return leg;
+  }
 };
 
 // A task on a route, with what the vehicle needs to fly it.
@@ -52,14 +70,28 @@ struct VehiclePlan {
   double replan_basis_j = 0.0;
   double reward = 0.0;
   double energy_mean_j = 0.0;
-  double energy_std_j = 0.0;  // sqrt of the sum of leg variances
+  // Flight mode: the std of the route's energy across the scenarios it was flown in (the legs'
+  // correlation included). Other modes: sqrt of the sum of leg variances.
+  double energy_std_j = 0.0;
   double p_exceed_gaussian = 0.0;
   double p_exceed_scenarios = 0.0;
+  // Flight mode: how the numbers above were made. "route_flights": the route flown in
+  // `route_scenarios` worlds; else "matrix" (sums of matrix legs).
+  std::string evaluation = "matrix";
+  int route_scenarios = 0;
+  double energy_p05_j = std::numeric_limits<double>::quiet_NaN();
+  double energy_p50_j = std::numeric_limits<double>::quiet_NaN();
+  double energy_p95_j = std::numeric_limits<double>::quiet_NaN();
+  double duration_mean_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> route_scenarios_j;  // per scenario (+infinity: the flight did not finish)
+  int repairs = 0;  // tasks dropped because the flown route broke the budget or the risk bound
+  double cruise_speed_mps = 0.0;  // the vehicle's speed set-point the plan was flown at
 };
 
 struct PlanTimings {
   double matrix_s = 0.0;
   double solve_s = 0.0;
+  double routes_s = 0.0;  // flight mode: flying the planned routes in every scenario, repairs
 };
 
 struct Plan {

@@ -7,6 +7,7 @@
 
 #include "waverley/energy_model/leg_row.hpp"
 #include "waverley/energy_model/scenario_matrix.hpp"
+#include "waverley/flight_model/flight_matrix.hpp"
 #include "waverley/planner/plan.hpp"
 #include "waverley/protocol/mission.hpp"
 #include "waverley/solver/problem.hpp"
@@ -28,7 +29,11 @@ struct GroupState {
   std::vector<int> task_of_node;  // index into mission.tasks, -1 for home and starts
   std::vector<int> start_node;    // per vehicle of the group
   int first_start = 0;
+  // The legs' model. In flight mode `trajectory` is the paper-mode base the matrix is scaled
+  // from (flight_model/flight_matrix.hpp), and `turns` the turn costs measured for the vessel.
+  protocol::TrajectoryMode mode = protocol::TrajectoryMode::kFlight;
   energy::TrajectoryOptions trajectory;
+  std::optional<flight::TurnCosts> turns;
   energy::ScenarioMatrixOptions matrix_options;
   energy::ScenarioMatrix matrix;
   solver::Problem problem;  // leg means as costs, the matrix's scenarios as risk samples

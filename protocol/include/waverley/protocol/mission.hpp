@@ -59,7 +59,12 @@ struct Environment {
   double current_direction_sigma_deg = 10.0;
 };
 
-enum class TrajectoryMode { kPaper, kRealistic };
+// How leg energies are modelled. kFlight (the default): the onboard agent's own guidance and
+// control flown over the vessel model (flight_model/), what the vehicle will actually do; every
+// planned route is then flown in every scenario. kPaper: the paper's straight legs at constant
+// speed with instant turns (for comparison with the paper). kRealistic: idealised turn-in-place
+// and speed-ramp profiles (the earlier model; kept for comparison).
+enum class TrajectoryMode { kPaper, kRealistic, kFlight };
 enum class RiskMode { kExpected, kGaussian, kScenarios };
 
 struct RiskOptions {
@@ -68,9 +73,12 @@ struct RiskOptions {
 };
 
 struct PlannerOptions {
-  TrajectoryMode mode = TrajectoryMode::kPaper;
+  TrajectoryMode mode = TrajectoryMode::kFlight;
   int samples = 10000;   // Monte Carlo samples behind means/std/skew
   int scenarios = 1000;  // stored scenario vectors per leg (<= samples)
+  // Flight mode: the Monte Carlo worlds (draws 0 .. route_scenarios - 1, the matrix's first) every
+  // planned route is flown in, its exact evaluation.
+  int route_scenarios = 128;
   std::uint64_t seed = 1;
   int threads = 0;  // 0 = hardware concurrency
   double time_limit_s = 2.0;
@@ -97,6 +105,8 @@ struct Mission {
 
 std::string_view to_string(TaskKind k);
 std::string_view to_string(TrajectoryMode m);
+// The mode named `name` on the wire ("paper", "realistic", "flight"), if any.
+std::optional<TrajectoryMode> trajectory_mode(std::string_view name);
 std::string_view to_string(RiskMode m);
 
 }  // namespace waverley::protocol

@@ -32,7 +32,8 @@
 //                     "current_speed_sigma", "current_direction_sigma_deg"},  all optional;
 //                     directions in degrees from north (the UTM grid north of the local
 //                     frame differs by the meridian convergence, 0.12 deg at the trial datum)
-//     "planner": {"mode": "paper" | "realistic", "samples", "scenarios", "seed", "threads",
+//     "planner": {"mode": "flight" (default) | "paper" | "realistic", "samples", "scenarios",
+//                 "route_scenarios", "seed", "threads",
 //                 "time_limit_s", "risk": {"mode": "expected" | "gaussian" | "scenarios",
 //                 "alpha"}, "delta_b", "delta_p", "delta_t", "expected_turn_rad"}  all optional
 //   }

@@ -17,13 +17,11 @@
 
 #include "waverley/agent/vehicle_io.hpp"
 #include "waverley/energy_model/dynamics.hpp"
-#include "waverley/energy_model/environment.hpp"
-#include "waverley/protocol/mission.hpp"
 #include "waverley/protocol/vessel.hpp"
 #include "waverley/simulation/battery.hpp"
-#include "waverley/simulation/gust.hpp"
 #include "waverley/simulation/sensors.hpp"
 #include "waverley/simulation/thrusters.hpp"
+#include "waverley/simulation/vessel_physics.hpp"
 
 #include <Eigen/Core>
 
@@ -31,24 +29,6 @@
 #include <string>
 
 namespace waverley::simulation {
-
-// The real weather (meteorological wind FROM, oceanographic current TO, compass degrees).
-struct WeatherOptions {
-  double wind_speed_mps = 0.0;  // mean, >= 0
-  double wind_from_deg = 0.0;
-  double gust_std_mps = 0.0;  // stationary std of the wind speed about its mean, >= 0
-  // 8 s: the integral time scale of near-surface wind over a small lake, L/U with an integral
-  // length of some tens of metres at 2-6 m/s (5-15 s). It is several times the trial hull's sway
-  // and yaw time constants (about 1.5 s), so a gust loads the hull fully, and short against the
-  // autopilot's integrators and a leg (minutes), so gusts do not average out within a task.
-  double gust_time_constant_s = 8.0;  // > 0
-  double current_speed_mps = 0.0;     // >= 0, constant
-  double current_to_deg = 0.0;
-
-  // The mean conditions of a mission's environment (its forecast taken as the truth).
-  static WeatherOptions from(const protocol::Environment& env);
-  bool IsValid(std::string* error) const;
-};
 
 struct PlantOptions {
   std::uint64_t seed = 1;
@@ -84,22 +64,22 @@ class SimulatedPlant final : public agent::VehicleIo {
   void write(const agent::ActuatorCommand& command) override;
 
   // Truth, for tests and logs.
-  double time_s() const { return static_cast<double>(step_) * step_s_; }
-  const energy::VesselState& state() const { return state_; }
-  const Eigen::Vector3d& eta() const { return state_.eta; }
-  const Eigen::Vector3d& nu() const { return state_.nu; }
+  double time_s() const { return static_cast<double>(step_) * physics_.step_s(); }
+  const energy::VesselState& state() const { return physics_.state(); }
+  const Eigen::Vector3d& eta() const { return physics_.state().eta; }
+  const Eigen::Vector3d& nu() const { return physics_.state().nu; }
   // Air velocity (east, north) over ground now, m/s, and its speed.
-  Eigen::Vector2d wind_velocity() const;
-  double wind_speed_mps() const { return gust_.speed_mps(); }
-  Eigen::Vector2d current_velocity() const;
+  Eigen::Vector2d wind_velocity() const { return physics_.wind_velocity(); }
+  double wind_speed_mps() const { return physics_.wind_speed_mps(); }
+  Eigen::Vector2d current_velocity() const { return physics_.current_velocity(); }
   // Electrical power at the battery terminals over the last step (thrusters + hotel), W.
-  double power_w() const { return power_w_; }
-  const ThrusterBank& thrusters() const { return thrusters_; }
-  const Battery& battery() const { return battery_; }
+  double power_w() const { return physics_.power_w(); }
+  const ThrusterBank& thrusters() const { return physics_.thrusters(); }
+  const Battery& battery() const { return physics_.battery(); }
   // The true vessel: hull coefficients, thruster power scale and hotel load.
-  const energy::HullModel& true_hull() const { return hull_; }
-  double true_power_scale() const { return power_scale_; }
-  double true_hotel_w() const { return hotel_w_; }
+  const energy::HullModel& true_hull() const { return physics_.hull(); }
+  double true_power_scale() const { return physics_.power_scale(); }
+  double true_hotel_w() const { return physics_.hotel_w(); }
   // The agent commanded the emergency power save (motors off for good, hotel load on).
   bool power_save() const { return power_save_; }
   const PlantOptions& options() const { return options_; }
@@ -108,24 +88,9 @@ class SimulatedPlant final : public agent::VehicleIo {
   void advance_one_step(agent::SensorFrame* frame);
 
   PlantOptions options_;
-  protocol::Hull hull_geometry_;  // windage areas for wind_load
-  energy::HullModel hull_;
-  Eigen::Matrix3d mass_inverse_;
-  double power_scale_ = 1.0;
-  double hotel_w_ = 0.0;
-  double step_s_;
+  VesselPhysics physics_;
   std::int64_t step_ = 0;
-  energy::VesselState state_;
-  Eigen::Vector3d tau_ = Eigen::Vector3d::Zero();       // thrust over the last step
-  Eigen::Vector3d tau_wind_ = Eigen::Vector3d::Zero();  // wind load over the last step
-  double wind_to_east_, wind_to_north_;                 // unit vector the air moves along
-  double current_east_, current_north_;
-  energy::EnvironmentState environment_;
-  double power_w_ = 0.0;
   bool power_save_ = false;
-  GustProcess gust_;
-  ThrusterBank thrusters_;
-  Battery battery_;
   SensorSuite sensors_;
 };
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <span>
 #include <vector>
 
 namespace waverley::simulation {
@@ -30,7 +31,10 @@ class ThrusterBank {
 
   // A new command, held until the next one. `duty` is per thruster (empty = all 0); throws
   // std::invalid_argument on a size mismatch or a non-finite duty. Ignored after power_off().
-  void command(energy::AllocationMode mode, const std::vector<double>& duty);
+  void command(energy::AllocationMode mode, std::span<const double> duty);
+  void command(energy::AllocationMode mode, const std::vector<double>& duty) {
+    command(mode, std::span<const double>(duty));
+  }
   // All thrust 0 for good (the supervisor's emergency power save, or a browned-out battery).
   void power_off();
 
@@ -56,6 +60,7 @@ class ThrusterBank {
   double electrical_power_w(double power_scale) const;
 
  private:
+  double curve_power(const energy::QpVector& thrust) const;
   std::vector<protocol::Thruster> thrusters_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> t_autopilot_, t_dp_;
   energy::AllocationMode mode_ = energy::AllocationMode::kAutopilot;
@@ -63,6 +68,7 @@ class ThrusterBank {
   energy::QpVector decay_;      // e^(-h/tau) per thruster (0 when tau = 0)
   energy::QpVector mean_gain_;  // (tau/h)(1 - e^(-h/tau)): weight of (f0 - fc) in the mean
   energy::QpVector commanded_, thrust_, mean_;
+  double curve_power_w_ = 0.0;  // the power curves at mean_, summed (before the power scale)
 };
 
 }  // namespace waverley::simulation

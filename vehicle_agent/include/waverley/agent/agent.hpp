@@ -17,12 +17,12 @@
 
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/agent/allocation.hpp"
-#include "waverley/agent/autopilot.hpp"
-#include "waverley/agent/dp_controller.hpp"
 #include "waverley/agent/ekf.hpp"
 #include "waverley/agent/energy_monitor.hpp"
 #include "waverley/agent/los_guidance.hpp"
+#include "waverley/agent/navigator.hpp"
 #include "waverley/agent/onboard_plan.hpp"
+#include "waverley/agent/pilot.hpp"
 #include "waverley/agent/shore_link.hpp"
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/agent/vehicle_io.hpp"
@@ -114,12 +114,11 @@ class Agent {
   const OnboardPlan& plan() const { return plan_; }
   const Supervisor& supervisor() const { return supervisor_; }
   const EnergyMonitor& energy() const { return monitor_; }
-  const Ekf& navigation() const { return ekf_; }
+  const Ekf& navigation() const { return navigator_.ekf(); }
   // Every event is also handed to this sink as it happens (e.g. printed by the binary).
   void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
 
  private:
-  void navigate(const SensorFrame& frame, double t_s);
   void apply_commands(double t_s);
   void supervise(double t_s);
   void request_replan(double t_s);
@@ -130,12 +129,13 @@ class Agent {
   void arrived(double t_s);
   void complete_leg(double t_s);
   void go_home(double t_s, const std::string& reason);
-  void hold_here(Activity activity);
+  // DP where the vehicle is (at its heading), or at `at` when given.
+  void hold_here(Activity activity, const std::optional<Eigen::Vector2d>& at = std::nullopt);
   ThrustCommand control(double dt);
   void telemetry(double t_s);
   void log_row(double t_s, const ThrustCommand& command);
   void emit(double t_s, nlohmann::json event);
-  Eigen::Vector2d position() const { return ekf_.eta().head<2>(); }
+  Eigen::Vector2d position() const { return navigator_.eta().head<2>(); }
   Eigen::Vector2d target() const;
   std::string current_task_id() const;
 
@@ -154,30 +154,16 @@ class Agent {
   double completed_reward_ = 0.0;
   Supervisor supervisor_;
   EnergyMonitor monitor_;
-  Ekf ekf_;
-  double ekf_t_ = 0.0;
-  std::optional<double> first_heading_;  // before the EKF starts
-  struct NavSample {
-    double t;
-    const GpsFix* gps;
-    const ImuSample* imu;
-  };
-  std::vector<NavSample> nav_samples_;
-  Eigen::Vector2d last_accel_ = Eigen::Vector2d::Zero();
-  LosGuidance los_;
-  Autopilot autopilot_;
-  DpController dp_;
-  ModeAllocator allocator_;
+  Navigator navigator_;
+  Pilot pilot_;
 
   Activity activity_ = Activity::kStarting;
   Activity resume_activity_ = Activity::kTransit;  // after an operator pause or go-to
   Eigen::Vector2d leg_from_ = Eigen::Vector2d::Zero();
-  Eigen::Vector3d hold_pose_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d goto_m_ = Eigen::Vector2d::Zero();
   double hold_until_s_ = 0.0;  // end of a hold task's station keeping
   double goto_hold_s_ = 0.0;
   double goto_until_s_ = std::numeric_limits<double>::infinity();  // a go-to's hold ends
-  bool controller_fresh_ = true;  // reset the PIDs at the next control step
 
   // The replan in flight.
   nlohmann::json replan_request_;

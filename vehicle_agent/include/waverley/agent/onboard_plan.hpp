@@ -44,6 +44,9 @@ struct OnboardPlan {
   double limit_voltage_v = 0.0;
   double delta_b = -1.0, delta_p = -1.0, delta_t = -1.0;
   bool return_home = false;  // a replan found no task affordable: the route is home only
+  // The speed set-point the plan was flown at by the planner (the mission may override the
+  // vessel's); 0: the vessel's own.
+  double cruise_speed_mps = 0.0;
   double reward() const;
 };
 

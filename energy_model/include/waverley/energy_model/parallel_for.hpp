@@ -1,4 +1,4 @@
-// A small fork-join loop for the Monte Carlo builders. Private to energy_model/src.
+// A small fork-join loop for the Monte Carlo builders (matrix rows, leg rows, flights).
 #pragma once
 
 #include <atomic>
@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace waverley::energy::detail {
+namespace waverley::energy {
 
 // Runs fn(k) for k in [0, count) on `threads` threads; rethrows the first exception.
 template <typename Fn>
@@ -33,4 +33,4 @@ void parallel_for(std::size_t count, int threads, Fn fn) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace waverley::energy::detail
+}  // namespace waverley::energy

@@ -1,0 +1,37 @@
+// The scenario matrix of a set of nodes in the mission's trajectory mode: in flight mode the
+// flight matrix (flight_matrix.hpp) with the turn costs it was scaled by, otherwise the energy
+// model's own matrix (paper or realistic legs). One entry point for the planner, `waverley
+// energy` and POST /v1/energy, so that all three price a leg the same way.
+#pragma once
+
+#include "waverley/energy_model/scenario_matrix.hpp"
+#include "waverley/energy_model/trajectory.hpp"
+#include "waverley/flight_model/flight_matrix.hpp"
+#include "waverley/protocol/mission.hpp"
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace waverley::flight {
+
+struct ModeMatrix {
+  energy::ScenarioMatrix matrix;
+  // What the legs were built with: in flight mode the paper-mode base the matrix is scaled from.
+  energy::TrajectoryOptions trajectory;
+  std::optional<TurnCosts> turns;  // flight mode only
+};
+
+// `at_rest[i]`: node i is left from rest (home, a start, a hold); a waypoint is passed at speed.
+// The vehicle gives the vessel and the cruise speed; the mission the weather and planner options.
+ModeMatrix build_mode_matrix(const std::vector<energy::MatrixNode>& nodes,
+                             const std::vector<bool>& at_rest, const protocol::Vehicle& vehicle,
+                             const protocol::Mission& mission,
+                             const energy::ProgressCallback& progress = {});
+
+// energy::build_mission_matrix in any mode: home and the tasks of mission.vehicles[vehicle]
+// (throws kInvalidField naming /vehicles when out of range).
+energy::ScenarioMatrix build_mission_matrix(const protocol::Mission& mission, std::size_t vehicle,
+                                            const energy::ProgressCallback& progress = {});
+
+}  // namespace waverley::flight

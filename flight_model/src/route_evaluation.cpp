@@ -1,0 +1,99 @@
+#include "waverley/flight_model/route_evaluation.hpp"
+
+#include "waverley/energy_model/parallel_for.hpp"
+#include "waverley/protocol/invalid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+namespace waverley::flight {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Navigation-error streams of the route flights: scenario s uses kNavigationStreams + s.
+constexpr std::uint64_t kNavigationStreams = 0x4e41'0000'0000ULL;
+
+}  // namespace
+
+bool RouteEvaluationOptions::IsValid(std::string* why) const {
+  if (scenarios < 1 || scenarios > 100000) return invalid(why, "scenarios must be in [1, 100000]");
+  if (threads < 0) return invalid(why, "threads must be >= 0 (0: all hardware threads)");
+  std::string flight_why;
+  if (!flight.IsValid(&flight_why)) return invalid(why, "flight: " + flight_why);
+  return true;
+}
+
+RouteEvaluation evaluate_route(const protocol::Vessel& vessel,
+                               const protocol::Environment& environment,
+                               const energy::VesselState& start, std::span<const RouteStop> stops,
+                               const RouteEvaluationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("RouteEvaluationOptions: " + why);
+  FlightOptions flight = options.flight;
+  if (flight.navigation_error == nullptr) flight.navigation_error = &navigation_error_for(vessel);
+  const int ns = options.scenarios;
+  RouteEvaluation out;
+  out.scenarios = ns;
+  out.leg_j.assign(stops.size(), std::vector<double>(static_cast<std::size_t>(ns), kNaN));
+  out.route_j.assign(static_cast<std::size_t>(ns), kNaN);
+  out.duration_s.assign(static_cast<std::size_t>(ns), kNaN);
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  energy::parallel_for(static_cast<std::size_t>(ns), threads, [&](std::size_t s) {
+    FlightOptions f = flight;
+    f.navigation_seed = options.seed;
+    f.navigation_stream = kNavigationStreams + s;
+    const FlightResult r =
+        fly_route(vessel, scenario_world(vessel, environment, options.seed, s), start, stops, f);
+    for (std::size_t k = 0; k < r.legs.size(); ++k) {
+      if (r.legs[k].finished) out.leg_j[k][s] = r.legs[k].energy_j;
+    }
+    if (r.status == FlightStatus::kCompleted) {
+      out.route_j[s] = r.energy_j();
+      out.duration_s[s] = r.duration_s();
+    } else {
+      out.route_j[s] = std::numeric_limits<double>::infinity();
+    }
+  });
+  out.incomplete = static_cast<int>(std::count_if(out.route_j.begin(), out.route_j.end(),
+                                                  [](double e) { return std::isinf(e); }));
+  return out;
+}
+
+double quantile_sorted(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return kNaN;
+  const double h = q * static_cast<double>(sorted.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(h));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (h - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+SampleSummary summarise(std::vector<double> sample) {
+  sample.erase(std::remove_if(sample.begin(), sample.end(), [](double x) { return std::isnan(x); }),
+               sample.end());
+  SampleSummary s;
+  s.count = static_cast<int>(sample.size());
+  if (sample.empty()) {
+    s.mean = s.std = s.p05 = s.p50 = s.p95 = kNaN;
+    return s;
+  }
+  std::sort(sample.begin(), sample.end());
+  const auto n = static_cast<double>(sample.size());
+  double sum = 0.0;
+  for (double x : sample) sum += x;
+  s.mean = sum / n;
+  double var = 0.0;
+  for (double x : sample) var += (x - s.mean) * (x - s.mean);
+  s.std = sample.size() > 1 ? std::sqrt(var / (n - 1.0)) : 0.0;
+  if (std::isinf(s.mean)) s.std = kNaN;
+  s.p05 = quantile_sorted(sample, 0.05);
+  s.p50 = quantile_sorted(sample, 0.50);
+  s.p95 = quantile_sorted(sample, 0.95);
+  return s;
+}
+
+}  // namespace waverley::flight

@@ -1,0 +1,155 @@
+#include "route_plan.hpp"
+
+#include "waverley/flight_model/flight_matrix.hpp"
+#include "waverley/solver/replan.hpp"
+#include "waverley/solver/risk.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace waverley::planner::detail {
+namespace {
+
+// Worlds a candidate repair is probed with before the full evaluation confirms it.
+constexpr int kProbeScenarios = 24;
+
+Eigen::Vector2d at(protocol::LocalPoint p) { return {p.east_m, p.north_m}; }
+
+protocol::LocalPoint node_position(const GroupState& g, const GroupRoute& route, int node) {
+  return node == solver::ReplanProblem::kLocation
+             ? route.from
+             : g.nodes[static_cast<std::size_t>(node)].position;
+}
+
+std::vector<double> finite(const std::vector<double>& x) {
+  std::vector<double> out;
+  for (double v : x) {
+    if (std::isfinite(v)) out.push_back(v);
+  }
+  return out;
+}
+
+// The route's energy and both risk figures from its flights. A flight that did not finish
+// exceeds any budget: it counts in P(exceed) as such, and the Gaussian is fitted to the others.
+struct FlownRisk {
+  flight::SampleSummary route;  // over the finished flights
+  double incomplete = 0.0;      // fraction of flights that did not finish
+  double p_exceed_gaussian = 0.0, p_exceed_scenarios = 0.0;
+};
+
+FlownRisk flown_risk(const flight::RouteEvaluation& e, double budget) {
+  FlownRisk r;
+  r.route = flight::summarise(finite(e.route_j));
+  const double n = std::max(1, e.scenarios);
+  r.incomplete = e.incomplete / n;
+  const double gaussian = r.route.count == 0 ? 1.0
+                          : r.route.std > 0.0
+                              ? solver::NormalSurvival((budget - r.route.mean) / r.route.std)
+                              : (r.route.mean > budget ? 1.0 : 0.0);
+  r.p_exceed_gaussian = gaussian * (1.0 - r.incomplete) + r.incomplete;
+  r.p_exceed_scenarios =
+      static_cast<double>(std::count_if(e.route_j.begin(), e.route_j.end(),
+                                        [&](double x) { return !(x <= budget); })) /
+      n;
+  return r;
+}
+
+}  // namespace
+
+flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
+                            const GroupState& g, const GroupRoute& route, int scenarios) {
+  std::vector<flight::RouteStop> stops;
+  for (std::size_t k = 1; k < route.nodes.size(); ++k) {
+    const int node = route.nodes[k];
+    if (node == route.nodes[k - 1]) continue;  // at home already: no leg
+    const energy::MatrixNode& n = g.nodes[static_cast<std::size_t>(node)];
+    stops.push_back({at(n.position), n.hold_s});
+  }
+  flight::RouteEvaluationOptions options;
+  options.scenarios = scenarios;
+  options.seed = mission.planner.seed;
+  options.threads = mission.planner.threads;
+  const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
+  const energy::VesselState start =
+      flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);
+  return flight::evaluate_route(flight::at_speed(vehicle.vessel, vehicle.speed_mps()),
+                                mission.environment, start, stops, options);
+}
+
+bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskOptions& risk) {
+  if (e.scenarios == 0) return true;
+  const FlownRisk r = flown_risk(e, budget);
+  switch (risk.mode) {
+    case protocol::RiskMode::kExpected:
+      // A flight that did not finish has no energy to average: more than a few of them and the
+      // route is not one to send.
+      return r.incomplete <= 0.05 && r.route.count > 0 && r.route.mean <= budget;
+    case protocol::RiskMode::kGaussian:
+      return r.p_exceed_gaussian <= risk.alpha;
+    case protocol::RiskMode::kScenarios:
+      return r.p_exceed_scenarios <= risk.alpha;
+  }
+  return false;
+}
+
+flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
+                                       const protocol::Vehicle& vehicle, const GroupState& g,
+                                       GroupRoute& route, double budget, const LegCost& cost,
+                                       int* dropped) {
+  const int full = mission.planner.route_scenarios;
+  const int probe = std::min(full, kProbeScenarios);
+  *dropped = 0;
+  flight::RouteEvaluation e = fly(mission, vehicle, g, route, full);
+  while (!fits(e, budget, mission.planner.risk) && route.nodes.size() > 2) {
+    // Drop tasks until the probe fits, then confirm with every world.
+    do {
+      std::size_t best = 0;
+      double best_ratio = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 1; k + 1 < route.nodes.size(); ++k) {
+        const int a = route.nodes[k - 1], b = route.nodes[k], c = route.nodes[k + 1];
+        if (b <= 0 || b >= g.first_start) continue;  // only tasks
+        const double saving = cost(a, b) + cost(b, c) - cost(a, c);
+        const double reward = std::max(g.problem.rewards[static_cast<std::size_t>(b)], 1e-12);
+        if (saving / reward > best_ratio) best_ratio = saving / reward, best = k;
+      }
+      if (best == 0) break;
+      route.nodes.erase(route.nodes.begin() + static_cast<std::ptrdiff_t>(best));
+      ++*dropped;
+    } while (route.nodes.size() > 2 &&
+             !fits(fly(mission, vehicle, g, route, probe), budget, mission.planner.risk));
+    e = fly(mission, vehicle, g, route, full);
+    if (route.nodes.size() <= 2) break;
+  }
+  return e;
+}
+
+void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double budget) {
+  plan.evaluation = "route_flights";
+  plan.route_scenarios = e.scenarios;
+  const std::size_t legs = std::min(plan.legs.size(), e.leg_j.size());
+  for (std::size_t k = 0; k < legs; ++k) {
+    PlannedLeg& leg = plan.legs[k];
+    const flight::SampleSummary s = flight::summarise(e.leg_j[k]);
+    leg.mean_j = s.mean;
+    leg.std_j = s.std;
+    leg.p05_j = s.p05;
+    leg.p50_j = s.p50;
+    leg.p95_j = s.p95;
+    leg.scenarios_j = e.leg_j[k];
+  }
+  const FlownRisk r = flown_risk(e, budget);
+  plan.energy_mean_j = r.route.mean;
+  plan.energy_std_j = r.route.std;
+  std::vector<double> all = e.route_j;  // the unfinished flights at +infinity, in the quantiles
+  std::sort(all.begin(), all.end());
+  plan.energy_p05_j = flight::quantile_sorted(all, 0.05);
+  plan.energy_p50_j = flight::quantile_sorted(all, 0.50);
+  plan.energy_p95_j = flight::quantile_sorted(all, 0.95);
+  plan.duration_mean_s = flight::summarise(e.duration_s).mean;
+  plan.route_scenarios_j = e.route_j;
+  plan.p_exceed_gaussian = r.p_exceed_gaussian;
+  plan.p_exceed_scenarios = r.p_exceed_scenarios;
+}
+
+}  // namespace waverley::planner::detail

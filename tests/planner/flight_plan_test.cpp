@@ -1,0 +1,92 @@
+// Flight mode's plans: the numbers of a plan are its routes flown in every scenario, and a route
+// whose flights break the budget or the risk bound is repaired until they hold.
+#include "planner_test_support.hpp"
+#include "waverley/flight_model/route_evaluation.hpp"
+#include "waverley/planner/plan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace waverley::planner {
+namespace {
+
+// The plan's route flown again, independently of the planner, in its scenario worlds.
+flight::RouteEvaluation reflown(const protocol::Mission& m, const VehiclePlan& plan) {
+  std::vector<flight::RouteStop> stops;
+  for (const PlannedTask& t : plan.stops) {
+    stops.push_back({{t.position.local.east_m, t.position.local.north_m}, t.hold_s});
+  }
+  stops.push_back({{plan.home.local.east_m, plan.home.local.north_m}, 0.0});
+  const Eigen::Vector2d start(plan.start.local.east_m, plan.start.local.north_m);
+  flight::RouteEvaluationOptions o;
+  o.scenarios = m.planner.route_scenarios;
+  o.seed = m.planner.seed;
+  o.threads = 2;
+  protocol::Vessel vessel = m.vehicles[0].vessel;
+  vessel.control.cruise_speed_mps = m.vehicles[0].speed_mps();
+  return flight::evaluate_route(vessel, m.environment,
+                                flight::at_rest_facing(start, stops.front().position_m), stops, o);
+}
+
+TEST(FlightPlan, NumbersAreTheRouteFlownInEveryScenario) {
+  protocol::Mission m = test::spiral_mission("flown", 8, 30000.0, 1, 3);
+  m.planner.route_scenarios = 24;
+  const Plan plan = plan_mission(m);
+  ASSERT_EQ(plan.vehicles.size(), 1u);
+  const VehiclePlan& v = plan.vehicles[0];
+  ASSERT_FALSE(v.tasks.empty());
+  EXPECT_EQ(v.evaluation, "route_flights");
+  EXPECT_EQ(v.route_scenarios, 24);
+  ASSERT_EQ(v.legs.size(), v.tasks.size() + 1);
+  ASSERT_EQ(v.route_scenarios_j.size(), 24u);
+  for (std::size_t s = 0; s < 24; ++s) {
+    double sum = 0.0;
+    for (const PlannedLeg& leg : v.legs) sum += leg.scenarios_j.at(s);
+    EXPECT_NEAR(v.route_scenarios_j[s], sum, 1e-6 * sum) << "scenario " << s;
+  }
+  for (const PlannedLeg& leg : v.legs) {
+    EXPECT_LE(leg.p05_j, leg.p50_j);
+    EXPECT_LE(leg.p50_j, leg.p95_j);
+  }
+  EXPECT_LE(v.energy_p05_j, v.energy_mean_j);
+  EXPECT_GE(v.energy_p95_j, v.energy_mean_j);
+  EXPECT_GT(v.duration_mean_s, 0.0);
+
+  // Flying the plan's route again reproduces its figures (common random numbers).
+  const flight::RouteEvaluation again = reflown(m, v);
+  for (std::size_t s = 0; s < 24; ++s) {
+    EXPECT_NEAR(again.route_j[s], v.route_scenarios_j[s], 1e-9 * v.route_scenarios_j[s]);
+  }
+}
+
+TEST(FlightPlan, RepairedPlansMeetBudgetAndAlphaWhenFlown) {
+  // From tight to loose budgets, under the Gaussian chance constraint: whatever the solver
+  // picked on the matrix, the route sent meets P(energy > budget) <= alpha when flown.
+  int repairs = 0;
+  for (double budget : {9000.0, 12000.0, 15000.0, 18000.0, 21000.0, 24000.0}) {
+    SCOPED_TRACE(budget);
+    protocol::Mission m = test::spiral_mission("repair", 12, budget);
+    m.planner.route_scenarios = 48;
+    m.planner.risk.mode = protocol::RiskMode::kGaussian;
+    m.planner.risk.alpha = 0.05;
+    const Plan plan = plan_mission(m);
+    const VehiclePlan& v = plan.vehicles[0];
+    repairs += v.repairs;
+    if (v.tasks.empty()) continue;
+    EXPECT_LE(v.p_exceed_gaussian, 0.05);
+    const flight::RouteEvaluation e = reflown(m, v);
+    EXPECT_EQ(e.incomplete, 0);
+    double mean = 0.0, sq = 0.0;
+    for (double x : e.route_j) mean += x / e.scenarios;
+    for (double x : e.route_j) sq += (x - mean) * (x - mean) / (e.scenarios - 1);
+    const double z = (budget - mean) / std::sqrt(sq);
+    EXPECT_GE(z, 1.6448) << "mean " << mean << " J, std " << std::sqrt(sq) << " J";
+  }
+  // The matrix cannot know each turn, so some of these routes needed the repair.
+  EXPECT_GT(repairs, 0);
+}
+
+}  // namespace
+}  // namespace waverley::planner
