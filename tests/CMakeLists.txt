@@ -38,6 +38,9 @@ waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_ser
 waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
                     waverley_server)
 waverley_test_suite(simulation_tests simulation waverley_sim)
+# Identification from logs flown by the agent against the simulated plant.
+waverley_test_suite(identification_tests identification waverley_identification
+                    waverley_mission_sim)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)

@@ -188,4 +188,23 @@ double ThrusterSet::duty_cycle(int thruster, double thrust_n) const {
   return std::clamp(duty, -1.0, 1.0);
 }
 
+double thrust_from_duty(const protocol::Thruster& thruster, double duty) {
+  const protocol::CommandMap& map = thruster.command;
+  if (duty == 0.0 || !std::isfinite(duty)) return 0.0;
+  const double command = std::min(std::abs(duty), 1.0) * map.full_scale;
+  if (command < map.dead_band) return 0.0;
+  double magnitude = 0.0;
+  switch (map.law) {
+    case protocol::CommandLaw::kLinear:
+      magnitude = map.k1 > 0.0 ? std::max(0.0, (command - map.k0) / map.k1) : 0.0;
+      break;
+    case protocol::CommandLaw::kSquareRoot: {
+      const double k = duty > 0.0 ? map.k1 : map.k1_reverse;
+      magnitude = k > 0.0 ? k * command * command : 0.0;
+      break;
+    }
+  }
+  return std::clamp(std::copysign(magnitude, duty), thruster.f_min_n, thruster.f_max_n);
+}
+
 }  // namespace waverley::energy

@@ -4,6 +4,7 @@
 #include "waverley/protocol/json_reader.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -164,13 +165,91 @@ HotelLoad parse_hotel(ObjectReader o) {
   return h;
 }
 
+// True when the symmetric matrix `a` has a Cholesky factor with positive pivots.
+bool positive_definite(const std::vector<std::vector<double>>& a) {
+  const std::size_t n = a.size();
+  std::vector<std::vector<double>> l(n, std::vector<double>(n, 0.0));
+  for (std::size_t j = 0; j < n; ++j) {
+    double pivot = a[j][j];
+    for (std::size_t k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
+    // Relative to the diagonal: rounding must not pass a numerically singular matrix.
+    if (!(pivot > 1e-12 * a[j][j])) return false;
+    l[j][j] = std::sqrt(pivot);
+    for (std::size_t i = j + 1; i < n; ++i) {
+      double sum = a[i][j];
+      for (std::size_t k = 0; k < j; ++k) sum -= l[i][k] * l[j][k];
+      l[i][j] = sum / l[j][j];
+    }
+  }
+  return true;
+}
+
+IdentifiedUncertainty parse_identified(ObjectReader o) {
+  IdentifiedUncertainty u;
+  const JsonReader names = o.required("parameters");
+  if (names.array_size() == 0) names.fail("expected at least one parameter name");
+  const std::vector<std::string>& known = identifiable_parameters();
+  for (const JsonReader& name : names.elements()) {
+    const std::string text = name.string();
+    if (std::find(known.begin(), known.end(), text) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "\"" : ", \"") + k + "\"";
+      name.fail("unknown parameter \"" + text + "\": expected one of " + list);
+    }
+    if (std::find(u.parameters.begin(), u.parameters.end(), text) != u.parameters.end()) {
+      name.fail("duplicate parameter \"" + text + "\"");
+    }
+    u.parameters.push_back(text);
+  }
+  const std::size_t n = u.parameters.size();
+  const JsonReader rows = o.required("covariance");
+  if (rows.array_size() != n) {
+    rows.fail("expected " + std::to_string(n) + " rows (one per parameter)");
+  }
+  for (const JsonReader& row : rows.elements()) {
+    if (row.array_size() != n) row.fail("expected " + std::to_string(n) + " numbers");
+    u.covariance.push_back(row.numbers());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const JsonReader row = rows.element(i);
+    // Variances of log factors: a sigma above 1 (a factor spread of e) is not an identification.
+    if (!(u.covariance[i][i] > 0.0 && u.covariance[i][i] <= 1.0)) {
+      row.element(i).fail("expected a variance in (0, 1] (log space)");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const double scale = std::sqrt(u.covariance[i][i] * u.covariance[j][j]);
+      if (std::abs(u.covariance[i][j] - u.covariance[j][i]) > 1e-9 * scale) {
+        row.element(j).fail("the covariance must be symmetric: differs from element [" +
+                            std::to_string(j) + "][" + std::to_string(i) + "]");
+      }
+    }
+  }
+  if (!positive_definite(u.covariance)) rows.fail("expected a positive definite matrix");
+  o.finish();
+  return u;
+}
+
 Uncertainty parse_uncertainty(ObjectReader o) {
   Uncertainty u;
   u.added_mass_sigma = o.number_or("added_mass_sigma", u.added_mass_sigma, Bound::closed(0, 1));
   u.damping_sigma = o.number_or("damping_sigma", u.damping_sigma, Bound::closed(0, 1));
   u.power_curve_sigma = o.number_or("power_curve_sigma", u.power_curve_sigma, Bound::closed(0, 1));
+  if (const auto identified = o.optional("identified")) {
+    u.identified = parse_identified(identified->object());
+  }
   o.finish();
   return u;
+}
+
+json to_json(const Uncertainty& u) {
+  json out = {{"added_mass_sigma", u.added_mass_sigma},
+              {"damping_sigma", u.damping_sigma},
+              {"power_curve_sigma", u.power_curve_sigma}};
+  if (!u.identified.empty()) {
+    out["identified"] = {{"parameters", u.identified.parameters},
+                         {"covariance", u.identified.covariance}};
+  }
+  return out;
 }
 
 json to_json(const AllocationConfig& a) {
@@ -184,6 +263,13 @@ json to_json(const Pid& p) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& identifiable_parameters() {
+  static const std::vector<std::string> names = {"x_udot", "y_vdot",      "n_rdot", "x_u",  "x_uu",
+                                                 "y_v",    "y_vv",        "n_r",    "n_rr", "y_r",
+                                                 "n_v",    "power_scale", "hotel_w"};
+  return names;
+}
 
 Vessel parse_vessel(const json& j, const std::string& path) {
   ObjectReader o = JsonReader(j, path).object();
@@ -299,10 +385,7 @@ json to_json(const Vessel& v) {
                 {"dp_surge", to_json(c.dp_surge)},
                 {"dp_sway", to_json(c.dp_sway)},
                 {"dp_yaw", to_json(c.dp_yaw)}}},
-              {"uncertainty",
-               {{"added_mass_sigma", v.uncertainty.added_mass_sigma},
-                {"damping_sigma", v.uncertainty.damping_sigma},
-                {"power_curve_sigma", v.uncertainty.power_curve_sigma}}}};
+              {"uncertainty", to_json(v.uncertainty)}};
   if (!v.provenance.is_null()) out["provenance"] = v.provenance;
   return out;
 }

@@ -9,25 +9,6 @@
 
 namespace waverley::simulation {
 
-double thrust_from_duty(const protocol::Thruster& thruster, double duty) {
-  const protocol::CommandMap& map = thruster.command;
-  if (duty == 0.0 || !std::isfinite(duty)) return 0.0;
-  const double command = std::min(std::abs(duty), 1.0) * map.full_scale;
-  if (command < map.dead_band) return 0.0;
-  double magnitude = 0.0;
-  switch (map.law) {
-    case protocol::CommandLaw::kLinear:
-      magnitude = map.k1 > 0.0 ? std::max(0.0, (command - map.k0) / map.k1) : 0.0;
-      break;
-    case protocol::CommandLaw::kSquareRoot: {
-      const double k = duty > 0.0 ? map.k1 : map.k1_reverse;
-      magnitude = k > 0.0 ? k * command * command : 0.0;
-      break;
-    }
-  }
-  return std::clamp(std::copysign(magnitude, duty), thruster.f_min_n, thruster.f_max_n);
-}
-
 ThrusterBank::ThrusterBank(const protocol::Vessel& vessel, double step_s)
     : thrusters_(vessel.thrusters),
       t_autopilot_(energy::ThrusterSet(vessel, energy::AllocationMode::kAutopilot).configuration()),

@@ -34,6 +34,14 @@ struct AllocationResult {
   int iterations = 0;
 };
 
+// The thrust an ESC duty produces (N), the inverse of ThrusterSet::duty_cycle (what the
+// simulated thrusters deliver, and what identification reads back from a log's duties):
+//   command c = |duty| full_scale; c < dead_band -> 0;
+//   linear:      |f| = (c - k0) / k1   (0 when c <= k0)
+//   square_root: |f| = k c^2 with k = k1 (duty > 0) or k1_reverse (duty < 0)
+// with the duty's sign, then saturated to [f_min, f_max]. |duty| is clamped to 1 first.
+double thrust_from_duty(const protocol::Thruster& thruster, double duty);
+
 class ThrusterSet {
  public:
   ThrusterSet(const protocol::Vessel& vessel, AllocationMode mode);

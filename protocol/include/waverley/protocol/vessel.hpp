@@ -107,13 +107,33 @@ struct HotelLoad {
   double std_w = 0.0;
 };
 
+// The joint uncertainty of identified coefficients (written by `waverley identify`): each named
+// parameter is its nominal value times exp(delta), delta ~ N(0, covariance), in log space so
+// that a factor keeps the coefficient's sign and has median 1. The names are those of
+// identifiable_parameters(); "power_scale" is one factor on every thruster's power curve and
+// "hotel_w" one on hotel.mean_w. The Monte Carlo draws the named parameters jointly and the
+// others independently from the group sigmas below.
+struct IdentifiedUncertainty {
+  std::vector<std::string> parameters;
+  std::vector<std::vector<double>> covariance;  // n x n, symmetric positive definite, log space
+  bool empty() const { return parameters.empty(); }
+};
+
 // Relative spreads of the Monte Carlo draws for this vessel (log-normal factors with median 1
-// and the given sigma of the log); see docs/energy-model.md.
+// and the given sigma of the log); see docs/energy-model.md. `identified`, when not empty,
+// replaces the group sigmas for the parameters it names.
 struct Uncertainty {
   double added_mass_sigma = 0.10;
   double damping_sigma = 0.10;
   double power_curve_sigma = 0.05;
+  IdentifiedUncertainty identified;
 };
+
+// The parameters an IdentifiedUncertainty may name, in the order identification reports them:
+// the hull's added-mass and damping derivatives under their "hull" keys (without y_rdot and
+// n_vdot, which share one factor so that the mass matrix stays symmetric), then "power_scale"
+// and "hotel_w".
+const std::vector<std::string>& identifiable_parameters();
 
 struct Vessel {
   std::string name;

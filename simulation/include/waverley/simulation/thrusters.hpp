@@ -16,12 +16,9 @@
 
 namespace waverley::simulation {
 
-// The thrust an ESC duty produces (N), the inverse of ThrusterSet::duty_cycle:
-//   command c = |duty| full_scale; c < dead_band -> 0;
-//   linear:      |f| = (c - k0) / k1   (0 when c <= k0)
-//   square_root: |f| = k c^2 with k = k1 (duty > 0) or k1_reverse (duty < 0)
-// with the duty's sign, then saturated to [f_min, f_max]. |duty| is clamped to 1 first.
-double thrust_from_duty(const protocol::Thruster& thruster, double duty);
+// The thrust an ESC duty produces: energy::thrust_from_duty (thruster_set.hpp, beside the
+// duty_cycle it inverts; identification from logs uses it too).
+using energy::thrust_from_duty;
 
 class ThrusterBank {
  public:
