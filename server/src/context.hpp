@@ -11,6 +11,8 @@
 #include "waverley/server/server.hpp"
 #include "waverley/server/store.hpp"
 
+#include "vessel_profiles.hpp"
+
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -36,6 +38,7 @@ struct ServerContext {
 
   ServerConfig config;
   Store store;
+  VesselProfiles vessels;  // before missions, which resolves vessel names through it
   EventBus events;
   Metrics metrics;
   MissionService missions;
@@ -62,6 +65,11 @@ struct ServerContext {
   // segment, captured in order into req.matches[1..]). Every waverley::Error the handler throws
   // becomes the one error shape; methods a path does not serve get 405 with Allow.
   void route(const std::string& path, const std::string& method, Handler handler);
+  // Resolves vehicles[].vessel names to stored profiles, for mission parsing.
+  VesselLookup vessel_lookup() {
+    return [this](const std::string& name) { return vessels.document(name); };
+  }
+
   // Every registered route, in registration order (for /openapi.json and its test).
   const std::vector<RouteInfo>& routes() const { return routes_; }
   // Hands the registered routes to httplib (once, after every add_*_routes).
@@ -81,6 +89,7 @@ void add_mission_routes(ServerContext& ctx);    // routes_missions.cpp
 void add_replan_routes(ServerContext& ctx);     // routes_replan.cpp
 void add_telemetry_routes(ServerContext& ctx);  // routes_telemetry.cpp (telemetry, events)
 void add_tool_routes(ServerContext& ctx);       // routes_tools.cpp (/v1/energy, /v1/solve)
+void add_vessel_routes(ServerContext& ctx);     // routes_vessels.cpp (stored vessel profiles)
 void add_export_routes(ServerContext& ctx);     // routes_exports.cpp (plan.geojson, .plan)
 void add_command_routes(ServerContext& ctx);    // routes_commands.cpp (operator commands)
 void add_ops_routes(ServerContext& ctx);        // routes_ops.cpp (healthz, metrics, openapi)

@@ -45,21 +45,43 @@ nlohmann::json parse_body_json(const std::string& body) {
   return j;
 }
 
-protocol::Mission parse_mission_document(const nlohmann::json& document) {
+protocol::Mission parse_mission_document(const nlohmann::json& document,
+                                         const VesselLookup& stored) {
   protocol::MissionParseOptions options;
   const auto presets = protocol::vessel_preset_names();
   const auto builtin = protocol::default_vessel_resolver(".");
-  options.resolve_vessel = [presets, builtin](const std::string& ref) {
-    if (std::find(presets.begin(), presets.end(), ref) == presets.end()) {
-      std::string names;
-      for (const auto& p : presets) names += (names.empty() ? "" : ", ") + p;
-      throw Error(ErrorCode::kNotFound, "unknown vessel \"" + ref +
-                                            "\": the server accepts the presets (" + names +
-                                            ") or an inline vessel object");
+  options.resolve_vessel = [presets, builtin, &stored](const std::string& ref) {
+    if (std::find(presets.begin(), presets.end(), ref) != presets.end()) return builtin(ref);
+    if (stored) {
+      if (auto profile = stored(ref)) return *profile;
     }
-    return builtin(ref);
+    std::string names;
+    for (const auto& p : presets) names += (names.empty() ? "" : ", ") + p;
+    throw Error(ErrorCode::kNotFound,
+                "unknown vessel \"" + ref + "\": the server accepts the presets (" + names +
+                    "), stored vessel profiles (GET /v1/vessels) or an inline vessel object");
   };
   return protocol::parse_mission(document, options);
+}
+
+nlohmann::json inline_stored_vessels(nlohmann::json document, const VesselLookup& stored) {
+  if (!stored || !document.is_object() || !document.contains("vehicles") ||
+      !document["vehicles"].is_array()) {
+    return document;
+  }
+  const auto presets = protocol::vessel_preset_names();
+  for (nlohmann::json& vehicle : document["vehicles"]) {
+    if (!vehicle.is_object() || !vehicle.contains("vessel") || !vehicle["vessel"].is_string()) {
+      continue;
+    }
+    const std::string name = vehicle["vessel"];
+    if (std::find(presets.begin(), presets.end(), name) != presets.end()) continue;
+    if (auto profile = stored(name)) {
+      vehicle["vessel"] = std::move(*profile);
+      vehicle["vessel_ref"] = name;
+    }
+  }
+  return document;
 }
 
 protocol::Mission parse_mission_body(const std::string& body) {
@@ -76,7 +98,8 @@ namespace {
 
 }  // namespace
 
-protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits) {
+protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits,
+                                        const VesselLookup& stored) {
   // Counted on the raw text first: 100,000 tasks are refused after reading 501 of them, not after
   // building a document of all of them. A GeoJSON mission's features are its tasks and the home.
   if (const auto key = first_array_over_limit(body, {{"tasks", limits.max_tasks},
@@ -88,7 +111,7 @@ protocol::Mission parse_limited_mission(const std::string& body, const MissionLi
     over("/" + *key, "task count", static_cast<double>(limits.max_tasks));
   }
   const nlohmann::json document = parse_body_json(body);
-  protocol::Mission mission = parse_mission_document(document);
+  protocol::Mission mission = parse_mission_document(document, stored);
   check_limits(mission, document.contains("features"), limits);
   return mission;
 }
@@ -112,8 +135,12 @@ void check_limits(const protocol::Mission& m, bool geojson, const MissionLimits&
 }
 
 MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
-                               MissionLimits limits, EventBus* events)
-    : store_(store), limits_(limits), events_(events), pool_(workers, queue_capacity) {}
+                               MissionLimits limits, EventBus* events, VesselLookup stored_vessels)
+    : store_(store),
+      limits_(limits),
+      events_(events),
+      stored_vessels_(std::move(stored_vessels)),
+      pool_(workers, queue_capacity) {}
 
 void MissionService::set_status(const std::string& id, const std::string& status,
                                 const std::string& error) {
@@ -138,10 +165,20 @@ void MissionService::stop() {
 
 std::string MissionService::create(const std::string& body) {
   // Throws the 400 (or 413) before anything is stored.
-  parse_limited_mission(body, limits_);
-  MissionRecord m{new_mission_id(), body, "queued", "", unix_now()};
+  const protocol::Mission mission = parse_limited_mission(body, limits_, stored_vessels_);
+  // A stored vessel profile goes into the mission itself: planning, replans and restarts then
+  // read one self-contained document.
+  std::string stored = body;
+  const bool names_profile =
+      std::any_of(mission.vehicles.begin(), mission.vehicles.end(), [](const protocol::Vehicle& v) {
+        const auto presets = protocol::vessel_preset_names();
+        return !v.vessel_ref.empty() &&
+               std::find(presets.begin(), presets.end(), v.vessel_ref) == presets.end();
+      });
+  if (names_profile) stored = inline_stored_vessels(parse_body_json(body), stored_vessels_).dump();
+  MissionRecord m{new_mission_id(), stored, "queued", "", unix_now()};
   store_.insert_mission(m);
-  if (!enqueue(m.id, body)) {
+  if (!enqueue(m.id, stored)) {
     // Marked failed rather than deleted: the id never reached the client, but a row that
     // vanishes would make the store harder to audit.
     set_status(m.id, "failed", error_json(ErrorCode::kQueueFull, "job queue full").dump());

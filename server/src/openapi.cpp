@@ -136,8 +136,8 @@ std::vector<Operation> operations() {
       operation(
           "createMission", "missions", "Create a mission and queue its planning",
           "Validates the mission (native JSON or GeoJSON) and the server limits before anything "
-          "is stored, then queues a planning job. Vessels must be built-in presets or inline "
-          "objects.",
+          "is stored, then queues a planning job. Vessels must be built-in presets, stored "
+          "vessel profiles (POST /v1/vessels; copied into the stored mission) or inline objects.",
           kOperator,
           with_errors(
               {{"201", json_response("Stored and queued; Location: /v1/missions/{id}.",
@@ -282,6 +282,39 @@ std::vector<Operation> operations() {
                            {"description", "Set by a reconnecting EventSource; wins over ?since."},
                            {"schema", {{"type", "string"}}}}})));
 
+  // --- vessel profiles ------------------------------------------------------------------------
+  add("/v1/vessels", "post",
+      operation(
+          "storeVessel", "vessels", "Store a vessel profile",
+          "Validates the vessel document as any vessel file (errors name the JSON pointer), and "
+          "that the planner can allocate with it, then stores it under `?name` (default: its "
+          "own `name`, which the stored copy then carries). Missions name it in "
+          "vehicles[].vessel as they name a preset; it is copied into the mission when the "
+          "mission is created. A profile never changes: the same name with the same vessel "
+          "again is 200 `unchanged`, with another vessel 409, a preset's name 409. At most the "
+          "server's max_vessel_profiles (413). Operator token.",
+          kOperator,
+          with_errors(
+              {{"201", json_response("Stored; Location: /v1/vessels/{name}.", ref("VesselStored"))},
+               {"200", json_response("Already stored, identical.", ref("VesselStored"))}},
+              {"BadRequest", "Unauthorized", "Forbidden", "Conflict", "TooLarge"}),
+          J::array({query_param("name",
+                                "Profile name: 1-64 letters, digits, '.', '_', '-' (default: the "
+                                "vessel's name).",
+                                {{"type", "string"}})}),
+          json_body(ref("Vessel"), "The vessel document.")));
+  add("/v1/vessels", "get",
+      operation("listVessels", "vessels", "The vessels missions may name",
+                "The built-in presets and the stored profiles, by name. Operator token.", kOperator,
+                with_errors({{"200", json_response("Vessels.", ref("VesselList"))}},
+                            {"Unauthorized", "Forbidden"})));
+  add("/v1/vessels/{name}", "get",
+      operation("getVessel", "vessels", "One vessel document",
+                "A preset or a stored profile, as a vessel file. Operator token.", kOperator,
+                with_errors({{"200", json_response("The vessel.", ref("Vessel"))}},
+                            {"Unauthorized", "Forbidden", "NotFound"}),
+                J::array({path_param("name", "Preset or profile name.")})));
+
   // --- stateless tools ------------------------------------------------------------------------
   add("/v1/energy", "post",
       operation("computeEnergyMatrix", "tools", "Scenario matrix of a mission's vehicle",
@@ -345,7 +378,8 @@ J schemas() {
       {"description",
        "A mission, native JSON or a GeoJSON FeatureCollection, in the format documented in "
        "protocol/include/waverley/protocol/mission_io.hpp and examples/missions/: home, "
-       "vehicles (id, vessel preset or inline object, budget_j or reserve_fraction), tasks (id, "
+       "vehicles (id, vessel preset, stored profile name or inline object, budget_j or "
+       "reserve_fraction), tasks (id, "
        "position, reward, kind waypoint|hold, hold_s), environment, planner options."},
       {"type", "object"},
       {"properties",
@@ -371,6 +405,57 @@ J schemas() {
             {"mode", {{"enum", {"paper", "realistic"}}}},
             {"seed", {{"type", "integer"}}},
             {"time_limit_s", {{"type", "number"}}}}}}}}}};
+  s["Vessel"] = {
+      {"description",
+       "A vessel file as in examples/vessels/ and protocol/include/waverley/protocol/vessel.hpp: "
+       "hull (3-DOF rigid-body, added-mass and damping derivatives), thrusters with power "
+       "curves and command maps, allocation configurations, hotel load, battery, control, "
+       "uncertainty (group sigmas and an optional identified block: parameters and their "
+       "log-space covariance) and provenance."},
+      {"type", "object"},
+      {"required",
+       J::array({"name", "hull", "thrusters", "allocation", "hotel", "battery", "control"})},
+      {"properties",
+       {{"version", integer("Vessel format version (1).")},
+        {"name", {{"type", "string"}}},
+        {"description", {{"type", "string"}}},
+        {"hull", {{"type", "object"}}},
+        {"thrusters", array_of({{"type", "object"}})},
+        {"allocation", {{"type", "object"}}},
+        {"hotel", {{"type", "object"}}},
+        {"battery", {{"type", "object"}}},
+        {"control", {{"type", "object"}}},
+        {"uncertainty",
+         {{"type", "object"},
+          {"properties",
+           {{"added_mass_sigma", {{"type", "number"}}},
+            {"damping_sigma", {{"type", "number"}}},
+            {"power_curve_sigma", {{"type", "number"}}},
+            {"identified",
+             {{"type", "object"},
+              {"required", J::array({"parameters", "covariance"})},
+              {"properties",
+               {{"parameters", array_of({{"type", "string"}})},
+                {"covariance", matrix_of({{"type", "number"}})}}}}}}}}},
+        {"provenance", {{"type", "object"}}}}}};
+  s["VesselStored"] = {{"type", "object"},
+                       {"required", J::array({"name", "status", "created"})},
+                       {"properties",
+                        {{"name", {{"type", "string"}}},
+                         {"status", {{"enum", {"stored", "unchanged"}}}},
+                         {"created", integer("Unix seconds the profile was first stored.")}}}};
+  s["VesselList"] = {
+      {"type", "object"},
+      {"required", J::array({"vessels"})},
+      {"properties",
+       {{"vessels",
+         array_of({{"type", "object"},
+                   {"required", J::array({"name", "source"})},
+                   {"properties",
+                    {{"name", {{"type", "string"}}},
+                     {"source", {{"enum", {"preset", "stored"}}}},
+                     {"description", {{"type", "string"}}},
+                     {"created", nullable(integer("Unix seconds; null for presets."))}}}})}}}};
   s["MissionCreated"] = {
       {"type", "object"},
       {"required", {"id", "status"}},
@@ -676,8 +761,9 @@ J responses() {
   return {{"BadRequest", error("Invalid input; `field` names it.")},
           {"Unauthorized", error("No or unknown token (WWW-Authenticate: Bearer).")},
           {"Forbidden", error("Valid token, but not for this resource.")},
-          {"NotFound", error("No such mission, vehicle or plan.")},
-          {"Conflict", error("Stale plan_version.")},
+          {"NotFound", error("No such mission, vehicle, plan or vessel.")},
+          {"Conflict", error("A state conflict: a stale plan_version, or a vessel profile name "
+                             "that is taken.")},
           {"TooLarge", error("Body or mission over the server's limits; `field` names it.")},
           {"Infeasible", error("No feasible answer.")},
           {"QueueFull", error("Busy: retry later.")},
@@ -705,6 +791,7 @@ nlohmann::ordered_json openapi_document() {
                              {{"name", "missions"}},
                              {{"name", "exports"}},
                              {{"name", "vehicles"}},
+                             {{"name", "vessels"}},
                              {{"name", "tools"}}})},
           {"paths", paths},
           {"components",

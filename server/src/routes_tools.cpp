@@ -127,7 +127,8 @@ void add_tool_routes(ServerContext& ctx) {
             [&ctx, slots](const httplib::Request& req, httplib::Response& res) {
               if (!ctx.require_operator(req, res)) return;
               // Everything is validated before a slot is taken.
-              protocol::Mission mission = parse_limited_mission(req.body, ctx.config.limits);
+              protocol::Mission mission =
+                  parse_limited_mission(req.body, ctx.config.limits, ctx.vessel_lookup());
               if (mission.vehicles.empty()) {
                 throw Error(ErrorCode::kInvalidField, "expected at least one vehicle", "/vehicles");
               }

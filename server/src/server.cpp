@@ -84,7 +84,9 @@ std::unique_ptr<httplib::Server> make_http_server(const ServerConfig& c) {
 ServerContext::ServerContext(ServerConfig c)
     : config(std::move(c)),
       store(config.db),
-      missions(store, config.job_workers, config.queue_capacity, config.limits, &events),
+      vessels(store.database()),
+      missions(store, config.job_workers, config.queue_capacity, config.limits, &events,
+               [this](const std::string& name) { return vessels.document(name); }),
       http_owner_(make_http_server(config)),
       http(*http_owner_) {}
 
@@ -208,6 +210,7 @@ struct Server::Impl {
     add_telemetry_routes(ctx);
     add_command_routes(ctx);
     add_tool_routes(ctx);
+    add_vessel_routes(ctx);
     add_export_routes(ctx);
     ctx.install_routes();
     // The operator page's static files, public (the page itself asks for a token). httplib

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -29,13 +30,19 @@ struct MissionLimits {
   double max_time_limit_s = 60.0;
 };
 
+// The stored vessel profile of a name (POST /v1/vessels), for vehicles[].vessel; nothing when
+// there is none.
+using VesselLookup = std::function<std::optional<nlohmann::json>(const std::string& name)>;
+
 // Throws Error(kTooLarge) naming the field over a limit.
 void check_limits(const protocol::Mission& mission, bool geojson, const MissionLimits& limits);
 
 // The body parsed once and checked against `limits`: the task and vehicle counts on the raw
 // document first (so that 100,000 tasks are refused before they are parsed one by one), then
-// the parsed mission. Throws the 400 / 404 / 413.
-protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits);
+// the parsed mission. Throws the 400 / 404 / 413. Vessel names resolve to the presets, then to
+// `stored` profiles.
+protocol::Mission parse_limited_mission(const std::string& body, const MissionLimits& limits,
+                                        const VesselLookup& stored = {});
 
 struct MissionStatus {
   MissionRecord record;
@@ -46,8 +53,11 @@ struct MissionStatus {
 class MissionService {
  public:
   // `events`, when given, receives a "status" event on every status change of a mission.
+  // `stored_vessels` resolves vehicles[].vessel names that are not presets; such a vessel is
+  // inlined into the stored mission, so that the mission never depends on the profile table.
   MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
-                 MissionLimits limits = {}, EventBus* events = nullptr);
+                 MissionLimits limits = {}, EventBus* events = nullptr,
+                 VesselLookup stored_vessels = {});
   ~MissionService();
   MissionService(const MissionService&) = delete;
   MissionService& operator=(const MissionService&) = delete;
@@ -85,6 +95,7 @@ class MissionService {
   Store& store_;
   MissionLimits limits_;
   EventBus* events_;
+  VesselLookup stored_vessels_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, double> progress_;  // missions being planned by this process
@@ -94,10 +105,15 @@ class MissionService {
 };
 
 // The mission document as the server accepts it (native JSON or GeoJSON). Vessels may be
-// built-in presets or inline objects; file paths are refused because a request must not make
-// the server read arbitrary files.
+// built-in presets, `stored` vessel profiles or inline objects; file paths are refused because a
+// request must not make the server read arbitrary files.
 nlohmann::json parse_body_json(const std::string& body);
-protocol::Mission parse_mission_document(const nlohmann::json& document);
+protocol::Mission parse_mission_document(const nlohmann::json& document,
+                                         const VesselLookup& stored = {});
 protocol::Mission parse_mission_body(const std::string& body);
+
+// `document` with every vehicles[].vessel that names a stored profile (not a preset) replaced by
+// the profile's vessel object, its name kept in "vessel_ref". Unchanged when none does.
+nlohmann::json inline_stored_vessels(nlohmann::json document, const VesselLookup& stored);
 
 }  // namespace waverley::server

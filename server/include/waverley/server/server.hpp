@@ -30,6 +30,8 @@ struct ServerConfig {
   std::size_t queue_capacity = 64;
   std::size_t max_body_bytes = 4u << 20;
   MissionLimits limits;
+  // Stored vessel profiles (POST /v1/vessels) at most: each is a few kB, kept for good.
+  std::size_t max_vessel_profiles = 1000;
   // TLS when both are given (PEM files); plain HTTP otherwise.
   std::string tls_cert, tls_key;
   // Static files served at / (the operator page); empty: none.
