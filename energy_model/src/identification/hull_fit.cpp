@@ -179,22 +179,12 @@ void HullFit::build(Problem& p, const std::array<bool, kHullFactors>* free) cons
   p.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SoftBound, kHullFactors, kHullFactors>(
                                  new SoftBound{1.0 / log_bound_}),
                              nullptr, p.theta.data());
-  if (free == nullptr) return;
-  std::vector<int> fixed;
-  for (int i = 0; i < kHullFactors; ++i) {
-    if (!(*free)[static_cast<std::size_t>(i)]) fixed.push_back(i);
-  }
-  if (static_cast<int>(fixed.size()) == kHullFactors) {
-    p.problem.SetParameterBlockConstant(p.theta.data());
-  } else if (!fixed.empty()) {
-    p.problem.SetManifold(p.theta.data(), new ceres::SubsetManifold(kHullFactors, fixed));
-  }
+  if (free != nullptr) hold_fixed_factors(p.problem, p.theta.data(), *free);
 }
 
 SolveReport HullFit::solve(const std::array<bool, kHullFactors>& free, int max_iterations,
                            int threads) {
-  SolveReport report;
-  if (windows_.empty()) return report;
+  if (windows_.empty()) return {};
   Problem p;
   build(p, &free);
   ceres::Solver::Options options;
@@ -206,11 +196,7 @@ SolveReport HullFit::solve(const std::array<bool, kHullFactors>& free, int max_i
   options.num_threads = threads;
   options.function_tolerance = 1e-9;
   options.parameter_tolerance = 1e-8;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &p.problem, &summary);
-  report.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
-  report.brief = summary.BriefReport();
+  const SolveReport report = solve_problem(options, p.problem);
   theta_ = p.theta;
   initial_ = p.initial;
   return report;
@@ -331,15 +317,7 @@ bool HullFit::covariance(const std::array<bool, kHullFactors>& free, Eigen::Matr
   }
   Problem p;
   build(p, &free);
-  ceres::Covariance::Options options;
-  ceres::Covariance covariance(options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {p.theta.data(), p.theta.data()}};
-  if (!covariance.Compute(blocks, &p.problem)) return false;
-  Eigen::Matrix<double, kHullFactors, kHullFactors, Eigen::RowMajor> block;
-  if (!covariance.GetCovarianceBlock(p.theta.data(), p.theta.data(), block.data())) return false;
-  *out = block;
-  return true;
+  return factor_covariance<kHullFactors>(p.problem, p.theta.data(), out);
 }
 
 HullModel HullFit::model() const {

@@ -3,6 +3,7 @@
 // Private to the identification target.
 #pragma once
 
+#include "factor_solve.hpp"
 #include "log_forces.hpp"
 #include "waverley/energy_model/dynamics.hpp"
 #include "waverley/energy_model/vehicle_log.hpp"
@@ -24,11 +25,6 @@ struct HullWindow {
   std::vector<double> dt;   // L - 1
   std::vector<double> nu;   // 3 L: the logged u, v, r
   int length() const { return static_cast<int>(dt.size()) + 1; }
-};
-
-struct SolveReport {
-  bool converged = false;
-  std::string brief;
 };
 
 class HullFit {

@@ -2,6 +2,7 @@
 
 #include "factor_screening.hpp"
 #include "hull_fit.hpp"
+#include "identified_vessel.hpp"
 #include "log_forces.hpp"
 #include "power_fit.hpp"
 #include "waverley/protocol/error.hpp"
@@ -22,6 +23,7 @@ namespace {
 
 using identification::FactorInfo;
 using identification::FactorScreen;
+using identification::hull_value;
 using identification::HullFit;
 using identification::kHullFactorNames;
 using identification::kHullFactors;
@@ -36,19 +38,6 @@ std::string short_number(double x) {
   out.precision(3);
   out << x;
   return out.str();
-}
-
-// The hull coefficient of a factor name (protocol::Hull keys).
-double* hull_value(protocol::Hull& h, const std::string& name) {
-  static const std::map<std::string, double protocol::Hull::*, std::less<>> members = {
-      {"x_udot", &protocol::Hull::x_udot}, {"y_vdot", &protocol::Hull::y_vdot},
-      {"n_rdot", &protocol::Hull::n_rdot}, {"x_u", &protocol::Hull::x_u},
-      {"x_uu", &protocol::Hull::x_uu},     {"y_v", &protocol::Hull::y_v},
-      {"y_vv", &protocol::Hull::y_vv},     {"n_r", &protocol::Hull::n_r},
-      {"n_rr", &protocol::Hull::n_rr},     {"y_r", &protocol::Hull::y_r},
-      {"n_v", &protocol::Hull::n_v}};
-  const auto it = members.find(name);
-  return it == members.end() ? nullptr : &(h.*(it->second));
 }
 
 // What moves each factor, for the reasons of those the logs do not pin down.
@@ -151,6 +140,15 @@ Factors describe(const protocol::Vessel& prior) {
     f.prior_value.push_back(value);
   }
   return f;
+}
+
+// Every candidate of a group the logs cannot fit at all is excluded for `reason`.
+void exclude_all(std::vector<FactorInfo>& factors, const std::string& reason) {
+  for (FactorInfo& f : factors) {
+    if (!f.candidate) continue;
+    f.candidate = false;
+    f.excluded_reason = reason;
+  }
 }
 
 struct GroupOutcome {
@@ -297,11 +295,7 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
   PowerFit power_fit(logs, forces, prior.hotel.mean_w, options.max_factor);
   result.power_samples = power_fit.samples();
   if (power_fit.samples() == 0) {
-    for (FactorInfo& f : power_factors) {
-      if (!f.candidate) continue;
-      f.candidate = false;
-      f.excluded_reason = "not excited: the logs hold no power samples (column P empty)";
-    }
+    exclude_all(power_factors, "not excited: the logs hold no power samples (column P empty)");
   } else if (power_fit.propulsion_energy() == 0.0 && power_factors[0].candidate) {
     power_factors[0].candidate = false;
     power_factors[0].excluded_reason = "not excited: the logs have no thrust";
@@ -324,11 +318,7 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
   HullFit hull_fit(logs, forces, HullModel::from(prior.hull), options.window_s, options.max_factor);
   result.windows = hull_fit.windows();
   if (hull_fit.windows() == 0) {
-    for (FactorInfo& f : hull_factors) {
-      if (!f.candidate) continue;
-      f.candidate = false;
-      f.excluded_reason = "not excited: the logs hold no stretch of motion to fit";
-    }
+    exclude_all(hull_factors, "not excited: the logs hold no stretch of motion to fit");
   }
   const std::array<bool, kHullFactors> none{};
   hull_fit.solve(none, options.max_iterations, options.threads);
@@ -389,152 +379,10 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
     }
   }
 
-  // The joint block: the parameters identified now, then those the prior had identified and
-  // these logs did not, with the prior's covariance among themselves.
-  const protocol::IdentifiedUncertainty& old = prior.uncertainty.identified;
-  std::vector<std::size_t> now;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (identified[i]) now.push_back(i);
-  }
-  std::vector<std::size_t> kept;  // indices into old.parameters
-  for (std::size_t k = 0; k < old.parameters.size(); ++k) {
-    const auto it = std::find(names.begin(), names.end(), old.parameters[k]);
-    if (it == names.end() || !identified[static_cast<std::size_t>(it - names.begin())]) {
-      kept.push_back(k);
-    }
-  }
-  protocol::IdentifiedUncertainty& joint = result.joint;
-  const std::size_t size = now.size() + kept.size();
-  joint.covariance.assign(size, std::vector<double>(size, 0.0));
-  for (std::size_t a = 0; a < now.size(); ++a) {
-    joint.parameters.push_back(names[now[a]]);
-    for (std::size_t b = 0; b < now.size(); ++b) {
-      const double c =
-          covariance(static_cast<Eigen::Index>(now[a]), static_cast<Eigen::Index>(now[b]));
-      joint.covariance[a][b] = c;
-    }
-  }
-  for (std::size_t a = 0; a < kept.size(); ++a) {
-    joint.parameters.push_back(old.parameters[kept[a]]);
-    for (std::size_t b = 0; b < kept.size(); ++b) {
-      joint.covariance[now.size() + a][now.size() + b] = old.covariance[kept[a]][kept[b]];
-    }
-  }
-  // Exactly symmetric, as the vessel format requires.
-  for (std::size_t a = 0; a < size; ++a) {
-    for (std::size_t b = 0; b < a; ++b) {
-      const double mean = 0.5 * (joint.covariance[a][b] + joint.covariance[b][a]);
-      joint.covariance[a][b] = joint.covariance[b][a] = mean;
-    }
-  }
-
-  // The identified vessel.
-  protocol::Vessel& v = result.vessel;
-  v = prior;
-  v.name = options.name.empty() ? prior.name + "-identified" : options.name;
-  for (std::size_t i = 0; i < static_cast<std::size_t>(kHullFactors); ++i) {
-    if (identified[i]) *hull_value(v.hull, names[i]) = result.parameters[i].estimate;
-  }
-  const std::size_t scale = kHullFactors, hotel = kHullFactors + 1;
-  if (identified[scale]) {
-    const double factor = std::exp(theta[scale]);
-    for (protocol::Thruster& t : v.thrusters) {
-      t.power.k_forward *= factor;
-      t.power.k_reverse *= factor;
-    }
-  }
-  if (identified[hotel]) {
-    v.hotel.mean_w = result.parameters[hotel].estimate;
-    v.hotel.std_w = v.hotel.mean_w * result.parameters[hotel].sigma;
-  }
-  v.uncertainty.identified = joint;
-  nlohmann::json logs_used = nlohmann::json::array();
-  for (const VehicleLog& log : logs) logs_used.push_back(log.path);
-  nlohmann::json not_identified = nlohmann::json::object();
-  nlohmann::json identified_names = nlohmann::json::array();
-  for (const ParameterEstimate& e : result.parameters) {
-    if (e.identified) {
-      identified_names.push_back(e.name);
-    } else {
-      not_identified[e.name] = e.reason;
-    }
-  }
-  nlohmann::json provenance =
-      prior.provenance.is_object() ? prior.provenance : nlohmann::json::object();
-  if (!prior.provenance.is_null() && !prior.provenance.is_object()) {
-    provenance["prior"] = prior.provenance;
-  }
-  provenance["identification"] = {
-      {"tool", "waverley identify"},
-      {"prior_vessel", prior.name},
-      {"logs", logs_used},
-      {"rows", result.rows},
-      {"identified", identified_names},
-      {"not_identified", not_identified},
-      {"method",
-       "Ceres: power as hotel + scale x the prior's curves at the logged duties' thrust; hull by "
-       "output error over " +
-           std::to_string(options.window_s) +
-           " s windows; values are the prior's times exp(estimate); uncertainty.identified is "
-           "their covariance in log space (ceres::Covariance, inflated for residual "
-           "autocorrelation); calm water assumed"}};
-  v.provenance = provenance;
-  if (!v.description.empty()) v.description += " ";
-  v.description +=
-      "Identified from " + std::to_string(logs.size()) + " log(s) by waverley identify.";
-  // What is written must read back: the format's own validation, once more.
-  try {
-    v = protocol::parse_vessel(protocol::to_json(v));
-  } catch (const Error& e) {
-    throw Error(ErrorCode::kInternal,
-                std::string("the identified vessel does not validate: ") + e.what());
-  }
+  result.joint = identification::joint_block(prior.uncertainty.identified, identified, covariance);
+  result.vessel = identification::identified_vessel(prior, result, logs, options);
   if (progress) progress(kSteps, kSteps);
   return result;
-}
-
-nlohmann::json to_json(const IdentificationResult& r) {
-  const auto number = [](double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-  };
-  nlohmann::json parameters = nlohmann::json::array();
-  nlohmann::json not_identified = nlohmann::json::array();
-  for (const ParameterEstimate& e : r.parameters) {
-    parameters.push_back({{"name", e.name},
-                          {"group", e.group},
-                          {"prior", e.prior},
-                          {"estimate", e.estimate},
-                          {"factor", e.prior != 0.0 ? e.estimate / e.prior : 1.0},
-                          {"prior_sigma", e.prior_sigma},
-                          {"sigma", number(e.sigma)},
-                          {"identified", e.identified}});
-    if (!e.identified) not_identified.push_back({{"name", e.name}, {"reason", e.reason}});
-  }
-  nlohmann::json residuals = nlohmann::json::array();
-  for (const FitResidual& f : r.residuals) {
-    residuals.push_back({{"channel", f.channel},
-                         {"prior_rms", f.prior_rms},
-                         {"identified_rms", f.identified_rms},
-                         {"samples", f.samples}});
-  }
-  nlohmann::json logs = nlohmann::json::array();
-  if (r.vessel.provenance.contains("identification")) {
-    logs = r.vessel.provenance["identification"]["logs"];
-  }
-  return {
-      {"vessel", r.vessel.name},
-      {"logs", logs},
-      {"rows", r.rows},
-      {"power_samples", r.power_samples},
-      {"windows", r.windows},
-      {"parameters", parameters},
-      {"not_identified", not_identified},
-      {"residuals", residuals},
-      {"covariance",
-       {{"parameters", r.joint.parameters}, {"covariance", r.joint.covariance}, {"space", "log"}}},
-      {"autocorrelation_inflation", {{"power", r.power_inflation}, {"hull", r.hull_inflation}}},
-      {"converged", r.converged},
-      {"solver", {{"power", r.power_report}, {"hull", r.hull_report}}}};
 }
 
 }  // namespace waverley::energy

@@ -38,16 +38,7 @@ void build(Built& b, const std::vector<double>& measured, const std::vector<doub
     b.problem.SetParameterLowerBound(b.theta.data(), i, -log_bound);
     b.problem.SetParameterUpperBound(b.theta.data(), i, log_bound);
   }
-  if (free == nullptr) return;
-  std::vector<int> fixed;
-  for (int i = 0; i < kPowerFactors; ++i) {
-    if (!(*free)[static_cast<std::size_t>(i)]) fixed.push_back(i);
-  }
-  if (static_cast<int>(fixed.size()) == kPowerFactors) {
-    b.problem.SetParameterBlockConstant(b.theta.data());
-  } else if (!fixed.empty()) {
-    b.problem.SetManifold(b.theta.data(), new ceres::SubsetManifold(kPowerFactors, fixed));
-  }
+  if (free != nullptr) hold_fixed_factors(b.problem, b.theta.data(), *free);
 }
 
 }  // namespace
@@ -76,9 +67,8 @@ PowerFit::PowerFit(const std::vector<VehicleLog>& logs, const std::vector<LogFor
   }
 }
 
-PowerSolve PowerFit::solve(const std::array<bool, kPowerFactors>& free, int max_iterations) {
-  PowerSolve out;
-  if (measured_.empty()) return out;
+SolveReport PowerFit::solve(const std::array<bool, kPowerFactors>& free, int max_iterations) {
+  if (measured_.empty()) return {};
   Built b;
   b.theta = theta_;
   build(b, measured_, propulsion_, hotel_w_, 1.0, log_bound_, &free);
@@ -87,13 +77,9 @@ PowerSolve PowerFit::solve(const std::array<bool, kPowerFactors>& free, int max_
   options.max_num_iterations = max_iterations;
   options.function_tolerance = 1e-12;
   options.parameter_tolerance = 1e-12;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &b.problem, &summary);
-  out.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
-  out.brief = summary.BriefReport();
+  const SolveReport report = solve_problem(options, b.problem);
   theta_ = b.theta;
-  return out;
+  return report;
 }
 
 std::vector<double> PowerFit::residuals() const {
@@ -143,15 +129,7 @@ bool PowerFit::covariance(const std::array<bool, kPowerFactors>& free, Eigen::Ma
   Built b;
   b.theta = theta_;
   build(b, measured_, propulsion_, hotel_w_, 1.0 / sigma, log_bound_, &free);
-  ceres::Covariance::Options options;
-  ceres::Covariance covariance(options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {b.theta.data(), b.theta.data()}};
-  if (!covariance.Compute(blocks, &b.problem)) return false;
-  Eigen::Matrix<double, kPowerFactors, kPowerFactors, Eigen::RowMajor> block;
-  if (!covariance.GetCovarianceBlock(b.theta.data(), b.theta.data(), block.data())) return false;
-  *out = block;
-  return true;
+  return factor_covariance<kPowerFactors>(b.problem, b.theta.data(), out);
 }
 
 bool PowerFit::at_bound(int factor) const {

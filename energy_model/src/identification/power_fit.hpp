@@ -3,6 +3,7 @@
 // to the identification target.
 #pragma once
 
+#include "factor_solve.hpp"
 #include "log_forces.hpp"
 #include "waverley/energy_model/vehicle_log.hpp"
 
@@ -17,18 +18,13 @@ namespace waverley::energy::identification {
 // [power_scale, hotel_w], in protocol::identifiable_parameters() order.
 inline constexpr int kPowerFactors = 2;
 
-struct PowerSolve {
-  bool converged = false;
-  std::string brief;
-};
-
 class PowerFit {
  public:
   PowerFit(const std::vector<VehicleLog>& logs, const std::vector<LogForces>& forces,
            double prior_hotel_w, double max_factor);
 
   std::size_t samples() const { return measured_.size(); }
-  PowerSolve solve(const std::array<bool, kPowerFactors>& free, int max_iterations);
+  SolveReport solve(const std::array<bool, kPowerFactors>& free, int max_iterations);
   double rms() const;  // W, now
   double autocorrelation() const;
   Eigen::MatrixXd information() const;  // of the factors, residuals weighted by 1 / rms

@@ -7,7 +7,7 @@
 //  - hull: the added-mass and damping derivatives of the 3-DOF model (dynamics.hpp), by output
 //    error over short windows: the body force the duties give drives the model from each
 //    window's initial velocity (estimated with the coefficients), and the simulated u, v, r are
-//    compared with the logged estimate. See docs/energy-model.md, "Identification".
+//    compared with the logged estimate. See docs/identification.md.
 // The covariance of the identified factors (ceres::Covariance) becomes the vessel's
 // uncertainty.identified block, so that the next plan's spread reflects the data. A parameter the
 // data do not excite (no information, or not enough to halve the prior's spread) keeps its prior
