@@ -92,6 +92,10 @@ TEST(IdentifiedVessel, PredictsHeldOutFlightsBetterThanThePrior) {
   ::testing::Test::RecordProperty("median_error_prior_j", std::to_string(median(prior_error)));
   ::testing::Test::RecordProperty("median_error_identified_j",
                                   std::to_string(median(identified_error)));
+  ::testing::Test::RecordProperty("total_relative_error_prior",
+                                  std::to_string(prior_total / measured_total - 1.0));
+  ::testing::Test::RecordProperty("total_relative_error_identified",
+                                  std::to_string(identified_total / measured_total - 1.0));
   // The prior misses the hull's drag and the thrusters' draw by a third of every task; the
   // identified vessel must get each task, and the two flights together, within a few percent.
   EXPECT_LT(median(identified_error), 0.25 * median(prior_error));

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <string>
 
 namespace waverley::identification_test {
 namespace {
@@ -17,7 +18,15 @@ using energy::ParameterEstimate;
 
 class Recovery : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { result_ = new IdentificationResult(identify_flights()); }
+  static void SetUpTestSuite() {
+    result_ = new IdentificationResult(identify_flights());
+    // The fit in the XML/JSON report (--gtest_output), for docs/identification.md: each
+    // parameter's identified value (the prior's where not identified) and log-space sigma.
+    for (const ParameterEstimate& p : result_->parameters) {
+      RecordProperty(p.name, std::to_string(p.estimate) + " sigma " + std::to_string(p.sigma) +
+                                 (p.identified ? "" : " not identified: " + p.reason));
+    }
+  }
   static void TearDownTestSuite() {
     delete result_;
     result_ = nullptr;

@@ -77,23 +77,29 @@ TEST(VehicleLog, MalformedFilesNameFileLineAndColumn) {
   const auto d = dir.path();
   EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "none").string(), 3); }, ErrorCode::kNotFound,
                          "timeseries.csv"));
-  write(d / "no-power", "t,u,v,r,duty_0,duty_1,duty_2,V,mode\n0,0,0,0,0,0,0,12,transit\n");
-  EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "no-power").string(), 3); },
-                         ErrorCode::kInvalidField, "no column \"P\""));
-  write(d / "two-thrusters", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n");
-  EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "two-thrusters").string(), 2); },
-                         ErrorCode::kInvalidField, "more duty columns"));
-  write(d / "bad-number", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n" +
-                              "0.05,0,0,0,fast,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n");
-  EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "bad-number").string(), 3); },
-                         ErrorCode::kParseError, "line 3, column \"u\""));
-  write(d / "bad-mode", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,cruising,\n");
-  EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "bad-mode").string(), 3); },
-                         ErrorCode::kParseError, "unknown mode \"cruising\""));
-  write(d / "backwards", kHeader + "1,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n" +
-                             "0.5,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n");
-  EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / "backwards").string(), 3); },
-                         ErrorCode::kParseError, "time does not increase"));
+  const std::string row = "0,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n";
+  struct Case {
+    std::string name, text;
+    std::size_t thrusters;
+    ErrorCode code;
+    std::string message;
+  };
+  for (const Case& c :
+       {Case{"no-power", "t,u,v,r,duty_0,duty_1,duty_2,V,mode\n0,0,0,0,0,0,0,12,transit\n", 3,
+             ErrorCode::kInvalidField, "no column \"P\""},
+        Case{"two-thrusters", kHeader + row, 2, ErrorCode::kInvalidField, "more duty columns"},
+        Case{"bad-number",
+             kHeader + row + "0.05,0,0,0,fast,0,0,0,0,0,0,0,0,12,1,30,0,,,,transit,\n", 3,
+             ErrorCode::kParseError, "line 3, column \"u\""},
+        Case{"bad-mode", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0,12,1,30,0,,,,cruising,\n", 3,
+             ErrorCode::kParseError, "unknown mode \"cruising\""},
+        Case{"backwards", kHeader + "1" + row.substr(1) + "0.5" + row.substr(1), 3,
+             ErrorCode::kParseError, "time does not increase"}}) {
+    write(d / c.name, c.text);
+    EXPECT_TRUE(fails_with([&] { read_vehicle_log((d / c.name).string(), c.thrusters); }, c.code,
+                           c.message))
+        << c.name;
+  }
 }
 
 TEST(VehicleLog, ALogOfAnotherVesselIsRefused) {

@@ -27,12 +27,7 @@ const std::map<std::pair<std::string, std::string>, std::string> kBodies = {
 class AuthMatrix : public ::testing::Test {
  protected:
   void SetUp() override {
-    ServerConfig c;
-    c.port = 0;
-    c.db = db_.path();
-    c.tokens = test_tokens();
-    c.log = [](const std::string&) {};
-    server_ = std::make_unique<Server>(std::move(c));
+    server_ = std::make_unique<Server>(quiet_config(db_.path()));
     server_->start();
     auto mission = medium_mission();
     mission["vehicles"].push_back(mission["vehicles"][0]);

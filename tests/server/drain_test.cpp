@@ -11,12 +11,7 @@ namespace {
 
 TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
   TempDb db;
-  ServerConfig c;
-  c.port = 0;
-  c.db = db.path();
-  c.tokens = test_tokens();
-  c.log = [](const std::string&) {};
-  Server server(std::move(c));
+  Server server(quiet_config(db.path()));
   server.start();
   const auto client = [&] {
     httplib::Client cli("127.0.0.1", server.port());

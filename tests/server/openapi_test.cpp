@@ -27,12 +27,7 @@ json fetch_document(const TestServer& server) {
 }
 
 std::set<std::string> served_routes(const std::string& db) {
-  ServerConfig c;
-  c.port = 0;
-  c.db = db;
-  c.tokens = test_tokens();
-  c.log = [](const std::string&) {};
-  Server s(std::move(c));
+  Server s(quiet_config(db));
   std::set<std::string> out;
   for (const auto& r : s.routes()) out.insert(lower(r.method) + " " + r.path);
   return out;

@@ -34,6 +34,16 @@ inline TokenTable test_tokens() {
           .dump());
 }
 
+// A server on `db` at an ephemeral port, with the test tokens and its log discarded.
+inline ServerConfig quiet_config(const std::string& db) {
+  ServerConfig c;
+  c.port = 0;
+  c.db = db;
+  c.tokens = test_tokens();
+  c.log = [](const std::string&) {};
+  return c;
+}
+
 // A fresh database path under the system temp dir, removed (with its WAL files) on destruction.
 class TempDb {
  public:
@@ -147,12 +157,7 @@ inline std::pair<pid_t, int> fork_server(const std::string& db) {
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
-    ServerConfig c;
-    c.port = 0;
-    c.db = db;
-    c.tokens = test_tokens();
-    c.log = [](const std::string&) {};
-    Server server(std::move(c));
+    Server server(quiet_config(db));
     server.start();
     const int port = server.port();
     if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);

@@ -149,12 +149,8 @@ TEST(Vessels, MissionsNameAStoredProfile) {
 
 TEST(Vessels, TheProfileCountIsLimitedBeforeAnythingIsStored) {
   TempDb db;
-  ServerConfig c;
-  c.port = 0;
-  c.db = db.path();
-  c.tokens = test_tokens();
+  ServerConfig c = quiet_config(db.path());
   c.max_vessel_profiles = 1;
-  c.log = [](const std::string&) {};
   Server server(std::move(c));
   server.start();
   httplib::Client cli("127.0.0.1", server.port());
