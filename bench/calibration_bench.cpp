@@ -156,11 +156,12 @@ CaseReport calibrate(const planner::VehiclePlan& plan, const std::vector<FlightR
 
 nlohmann::json operations(const planner::VehiclePlan& plan,
                           const std::vector<FlightRecord>& flights) {
-  double reward = 0.0, replans = 0.0;
+  double reward = 0.0, replans = 0.0, used = 0.0;
   int stranded = 0;
   for (const FlightRecord& f : flights) {
     reward += f.reward;
     replans += f.replans;
+    used += f.route_j;
     stranded += f.stranded ? 1 : 0;
   }
   const double n = std::max<std::size_t>(1, flights.size());
@@ -169,6 +170,8 @@ nlohmann::json operations(const planner::VehiclePlan& plan,
           {"reward_planned", plan.reward},
           {"reward_fraction", plan.reward > 0.0 ? reward / n / plan.reward : 0.0},
           {"replans_mean", replans / n},
+          {"energy_used_mean_j", used / n},
+          {"budget_j", plan.budget_j},
           {"stranded", stranded}};
 }
 
@@ -215,10 +218,11 @@ void run_calibration(const CalibrationArgs& a) {
         std::printf("%s\n", text_row(cal.targets[k], cal.figures[k]).c_str());
       }
       std::printf(
-          "  with recourse (%d flights): reward %.1f / %.0f planned (%.0f %%), %d "
-          "stranded, %.2f replans per flight\n",
+          "  with recourse (%d flights): reward %.1f / %.0f planned (%.0f %%), energy used %.2f "
+          "x the budget, %d stranded, %.2f replans per flight\n",
           a.reward_flights, ops["reward_mean"].get<double>(), plan.reward,
-          100.0 * ops["reward_fraction"].get<double>(), ops["stranded"].get<int>(),
+          100.0 * ops["reward_fraction"].get<double>(),
+          ops["energy_used_mean_j"].get<double>() / plan.budget_j, ops["stranded"].get<int>(),
           ops["replans_mean"].get<double>());
       entry[c.name] = {{"calibration", cal.json}, {"operations", ops}};
       if (!a.svg_dir.empty()) {

@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
 # The main job, end to end: installs missing Debian packages, builds (Release), starts the
 # planning server on loopback with a fresh database and freshly generated tokens, submits the
-# medium example mission, then starts one simulated vehicle (waverley-agent --sim) in gusty wind
-# the planner was not told about, at 20x real time. The mission's events are printed as the
-# server sees them (its event stream): plan, tasks done, skips, replans asked and received, home.
-# Finally the agent's summary and where its logs are; the server is stopped with SIGTERM.
-#   scripts/demo.sh [--speedup X] [--wind SPEED,FROM_DEG,GUST]
+# medium example mission, then starts one simulated vehicle (waverley-agent --sim) at 20x real
+# time, in the weather the mission forecast (3 m/s from the west with 1 m/s gusts, 0.05 m/s
+# current towards 160 degrees; --wind/--current for weather the planner was not told about). The
+# mission's events are printed as the server sees them (its event stream): plan, tasks done,
+# skips, replans asked and received, home. Finally the agent's summary, the planned energy of
+# each task and of the route (mean and 90 % interval) against what the vehicle used, and where
+# its logs are; the server is stopped with SIGTERM.
+#   scripts/demo.sh [--speedup X] [--wind SPEED,FROM_DEG,GUST] [--current SPEED,TO_DEG]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 speedup=20
-wind="5,250,1.5"
+wind="3,270,1"
+current="0.05,160"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --speedup) speedup="$2"; shift 2 ;;
     --wind) wind="$2"; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --current) current="$2"; shift 2 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -85,15 +90,34 @@ curl -sS -N -H "Authorization: Bearer $operator" "$url/v1/missions/$id/events" |
   done &
 pids+=($!)
 
-echo "vehicle asv-1 (simulated, wind $wind the planner did not know, ${speedup}x real time):"
+echo "vehicle asv-1 (simulated, wind $wind, current $current, ${speedup}x real time):"
 build/bin/waverley-agent --server "$url" --token-file "$out/vehicle.token" --mission "$id" \
-  --vehicle asv-1 --sim --wind "$wind" --speedup "$speedup" --log "$out/agent" \
+  --vehicle asv-1 --sim --wind "$wind" --current "$current" --speedup "$speedup" \
+  --log "$out/agent" \
   >"$out/agent.out" 2>"$out/agent.err" || { cat "$out/agent.err" >&2; exit 1; }
 sleep 1  # the last events reach the stream
 echo "summary:"
 sed -n '/^{$/,$p' "$out/agent.out" | jq -c '{tasks_completed, tasks_skipped, reward,
   energy_planned_j: (.energy_planned_j | round), energy_used_j: (.energy_used_j | round),
   replans, returned_home, stranded, events}'
+# Planned against used: each task of the first plan (the leg that ends at it, its hold included)
+# and the route, as the agent's energy monitor counted them.
+echo "planned (mean, 90 % interval) against used:"
+jq -r --slurpfile events "$out/agent/events.jsonl" '
+  def r: round;
+  def interval: if .p05_j then " [\(.p05_j | r), \(.p95_j | r)]" else " +- \(.std_j | r)" end;
+  def verdict($used): if .p05_j == null then ""
+    elif $used >= .p05_j and $used <= .p95_j then "  inside" else "  OUTSIDE" end;
+  ($events | map(select(.kind == "task_done")) | map({(.task): .energy_j}) | add // {}) as $used
+  | ($events | map(select(.kind == "home")) | first) as $home
+  | .vehicles[0] as $v
+  | ($v.legs[] | select($used[.to] != null)
+     | "  \(.to): planned \(.mean_j | r) J\(interval), used \($used[.to] | r) J"
+       + verdict($used[.to])),
+    ($v.energy + {mean_j: $v.energy_mean_j, std_j: $v.energy_std_j}
+     | "  route: planned \(.mean_j | r) J\(interval), used "
+       + (if $home then "\($home.energy_used_j | r) J" + verdict($home.energy_used_j)
+          else "(not home)" end))' "$out/plan.json"
 echo "agent logs: $out/agent (timeseries.csv, events.jsonl, summary.json)"
 
 kill -TERM "$server_pid"

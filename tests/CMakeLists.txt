@@ -39,6 +39,9 @@ waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_ag
                     waverley_server)
 waverley_test_suite(simulation_tests simulation waverley_sim)
 waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
+# Identification from logs flown by the agent against the simulated plant.
+waverley_test_suite(identification_tests identification waverley_identification
+                    waverley_mission_sim)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)

@@ -14,6 +14,22 @@ namespace waverley::flight {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+
+// The turn a matrix entry prices at its start node: the `q` quantile of the turns from each
+// possible arrival (type 7), or their mean when q < 0.
+double arrival_turn_j(std::vector<double> arrivals, double q) {
+  if (arrivals.empty()) return 0.0;
+  if (q < 0.0) {
+    double sum = 0.0;
+    for (double a : arrivals) sum += a;
+    return sum / static_cast<double>(arrivals.size());
+  }
+  std::sort(arrivals.begin(), arrivals.end());
+  const double h = q * static_cast<double>(arrivals.size() - 1);
+  const auto k = static_cast<std::size_t>(h);
+  if (k + 1 >= arrivals.size()) return arrivals.back();
+  return arrivals[k] + (h - static_cast<double>(k)) * (arrivals[k + 1] - arrivals[k]);
+}
 // The turn experiments: an approach long enough to reach cruise speed, a leg after the turn long
 // enough for the turn and the speed ramp to be over.
 constexpr double kApproachM = 25.0;
@@ -182,14 +198,13 @@ energy::ScenarioMatrix build_flight_matrix(
       // facing its first task: home and starts are left from rest, facing j).
       double turn_j = 0.0;
       if (!at_rest[i] || nodes[i].hold_s > 0.0) {
-        int arrivals = 0;
+        std::vector<double> arrivals;
         for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
           if (k == i || k == j) continue;
           const double theta = turn_angle(at(nodes[k].position), from, to);
-          turn_j += at_rest[i] ? turns.from_rest_j(theta) : turns.at_speed_j(theta);
-          ++arrivals;
+          arrivals.push_back(at_rest[i] ? turns.from_rest_j(theta) : turns.at_speed_j(theta));
         }
-        if (arrivals > 0) turn_j /= arrivals;
+        turn_j = arrival_turn_j(arrivals, options.arrival_turn_quantile);
       }
       const double paper_j =
           paper_model.energy_j(nominal, energy::leg_with_hold(nodes[i], nodes[j], paper));

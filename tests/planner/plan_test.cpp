@@ -63,9 +63,13 @@ TEST(PlanMission, ScenarioRiskModeKeepsEmpiricalExceedanceBelowAlpha) {
   expect_consistent(m, plan);
   for (const VehiclePlan& v : plan.vehicles) EXPECT_LE(v.p_exceed_scenarios, 0.05);
 
-  protocol::Mission expected = m;
+  // A chance constraint only removes routes from the solver's choice. (In flight mode the routes
+  // are then flown and repaired, a greedy step that need not keep this order: paper mode.)
+  protocol::Mission paper = m;
+  paper.planner.mode = protocol::TrajectoryMode::kPaper;
+  protocol::Mission expected = paper;
   expected.planner.risk.mode = protocol::RiskMode::kExpected;
-  EXPECT_GE(plan_mission(expected).reward, plan.reward);  // a chance constraint only removes
+  EXPECT_GE(plan_mission(expected).reward, plan_mission(paper).reward);
 }
 
 TEST(PlanMission, TwoVehiclesShareTheTasks) {

@@ -1,11 +1,12 @@
 // The scenario matrix in flight mode, for the solver. A matrix entry i -> j cannot know how the
-// vehicle arrives at i, so it is what the flight model predicts for the leg in expectation:
+// vehicle arrives at i, so it is what the flight model predicts for the leg:
 //  - the leg flown by the flight model from i, heading for j (at cruise speed when i is a
 //    waypoint, which the vehicle passes without stopping; at rest when i is home, a start or a
 //    hold, where it stands), to j with j's hold, with the identified vessel in the forecast's
 //    mean weather and the navigation error of the agent's filter;
 //  - plus the turn at i: the extra energy of arriving from the direction of each other node k and
-//    turning onto j, averaged over k (TurnCosts, measured by flights of the same model).
+//    turning onto j, a quantile over k (FlightMatrixOptions::arrival_turn_quantile; TurnCosts,
+//    measured by flights of the same model).
 // The spread across scenarios is the paper-mode matrix's, scaled leg by leg to that level: the
 // paper legs (straight at constant speed, every scenario's vessel and weather) carry how the
 // uncertain coefficients and weather move a leg's energy, and the flight model where its level
@@ -46,6 +47,13 @@ class TurnCosts {
 struct FlightMatrixOptions {
   FlightOptions flight;  // navigation_error is set by the builder when null
   int threads = 0;       // 0: hardware concurrency
+  // The turn an entry i -> j prices at i: this quantile of the turns from every possible
+  // arrival at i; < 0: their mean. The routes a solver picks avoid the sharp turns, so the mean
+  // over all arrivals overprices them and leaves budget unused; the lower quartile planned 10 %
+  // more reward on the long example and a 30-task mission with no route needing repair, where
+  // the minimum (0) over-committed and needed repairs that cost more planning time than they
+  // won (docs/performance.md, "Calibration"). The route's own flights price the real turns.
+  double arrival_turn_quantile = 0.25;
 };
 
 // `vessel` is flown with its cruise speed set to paper.speed_mps (the vehicle's); `turns` must
