@@ -119,7 +119,7 @@ struct CaseReport {
 
 CaseReport calibrate(const planner::VehiclePlan& plan, const std::vector<FlightRecord>& flights) {
   std::vector<Calibration> per_task(plan.tasks.size());
-  Calibration route{"route"}, all{"all tasks"};
+  Calibration route, all;
   int completed = 0;
   for (const FlightRecord& f : flights) {
     for (std::size_t k = 0; k < plan.tasks.size() && k < plan.legs.size(); ++k) {

@@ -26,9 +26,8 @@ class Prediction {
   std::vector<double> sorted_;
 };
 
-// Measured values of one predicted energy over the flights (per task, or the route).
+// Measured values of one predicted energy (a task, all tasks, or the route) over the flights.
 struct Calibration {
-  std::string target;         // a task id, "all tasks" or "route"
   std::vector<double> ratio;  // measured / predicted mean
   std::vector<double> pit;    // probability integral transform: the prediction's cdf(measured)
   std::vector<int> inside50, inside90, inside95;  // 1 when inside the central interval
