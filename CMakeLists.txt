@@ -25,6 +25,17 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Ceres REQUIRED)
+# Debian's Ceres target is the static libceres.a. Linked statically into a sanitizer build, its
+# code and ours share one copy of each out-of-line Eigen template, compiled both ways, and ASan
+# stops on a buffer one copy allocates and the other frees. The shared library keeps its own.
+if(WAVERLEY_SANITIZE)
+  get_target_property(waverley_ceres_static Ceres::ceres IMPORTED_LOCATION_RELEASE)
+  string(REGEX REPLACE "\\.a$" ".so" waverley_ceres_shared "${waverley_ceres_static}")
+  if(EXISTS "${waverley_ceres_shared}")
+    set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION_RELEASE
+                                                  "${waverley_ceres_shared}")
+  endif()
+endif()
 find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -116,11 +116,13 @@ class TestServer {
 };
 
 // The medium example with a small Monte Carlo budget so that planning takes well under a
-// second.
+// second, and replans (each flies its route in route_scenarios worlds) too, also in a
+// sanitizer build.
 inline nlohmann::json medium_mission() {
   std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-medium.geojson");
   nlohmann::json j = nlohmann::json::parse(in);
-  j["planner"] = {{"samples", 500}, {"scenarios", 200}, {"time_limit_s", 0.3}};
+  j["planner"] = {
+      {"samples", 500}, {"scenarios", 200}, {"route_scenarios", 32}, {"time_limit_s", 0.3}};
   return j;
 }
 
