@@ -10,28 +10,46 @@ if(NOT EXISTS "${WAVERLEY_SHARED_DIR}/VESSELS.md")
   message(FATAL_ERROR "WAVERLEY_SHARED_DIR=${WAVERLEY_SHARED_DIR} has no VESSELS.md")
 endif()
 
-# One GoogleTest executable per module; test files are picked up by folder.
+# One GoogleTest executable per module; test files are picked up by folder. Each test is its
+# own ctest entry (and process), except the suites named after ONE_PROCESS: each is one ctest
+# entry that runs all its tests in one process, because they share a costly per-process setup
+# (a SetUpTestSuite that simulates flights, or the navigation-error record that every plan in
+# flight mode measures once per process) that would otherwise be paid once per test.
 function(waverley_test_suite name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "ONE_PROCESS")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main waverley_flags)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main
+                        waverley_flags)
   target_compile_definitions(${name} PRIVATE
     WAVERLEY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WAVERLEY_SHARED_DIR="${WAVERLEY_SHARED_DIR}"
     WAVERLEY_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  set(shared "")
+  foreach(suite IN LISTS arg_ONE_PROCESS)
+    add_test(NAME ${suite}.all COMMAND ${name} --gtest_filter=${suite}.*)
+    list(APPEND shared "${suite}.*")
+  endforeach()
+  if(shared)
+    list(JOIN shared ":" shared)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${shared}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 waverley_test_suite(protocol_tests protocol waverley_protocol)
 waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_identification
                     waverley_optimisation)
 waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
-waverley_test_suite(planner_tests planner waverley_planner)
-waverley_test_suite(cli_tests cli waverley_protocol)
-waverley_test_suite(server_tests server waverley_server)
+waverley_test_suite(planner_tests planner waverley_planner
+                    ONE_PROCESS PlanMission Replan FlightPlan)
+waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
+waverley_test_suite(server_tests server waverley_server
+                    ONE_PROCESS ServerReplan Commands Telemetry)
 waverley_test_suite(agent_tests agent waverley_agent)
 # The HTTP link against a real in-process server (the link itself links no server code).
 waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server)
@@ -41,7 +59,7 @@ waverley_test_suite(simulation_tests simulation waverley_sim)
 waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
 # Identification from logs flown by the agent against the simulated plant.
 waverley_test_suite(identification_tests identification waverley_identification
-                    waverley_mission_sim)
+                    waverley_mission_sim ONE_PROCESS Recovery)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   add_dependencies(cli_tests waverley)

@@ -33,13 +33,11 @@ std::vector<RouteStop> calibration_course() {
           {{0.0, 0.0}, 0.0}};
 }
 
-}  // namespace
-
-bool NavigationErrorModel::empty() const {
-  return std::all_of(std.begin(), std.end(), [](double s) { return !(s > 0.0); });
-}
-
-NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, std::uint64_t seed) {
+// One flight of the course: appends the filter's error at every tick once it has settled (the
+// first seconds after it starts carry its initial uncertainty, which a mission pays once, not
+// per leg).
+void record_course(const protocol::Vessel& vessel, std::uint64_t seed,
+                   std::vector<NavigationErrorModel::Sample>* record) {
   simulation::PlantOptions plant_options;
   plant_options.seed = seed;
   plant_options.draw_true_model = false;
@@ -49,11 +47,7 @@ NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, st
   agent::Pilot pilot(vessel);
   const std::vector<RouteStop> course = calibration_course();
   const double dt = 1.0 / vessel.control.rate_hz;
-
-  // The error at every tick once the filter has settled (the first seconds after it starts
-  // carry its initial uncertainty, which a mission pays once, not per leg).
   constexpr double kSettle_s = 5.0;
-  std::vector<std::array<double, kChannels>> errors;
   std::optional<detail::RouteFollower> follower;
   double started_s = -1.0;
   for (std::int64_t tick = 0; tick < static_cast<std::int64_t>(600.0 / dt); ++tick) {
@@ -68,7 +62,7 @@ NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, st
       }
       if (t - started_s >= kSettle_s) {
         const Eigen::Vector3d de = eta - plant.eta(), dn = nu - plant.nu();
-        errors.push_back({de.x(), de.y(), energy::wrap_angle(de.z()), dn.x(), dn.y(), dn.z()});
+        record->push_back({de.x(), de.y(), energy::wrap_angle(de.z()), dn.x(), dn.y(), dn.z()});
       }
       command = follower->tick(t, eta, nu, dt).command;
       if (follower->finished()) break;
@@ -78,27 +72,49 @@ NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, st
     out.duty.assign(command.duty.data(), command.duty.data() + command.duty.size());
     plant.write(out);
   }
+}
 
-  NavigationErrorModel model;
-  model.measured_s = static_cast<double>(errors.size()) * dt;
-  const auto n = static_cast<double>(errors.size());
-  if (errors.size() < 100) return model;
-  for (int k = 0; k < kChannels; ++k) {
+// Each channel's standard deviation and correlation time: the lag-1 autocorrelation of a
+// Gauss-Markov process sampled at dt is exp(-dt / tau).
+void fit_gauss_markov(NavigationErrorModel* model) {
+  const std::vector<NavigationErrorModel::Sample>& e = model->record;
+  const auto n = static_cast<double>(e.size());
+  for (std::size_t k = 0; k < static_cast<std::size_t>(kChannels); ++k) {
     double mean = 0.0;
-    for (const auto& e : errors) mean += e[static_cast<std::size_t>(k)];
+    for (const auto& x : e) mean += x[k];
     mean /= n;
     double var = 0.0, lag = 0.0;
-    for (std::size_t i = 0; i < errors.size(); ++i) {
-      const double a = errors[i][static_cast<std::size_t>(k)] - mean;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const double a = e[i][k] - mean;
       var += a * a;
-      if (i > 0) lag += a * (errors[i - 1][static_cast<std::size_t>(k)] - mean);
+      if (i > 0) lag += a * (e[i - 1][k] - mean);
     }
     if (!(var > 0.0)) continue;
-    // The lag-1 autocorrelation of a Gauss-Markov process sampled at dt is exp(-dt / tau).
     const double rho = std::clamp(lag / var, 1e-6, 1.0 - 1e-9);
-    model.std[static_cast<std::size_t>(k)] = std::sqrt(var / n);
-    model.time_constant_s[static_cast<std::size_t>(k)] = -dt / std::log(rho);
+    model->std[k] = std::sqrt(var / n);
+    model->time_constant_s[k] = -model->step_s / std::log(rho);
   }
+}
+
+}  // namespace
+
+bool NavigationErrorModel::empty() const {
+  return std::all_of(std.begin(), std.end(), [](double s) { return !(s > 0.0); });
+}
+
+NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, std::uint64_t seed,
+                                              int courses) {
+  NavigationErrorModel model;
+  model.step_s = 1.0 / vessel.control.rate_hz;
+  for (int c = 0; c < courses; ++c) {
+    record_course(vessel, seed + static_cast<std::uint64_t>(c), &model.record);
+  }
+  model.measured_s = static_cast<double>(model.record.size()) * model.step_s;
+  if (model.record.size() < 100) {
+    model.record.clear();
+    return model;
+  }
+  fit_gauss_markov(&model);
   return model;
 }
 
@@ -115,6 +131,14 @@ const NavigationErrorModel& navigation_error_for(const protocol::Vessel& vessel)
 NavigationError::NavigationError(const NavigationErrorModel& model, double step_s,
                                  std::uint64_t seed, std::uint64_t stream)
     : rng_(seed, stream) {
+  if (!model.record.empty() && std::abs(step_s - model.step_s) <= 1e-9 * step_s) {
+    record_ = &model.record;
+    at_ = static_cast<std::size_t>(rng_.uniform() * static_cast<double>(record_->size())) %
+          record_->size();
+    value_ = (*record_)[at_];
+    active_ = true;
+    return;
+  }
   for (std::size_t k = 0; k < value_.size(); ++k) {
     const double tau = model.time_constant_s[k], sigma = model.std[k];
     if (!(sigma > 0.0 && tau > 0.0)) continue;
@@ -125,8 +149,13 @@ NavigationError::NavigationError(const NavigationErrorModel& model, double step_
   }
 }
 
-const std::array<double, NavigationErrorModel::kChannels>& NavigationError::step() {
+const NavigationErrorModel::Sample& NavigationError::step() {
   if (!active_) return value_;
+  if (record_ != nullptr) {
+    at_ = (at_ + 1) % record_->size();
+    value_ = (*record_)[at_];
+    return value_;
+  }
   for (std::size_t k = 0; k < value_.size(); ++k) {
     if (noise_[k] > 0.0) value_[k] = value_[k] * decay_[k] + noise_[k] * rng_.normal();
   }

@@ -11,6 +11,7 @@
 #include "waverley/solver/risk.hpp"
 #include "waverley/solver/solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -209,6 +210,25 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
       flown[k] = detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
                                         problem.vehicles[k].budget, matrix_cost, &dropped[k]);
       routes[k] = route.nodes;
+    }
+    // The budget the flights leave unused, offered to the tasks on no route (not to an
+    // ordered survey, whose order is the operator's).
+    if (!mission.ordered) {
+      std::vector<int> unrouted;
+      for (int node = 1; node < first_start; ++node) {
+        const bool routed = std::any_of(routes.begin(), routes.end(), [&](const auto& r) {
+          return std::find(r.begin(), r.end(), node) != r.end();
+        });
+        if (!routed) unrouted.push_back(node);
+      }
+      for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
+        if (!flown[k]) continue;
+        detail::GroupRoute route{routes[k],
+                                 nodes[static_cast<std::size_t>(start_node[k])].position};
+        detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
+                              problem.vehicles[k].budget, matrix_cost, unrouted, *flown[k]);
+        routes[k] = route.nodes;
+      }
     }
   }
   out.timings.routes_s = detail::seconds_since(routes_start);

@@ -11,7 +11,7 @@
 namespace waverley::planner::detail {
 namespace {
 
-// Worlds a candidate repair is probed with before the full evaluation confirms it.
+// Worlds a candidate repair or addition is probed with before the full evaluation confirms it.
 constexpr int kProbeScenarios = 24;
 
 Eigen::Vector2d at(protocol::LocalPoint p) { return {p.east_m, p.north_m}; }
@@ -93,6 +93,64 @@ bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskO
   return false;
 }
 
+namespace {
+
+double reward_of(const GroupState& g, int node) {
+  return g.problem.rewards[static_cast<std::size_t>(node)];
+}
+
+bool is_task(const GroupState& g, int node) { return node > 0 && node < g.first_start; }
+
+// The matrix's saving from removing the task at route position k.
+double removal_saving(const GroupRoute& route, std::size_t k, const LegCost& cost) {
+  const int a = route.nodes[k - 1], b = route.nodes[k], c = route.nodes[k + 1];
+  return cost(a, b) + cost(b, c) - cost(a, c);
+}
+
+GroupRoute without(GroupRoute route, std::size_t k) {
+  route.nodes.erase(route.nodes.begin() + static_cast<std::ptrdiff_t>(k));
+  return route;
+}
+
+// The position of the task whose removal loses the least reward (ties: saves the most on the
+// matrix) among those whose removal lets the route fit on `probe` worlds; 0 when none does.
+std::size_t least_reward_fitting_removal(const protocol::Mission& mission,
+                                         const protocol::Vehicle& vehicle, const GroupState& g,
+                                         const GroupRoute& route, double budget,
+                                         const LegCost& cost, int probe) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 1; k + 1 < route.nodes.size(); ++k) {
+    if (is_task(g, route.nodes[k])) order.push_back(k);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    const double rx = reward_of(g, route.nodes[x]), ry = reward_of(g, route.nodes[y]);
+    if (rx != ry) return rx < ry;
+    return removal_saving(route, x, cost) > removal_saving(route, y, cost);
+  });
+  for (std::size_t k : order) {
+    if (fits(fly(mission, vehicle, g, without(route, k), probe), budget, mission.planner.risk)) {
+      return k;
+    }
+  }
+  return 0;
+}
+
+// The position of the task that saves the most matrix energy per reward; 0 when none is left.
+std::size_t most_saving_per_reward(const GroupState& g, const GroupRoute& route,
+                                   const LegCost& cost) {
+  std::size_t best = 0;
+  double best_ratio = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k + 1 < route.nodes.size(); ++k) {
+    if (!is_task(g, route.nodes[k])) continue;
+    const double ratio =
+        removal_saving(route, k, cost) / std::max(reward_of(g, route.nodes[k]), 1e-12);
+    if (ratio > best_ratio) best_ratio = ratio, best = k;
+  }
+  return best;
+}
+
+}  // namespace
+
 flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
                                        const protocol::Vehicle& vehicle, const GroupState& g,
                                        GroupRoute& route, double budget, const LegCost& cost,
@@ -102,26 +160,54 @@ flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
   *dropped = 0;
   flight::RouteEvaluation e = fly(mission, vehicle, g, route, full);
   while (!fits(e, budget, mission.planner.risk) && route.nodes.size() > 2) {
-    // Drop tasks until the probe fits, then confirm with every world.
-    do {
-      std::size_t best = 0;
-      double best_ratio = -std::numeric_limits<double>::infinity();
-      for (std::size_t k = 1; k + 1 < route.nodes.size(); ++k) {
-        const int a = route.nodes[k - 1], b = route.nodes[k], c = route.nodes[k + 1];
-        if (b <= 0 || b >= g.first_start) continue;  // only tasks
-        const double saving = cost(a, b) + cost(b, c) - cost(a, c);
-        const double reward = std::max(g.problem.rewards[static_cast<std::size_t>(b)], 1e-12);
-        if (saving / reward > best_ratio) best_ratio = saving / reward, best = k;
-      }
-      if (best == 0) break;
-      route.nodes.erase(route.nodes.begin() + static_cast<std::ptrdiff_t>(best));
-      ++*dropped;
-    } while (route.nodes.size() > 2 &&
-             !fits(fly(mission, vehicle, g, route, probe), budget, mission.planner.risk));
-    e = fly(mission, vehicle, g, route, full);
-    if (route.nodes.size() <= 2) break;
+    // One task out if one is enough (the least reward lost, not the most energy saved: a route
+    // just over its budget keeps its best task); else the task saving the most per reward, and
+    // look again.
+    std::size_t k = least_reward_fitting_removal(mission, vehicle, g, route, budget, cost, probe);
+    const bool probe_fits = k != 0;
+    if (!probe_fits) k = most_saving_per_reward(g, route, cost);
+    if (k == 0) break;
+    route = without(route, k);
+    ++*dropped;
+    if (probe_fits || route.nodes.size() <= 2) e = fly(mission, vehicle, g, route, full);
   }
   return e;
+}
+
+int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
+                  const GroupState& g, GroupRoute& route, double budget, const LegCost& cost,
+                  std::vector<int>& candidates, flight::RouteEvaluation& e) {
+  const int full = mission.planner.route_scenarios;
+  const int probe = std::min(full, kProbeScenarios);
+  int added = 0;
+  std::vector<int> tried;
+  for (int attempt = 0; attempt < mission.planner.fill_attempts; ++attempt) {
+    // The untried candidate with the most reward per matrix energy at its cheapest position.
+    double best_score = -1.0;
+    int best = -1;
+    std::size_t best_at = 0;
+    for (int b : candidates) {
+      if (std::find(tried.begin(), tried.end(), b) != tried.end()) continue;
+      for (std::size_t k = 1; k < route.nodes.size(); ++k) {
+        const int a = route.nodes[k - 1], c = route.nodes[k];
+        const double extra = std::max(cost(a, b) + cost(b, c) - cost(a, c), 1.0);
+        const double score = reward_of(g, b) / extra;
+        if (score > best_score) best_score = score, best = b, best_at = k;
+      }
+    }
+    if (best < 0) break;
+    tried.push_back(best);
+    GroupRoute longer = route;
+    longer.nodes.insert(longer.nodes.begin() + static_cast<std::ptrdiff_t>(best_at), best);
+    if (!fits(fly(mission, vehicle, g, longer, probe), budget, mission.planner.risk)) continue;
+    flight::RouteEvaluation confirmed = fly(mission, vehicle, g, longer, full);
+    if (!fits(confirmed, budget, mission.planner.risk)) continue;
+    route = std::move(longer);
+    e = std::move(confirmed);
+    candidates.erase(std::find(candidates.begin(), candidates.end(), best));
+    ++added;
+  }
+  return added;
 }
 
 void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double budget) {

@@ -35,14 +35,24 @@ bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskO
 // The matrix's estimate of a leg between route nodes (for choosing which task to drop).
 using LegCost = std::function<double(int from, int to)>;
 
-// Flies the route in the mission's route_scenarios worlds; while the flights do not fit, drops
-// the task that saves the most energy per reward on `cost`, and flies again (candidates are
-// probed with fewer worlds first). Returns the evaluation of the route kept; `route` is updated
-// and `dropped` counts the tasks removed.
+// Flies the route in the mission's route_scenarios worlds; while the flights do not fit, drops a
+// task and flies again: the one losing the least reward whose removal alone makes the route fit,
+// else the one that saves the most energy per reward on `cost` (candidates are probed with fewer
+// worlds first). Returns the evaluation of the route kept; `route` is updated and `dropped`
+// counts the tasks removed.
 flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
                                        const protocol::Vehicle& vehicle, const GroupState& g,
                                        GroupRoute& route, double budget, const LegCost& cost,
                                        int* dropped);
+
+// The matrix prices a leg without knowing how the vehicle arrives, so a flown route can leave
+// budget unused. Tries planner.fill_attempts of `candidates` (task nodes on no route), the most
+// reward per matrix energy at its cheapest position first, and keeps each whose route still
+// fits when flown (probed, then confirmed in every world). `route`, `e` and `candidates` are
+// updated; returns the tasks added.
+int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
+                  const GroupState& g, GroupRoute& route, double budget, const LegCost& cost,
+                  std::vector<int>& candidates, flight::RouteEvaluation& e);
 
 // Replaces the plan's legs, totals and risk figures with the flown ones.
 void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double budget);

@@ -247,6 +247,9 @@ PlannerOptions parse_planner(const JsonReader& r) {
   if (const auto routes = o.optional("route_scenarios")) {
     p.route_scenarios = static_cast<int>(routes->integer(1, 100'000));
   }
+  if (const auto fill = o.optional("fill_attempts")) {
+    p.fill_attempts = static_cast<int>(fill->integer(0, 1'000));
+  }
   if (const auto seed = o.optional("seed")) p.seed = seed->unsigned_integer();
   if (const auto threads = o.optional("threads")) {
     p.threads = static_cast<int>(threads->integer(0, 1024));

@@ -43,6 +43,7 @@ json planner_to_json(const PlannerOptions& p) {
           {"samples", p.samples},
           {"scenarios", p.scenarios},
           {"route_scenarios", p.route_scenarios},
+          {"fill_attempts", p.fill_attempts},
           {"seed", p.seed},
           {"threads", p.threads},
           {"time_limit_s", p.time_limit_s},

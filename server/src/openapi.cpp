@@ -402,7 +402,9 @@ J schemas() {
           {"properties",
            {{"samples", {{"type", "integer"}}},
             {"scenarios", {{"type", "integer"}}},
-            {"mode", {{"enum", {"paper", "realistic"}}}},
+            {"route_scenarios", {{"type", "integer"}}},
+            {"fill_attempts", {{"type", "integer"}}},
+            {"mode", {{"enum", {"flight", "paper", "realistic"}}}},
             {"seed", {{"type", "integer"}}},
             {"time_limit_s", {{"type", "number"}}}}}}}}}};
   s["Vessel"] = {

@@ -57,10 +57,11 @@ struct Events {
   }
 };
 
-// The medium example with a small Monte Carlo budget (the plan is what matters, not its tails).
+// The medium example with a small Monte Carlo budget (the plan is what matters, not its tails):
+// its routes flown in 48 worlds instead of 128.
 inline nlohmann::json medium() {
   nlohmann::json m = example_mission("waverley-medium");
-  m["planner"] = {{"samples", 1000}, {"scenarios", 500}};
+  m["planner"] = {{"samples", 1000}, {"scenarios", 500}, {"route_scenarios", 48}};
   return m;
 }
 

@@ -37,7 +37,8 @@ class ServerScenario : public ::testing::Test {
 
   // Creates the mission and waits for its plan.
   void submit(nlohmann::json mission) {
-    mission["planner"].update({{"samples", 1000}, {"scenarios", 500}, {"time_limit_s", 0.5}});
+    mission["planner"].update(
+        {{"samples", 1000}, {"scenarios", 500}, {"route_scenarios", 48}, {"time_limit_s", 0.5}});
     auto op = server_->client();
     auto created = op.Post("/v1/missions", mission.dump(), "application/json");
     ASSERT_TRUE(created);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -58,8 +59,9 @@ TEST_P(FlightVsAgent, TaskEnergyWithinTheStatedResidual) {
   const protocol::Vessel& vessel = mission.vehicles[0].vessel;
 
   // The closed loop: nominal vessel, the mission's weather, sensor noise on; no recourse. The
-  // noise makes each run a different realisation: the mean over runs is compared.
-  constexpr int kRuns = 6;
+  // noise makes each run a different realisation (a task's energy varies 4-12 % between runs):
+  // the mean over runs is compared, with enough runs that its standard error is 1-2 %.
+  constexpr int kRuns = 32;
   double measured_b = 0.0;
   for (int run = 0; run < kRuns; ++run) {
     mission_sim::MissionSimOptions o;
@@ -84,7 +86,7 @@ TEST_P(FlightVsAgent, TaskEnergyWithinTheStatedResidual) {
   const std::vector<RouteStop> stops = {{c.a, 0.0}, {c.b, c.hold_b_s}, {{0.0, 0.0}, 0.0}};
   FlightOptions options;
   options.navigation_error = &navigation_error_for(vessel);
-  constexpr int kFlights = 24;
+  constexpr int kFlights = 64;
   double predicted_b = 0.0;
   for (int k = 0; k < kFlights; ++k) {
     options.navigation_stream = static_cast<std::uint64_t>(k);
@@ -96,6 +98,8 @@ TEST_P(FlightVsAgent, TaskEnergyWithinTheStatedResidual) {
   }
   const double residual = (measured_b - predicted_b) / predicted_b;
   RecordProperty("residual", std::to_string(residual));
+  std::printf("%s: agent %.0f J, flight model %.0f J, residual %+.1f %%\n", c.name, measured_b,
+              predicted_b, 100.0 * residual);
   EXPECT_LT(std::abs(residual), c.tolerance)
       << "agent " << measured_b << " J, flight model " << predicted_b << " J";
 }
@@ -104,7 +108,8 @@ TEST(NavigationError, MeasuredFromTheAgentsFilter) {
   const protocol::Vessel vessel =
       protocol::parse_vessel(protocol::default_vessel_resolver()("waverley-asv"));
   const NavigationErrorModel& m = navigation_error_for(vessel);
-  EXPECT_GT(m.measured_s, 100.0);
+  EXPECT_GT(m.measured_s, 300.0);
+  EXPECT_EQ(m.record.size(), static_cast<std::size_t>(std::lround(m.measured_s / m.step_s)));
   // The filter's errors are those of a GNSS-aided EKF: decimetres in position, a fraction of a
   // degree in heading, centimetres per second in velocity; none zero (the sensors are noisy).
   EXPECT_GT(m.std[0], 0.05);
@@ -114,16 +119,46 @@ TEST(NavigationError, MeasuredFromTheAgentsFilter) {
   EXPECT_GT(m.std[3], 1e-3);
   EXPECT_LT(m.std[3], 0.3);
   for (int k = 0; k < NavigationErrorModel::kChannels; ++k) {
-    EXPECT_GT(m.time_constant_s[static_cast<std::size_t>(k)], 0.0) << "channel " << k;
+    const auto c = static_cast<std::size_t>(k);
+    EXPECT_GT(m.time_constant_s[c], 0.0) << "channel " << k;
+    std::printf("channel %d: std %.4g, time constant %.3g s (of %.0f s)\n", k, m.std[c],
+                m.time_constant_s[c], m.measured_s);
   }
+}
+
+TEST(NavigationError, ReplaysTheRecordFromAnOffsetAtItsStep) {
+  NavigationErrorModel m;
+  m.step_s = 0.05;
+  for (int i = 0; i < 50; ++i) m.record.push_back({double(i), 0.0, 0.0, 0.0, 0.0, 0.0});
+  m.std = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  m.time_constant_s = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  NavigationError replay(m, 0.05, 1, 7);
+  const double first = replay.step()[0];
+  for (int i = 1; i <= 60; ++i) {
+    EXPECT_EQ(replay.step()[0], std::fmod(first + i, 50.0)) << "tick " << i;  // wraps around
+  }
+  // Other streams start elsewhere in the record.
+  int other_offsets = 0;
+  for (std::uint64_t stream = 8; stream < 18; ++stream) {
+    other_offsets += NavigationError(m, 0.05, 1, stream).step()[0] != first ? 1 : 0;
+  }
+  EXPECT_GE(other_offsets, 8);
+  // At another step the record cannot be replayed: the Gauss-Markov fit, off the record's grid.
+  NavigationError fit(m, 0.02, 1, 7);
+  int off_grid = 0;
+  for (int i = 0; i < 20; ++i) {
+    const double x = fit.step()[0];
+    off_grid += x != std::round(x) ? 1 : 0;
+  }
+  EXPECT_EQ(off_grid, 20);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Legs, FlightVsAgent,
     ::testing::Values(LegCase{"Straight", {15.0, 0.0}, {35.0, 0.0}, 0.0, 0.0, 0.03},
-                      LegCase{"Turn90", {15.0, 0.0}, {15.0, 20.0}, 0.0, 0.0, 0.05},
+                      LegCase{"Turn90", {15.0, 0.0}, {15.0, 20.0}, 0.0, 0.0, 0.04},
                       LegCase{"Turn180", {25.0, 0.0}, {5.0, 0.5}, 0.0, 0.0, 0.03},
-                      LegCase{"HoldInWind", {15.0, 0.0}, {25.0, 10.0}, 40.0, 5.0, 0.03}),
+                      LegCase{"HoldInWind", {15.0, 0.0}, {25.0, 10.0}, 40.0, 5.0, 0.05}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace

@@ -3,8 +3,11 @@
 #include "planner_test_support.hpp"
 #include "waverley/flight_model/route_evaluation.hpp"
 #include "waverley/planner/plan.hpp"
+#include "waverley/protocol/mission_io.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include <cmath>
 #include <vector>
@@ -86,6 +89,36 @@ TEST(FlightPlan, RepairedPlansMeetBudgetAndAlphaWhenFlown) {
   }
   // The matrix cannot know each turn, so some of these routes needed the repair.
   EXPECT_GT(repairs, 0);
+}
+
+TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
+  // The medium example planned without and with the fill (its flights leave room): the fill only
+  // adds tasks, and the filled route still fits its budget when flown.
+  protocol::MissionParseOptions parse;
+  parse.resolve_vessel =
+      protocol::default_vessel_resolver(WAVERLEY_SOURCE_DIR "/examples/missions");
+  protocol::Mission m = protocol::parse_mission(
+      protocol::read_json_file(WAVERLEY_SOURCE_DIR "/examples/missions/waverley-medium.geojson"),
+      parse);
+  m.planner.samples = 2000;
+  m.planner.scenarios = 500;
+  m.planner.route_scenarios = 48;
+  m.planner.threads = 2;
+  m.planner.fill_attempts = 0;
+  const Plan kept = plan_mission(m);
+  m.planner.fill_attempts = 3;
+  const Plan filled = plan_mission(m);
+  const VehiclePlan& v = filled.vehicles[0];
+  EXPECT_GT(filled.reward, kept.reward);
+  for (const std::string& task : kept.vehicles[0].tasks) {
+    EXPECT_NE(std::find(v.tasks.begin(), v.tasks.end(), task), v.tasks.end()) << task;
+  }
+  EXPECT_EQ(v.tasks.size() + filled.unassigned.size(), m.tasks.size());
+  const flight::RouteEvaluation e = reflown(m, v);
+  EXPECT_EQ(e.incomplete, 0);
+  double mean = 0.0;
+  for (double x : e.route_j) mean += x / e.scenarios;
+  EXPECT_LE(mean, v.budget_j);
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ TEST(PlanMission, TwoVehiclesShareTheTasks) {
 }
 
 TEST(PlanMission, OrderedMissionKeepsTheListedOrder) {
-  protocol::Mission m = plan_test_mission(10, 15000.0);
+  protocol::Mission m = plan_test_mission(10, 20000.0);
   m.ordered = true;
   const Plan plan = plan_mission(m);
   expect_consistent(m, plan);

@@ -45,6 +45,10 @@ inline protocol::Mission spiral_mission(const std::string& name, int tasks, doub
   m.environment.gust_mps = 1.0;
   m.planner.samples = 600;
   m.planner.scenarios = 300;
+  // Each planned route flown in 48 worlds, not the product's 128: these tests check what the
+  // flights decide (fits, repairs, replans), not the precision of the plan's quantiles, and the
+  // flights are most of their time.
+  m.planner.route_scenarios = 48;
   m.planner.threads = 2;
   m.planner.time_limit_s = 0.5;
   return m;

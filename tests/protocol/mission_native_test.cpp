@@ -56,6 +56,15 @@ TEST(NativeMission, ParsesValues) {
   EXPECT_DOUBLE_EQ(m.planner.risk.alpha, 0.1);
   EXPECT_DOUBLE_EQ(m.planner.delta_t, 0.5);
   EXPECT_DOUBLE_EQ(m.planner.delta_p, PlannerOptions{}.delta_p);
+  EXPECT_EQ(m.planner.fill_attempts, PlannerOptions{}.fill_attempts);
+}
+
+TEST(NativeMission, FillAttemptsRoundTrip) {
+  json j = native_mission();
+  j["planner"]["fill_attempts"] = 0;
+  const Mission m = parse(j);
+  EXPECT_EQ(m.planner.fill_attempts, 0);
+  EXPECT_EQ(parse(to_json(m)).planner.fill_attempts, 0);
 }
 
 TEST(NativeMission, ReserveFractionGivesBudget) {
@@ -189,6 +198,8 @@ const BadCase kBadNativeCases[] = {
      ErrorCode::kInvalidField, "/environment/wind/gust_ms", "did you mean \"gust_mps\""},
     {"ScenariosOverSamples", R"([{"op":"replace","path":"/planner/scenarios","value":5000}])",
      ErrorCode::kInvalidField, "/planner/scenarios", "[1, 2000]"},
+    {"NegativeFillAttempts", R"([{"op":"add","path":"/planner/fill_attempts","value":-1}])",
+     ErrorCode::kInvalidField, "/planner/fill_attempts", "[0, 1000]"},
     {"UnknownPlannerMode", R"([{"op":"replace","path":"/planner/mode","value":"fast"}])",
      ErrorCode::kInvalidField, "/planner/mode", "\"paper\", \"realistic\""},
     {"TasksNotArray", R"([{"op":"replace","path":"/tasks","value":{}}])", ErrorCode::kInvalidField,

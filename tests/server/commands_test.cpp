@@ -11,22 +11,15 @@ namespace waverley::server::testing {
 namespace {
 
 // The medium example with a second vehicle, so that "another vehicle of the same mission" exists.
-std::string create_mission(httplib::Client& cli) {
+nlohmann::json two_vehicle_mission() {
   nlohmann::json mission = medium_mission();
   mission["vehicles"].push_back(mission["vehicles"][0]);
   mission["vehicles"][1]["id"] = "asv-2";
-  auto created = cli.Post("/v1/missions", mission.dump(), "application/json");
-  EXPECT_TRUE(created);
-  EXPECT_EQ(created->status, 201) << created->body;
-  return body_json(created)["id"];
+  return mission;
 }
 
 std::string commands_path(const std::string& mission, const std::string& vehicle = "asv-1") {
   return "/v1/missions/" + mission + "/vehicles/" + vehicle + "/commands";
-}
-
-httplib::Result post(httplib::Client& cli, const std::string& path, const nlohmann::json& body) {
-  return cli.Post(path, body.dump(), "application/json");
 }
 
 class Commands : public ::testing::Test {
@@ -35,7 +28,7 @@ class Commands : public ::testing::Test {
   std::unique_ptr<TestServer> server = std::make_unique<TestServer>(db.path());
   httplib::Client op = server->client();
   httplib::Client vehicle = server->client(kVehicleToken);
-  std::string id = create_mission(op);
+  std::string id = create_mission(op, two_vehicle_mission());
 
   // The error of a 400, checked to name `field`.
   void expect_invalid(const nlohmann::json& body, const std::string& field) {

@@ -12,13 +12,6 @@
 namespace waverley::server::testing {
 namespace {
 
-std::string create_mission(httplib::Client& cli) {
-  auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
-  EXPECT_TRUE(created);
-  EXPECT_EQ(created->status, 201) << created->body;
-  return body_json(created)["id"];
-}
-
 std::string telemetry_path(const std::string& mission, const std::string& vehicle = "asv-1") {
   return "/v1/missions/" + mission + "/vehicles/" + vehicle + "/telemetry";
 }
@@ -43,10 +36,6 @@ nlohmann::json batch(double from, int n) {
   nlohmann::json samples = nlohmann::json::array();
   for (int i = 0; i < n; ++i) samples.push_back(sample(from + i));
   return {{"samples", samples}};
-}
-
-httplib::Result post(httplib::Client& cli, const std::string& path, const nlohmann::json& body) {
-  return cli.Post(path, body.dump(), "application/json");
 }
 
 class Telemetry : public ::testing::Test {

@@ -117,16 +117,33 @@ class TestServer {
 
 // The medium example with a small Monte Carlo budget so that planning takes well under a
 // second, and replans (each flies its route in route_scenarios worlds) too, also in a
-// sanitizer build.
+// sanitizer build; without the fill's extra flights (the planner's tests cover the fill).
 inline nlohmann::json medium_mission() {
   std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-medium.geojson");
   nlohmann::json j = nlohmann::json::parse(in);
-  j["planner"] = {
-      {"samples", 500}, {"scenarios", 200}, {"route_scenarios", 32}, {"time_limit_s", 0.3}};
+  j["planner"] = {{"samples", 500},
+                  {"scenarios", 200},
+                  {"route_scenarios", 32},
+                  {"fill_attempts", 0},
+                  {"time_limit_s", 0.3}};
   return j;
 }
 
 inline nlohmann::json body_json(const httplib::Result& r) { return nlohmann::json::parse(r->body); }
+
+inline httplib::Result post(httplib::Client& cli, const std::string& path,
+                            const nlohmann::json& body) {
+  return cli.Post(path, body.dump(), "application/json");
+}
+
+// Posts `mission` (without waiting for its plan); returns its id.
+inline std::string create_mission(httplib::Client& cli,
+                                  const nlohmann::json& mission = medium_mission()) {
+  auto created = post(cli, "/v1/missions", mission);
+  EXPECT_TRUE(created);
+  EXPECT_EQ(created->status, 201) << created->body;
+  return body_json(created)["id"];
+}
 
 // Posts `mission`, waits until planning finishes and checks the way there (queued, then ready
 // with progress 1 and plan version 1); returns the mission id.

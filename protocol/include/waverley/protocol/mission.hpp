@@ -79,6 +79,10 @@ struct PlannerOptions {
   // Flight mode: the Monte Carlo worlds (draws 0 .. route_scenarios - 1, the matrix's first) every
   // planned route is flown in, its exact evaluation.
   int route_scenarios = 128;
+  // Flight mode: tasks on no route tried, per route, for the budget the flights leave unused
+  // (the matrix prices a leg without knowing how the vehicle arrives); 0 keeps the solver's
+  // routes as repaired. Each try costs a probe flight and, if it fits, a full evaluation.
+  int fill_attempts = 3;
   std::uint64_t seed = 1;
   int threads = 0;  // 0 = hardware concurrency
   double time_limit_s = 2.0;

@@ -33,7 +33,7 @@
 //                     directions in degrees from north (the UTM grid north of the local
 //                     frame differs by the meridian convergence, 0.12 deg at the trial datum)
 //     "planner": {"mode": "flight" (default) | "paper" | "realistic", "samples", "scenarios",
-//                 "route_scenarios", "seed", "threads",
+//                 "route_scenarios", "fill_attempts", "seed", "threads",
 //                 "time_limit_s", "risk": {"mode": "expected" | "gaussian" | "scenarios",
 //                 "alpha"}, "delta_b", "delta_p", "delta_t", "expected_turn_rad"}  all optional
 //   }
