@@ -10,13 +10,6 @@
 namespace waverley::server::testing {
 namespace {
 
-// The medium example with a second vehicle, so that "another vehicle of the same mission" exists.
-nlohmann::json two_vehicle_mission() {
-  nlohmann::json mission = medium_mission();
-  mission["vehicles"].push_back(mission["vehicles"][0]);
-  mission["vehicles"][1]["id"] = "asv-2";
-  return mission;
-}
 
 std::string commands_path(const std::string& mission, const std::string& vehicle = "asv-1") {
   return "/v1/missions/" + mission + "/vehicles/" + vehicle + "/commands";
@@ -28,6 +21,7 @@ class Commands : public ::testing::Test {
   std::unique_ptr<TestServer> server = std::make_unique<TestServer>(db.path());
   httplib::Client op = server->client();
   httplib::Client vehicle = server->client(kVehicleToken);
+  // A second vehicle, so that "another vehicle of the same mission" exists.
   std::string id = create_mission(op, two_vehicle_mission());
 
   // The error of a 400, checked to name `field`.

@@ -104,13 +104,6 @@ class StreamReader {
   std::thread thread_;  // last: started once the members it uses exist
 };
 
-std::string create_mission(const TestServer& server) {
-  auto created = server.client().Post("/v1/missions", medium_mission().dump(), "application/json");
-  EXPECT_TRUE(created);
-  EXPECT_EQ(created->status, 201) << created->body;
-  return body_json(created)["id"];
-}
-
 void wait_ready(const TestServer& server, const std::string& id) {
   auto r = server.client().Get("/v1/missions/" + id + "?wait=30");
   ASSERT_TRUE(r);

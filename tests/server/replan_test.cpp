@@ -13,15 +13,6 @@
 namespace waverley::server::testing {
 namespace {
 
-// The medium example flown by two identical vehicles.
-nlohmann::json two_vehicle_mission() {
-  nlohmann::json j = medium_mission();
-  nlohmann::json second = j["vehicles"][0];
-  second["id"] = "asv-2";
-  j["vehicles"].push_back(second);
-  return j;
-}
-
 nlohmann::json vehicle_plan(const TestServer& server, const std::string& id,
                             const std::string& vehicle) {
   auto r = server.client().Get("/v1/missions/" + id + "/vehicles/" + vehicle + "/plan");

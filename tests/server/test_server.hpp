@@ -144,6 +144,20 @@ inline std::string create_mission(httplib::Client& cli,
   EXPECT_EQ(created->status, 201) << created->body;
   return body_json(created)["id"];
 }
+inline std::string create_mission(const TestServer& server,
+                                  const nlohmann::json& mission = medium_mission()) {
+  httplib::Client cli = server.client();
+  return create_mission(cli, mission);
+}
+
+// The medium example flown by two identical vehicles.
+inline nlohmann::json two_vehicle_mission() {
+  nlohmann::json j = medium_mission();
+  nlohmann::json second = j["vehicles"][0];
+  second["id"] = "asv-2";
+  j["vehicles"].push_back(second);
+  return j;
+}
 
 // Posts `mission`, waits until planning finishes and checks the way there (queued, then ready
 // with progress 1 and plan version 1); returns the mission id.
