@@ -33,11 +33,12 @@ std::vector<RouteStop> calibration_course() {
           {{0.0, 0.0}, 0.0}};
 }
 
-// One flight of the course: appends the filter's error at every tick once it has settled (the
-// first seconds after it starts carry its initial uncertainty, which a mission pays once, not
-// per leg).
+// One flight of the course: appends the filter's error at every tick once it has settled to
+// `record`, and the error before that (its initial uncertainty, which a mission pays once, on
+// its first leg) to `startup`.
 void record_course(const protocol::Vessel& vessel, std::uint64_t seed,
-                   std::vector<NavigationErrorModel::Sample>* record) {
+                   std::vector<NavigationErrorModel::Sample>* record,
+                   std::vector<NavigationErrorModel::Sample>* startup) {
   simulation::PlantOptions plant_options;
   plant_options.seed = seed;
   plant_options.draw_true_model = false;
@@ -60,10 +61,9 @@ void record_course(const protocol::Vessel& vessel, std::uint64_t seed,
         follower.emplace(pilot, course, eta.head<2>());
         started_s = t;
       }
-      if (t - started_s >= kSettle_s) {
-        const Eigen::Vector3d de = eta - plant.eta(), dn = nu - plant.nu();
-        record->push_back({de.x(), de.y(), energy::wrap_angle(de.z()), dn.x(), dn.y(), dn.z()});
-      }
+      const Eigen::Vector3d de = eta - plant.eta(), dn = nu - plant.nu();
+      (t - started_s >= kSettle_s ? record : startup)
+          ->push_back({de.x(), de.y(), energy::wrap_angle(de.z()), dn.x(), dn.y(), dn.z()});
       command = follower->tick(t, eta, nu, dt).command;
       if (follower->finished()) break;
     }
@@ -107,11 +107,14 @@ NavigationErrorModel measure_navigation_error(const protocol::Vessel& vessel, st
   NavigationErrorModel model;
   model.step_s = 1.0 / vessel.control.rate_hz;
   for (int c = 0; c < courses; ++c) {
-    record_course(vessel, seed + static_cast<std::uint64_t>(c), &model.record);
+    model.startups.emplace_back();
+    record_course(vessel, seed + static_cast<std::uint64_t>(c), &model.record,
+                  &model.startups.back());
   }
   model.measured_s = static_cast<double>(model.record.size()) * model.step_s;
   if (model.record.size() < 100) {
     model.record.clear();
+    model.startups.clear();
     return model;
   }
   fit_gauss_markov(&model);
@@ -129,7 +132,7 @@ const NavigationErrorModel& navigation_error_for(const protocol::Vessel& vessel)
 }
 
 NavigationError::NavigationError(const NavigationErrorModel& model, double step_s,
-                                 std::uint64_t seed, std::uint64_t stream)
+                                 std::uint64_t seed, std::uint64_t stream, bool from_start)
     : rng_(seed, stream) {
   if (!model.record.empty() && std::abs(step_s - model.step_s) <= 1e-9 * step_s) {
     record_ = &model.record;
@@ -137,6 +140,12 @@ NavigationError::NavigationError(const NavigationErrorModel& model, double step_
           record_->size();
     value_ = (*record_)[at_];
     active_ = true;
+    if (from_start && !model.startups.empty()) {
+      const std::size_t k =
+          static_cast<std::size_t>(rng_.uniform() * static_cast<double>(model.startups.size())) %
+          model.startups.size();
+      if (!model.startups[k].empty()) startup_ = &model.startups[k];
+    }
     return;
   }
   for (std::size_t k = 0; k < value_.size(); ++k) {
@@ -151,6 +160,10 @@ NavigationError::NavigationError(const NavigationErrorModel& model, double step_
 
 const NavigationErrorModel::Sample& NavigationError::step() {
   if (!active_) return value_;
+  if (startup_ != nullptr && startup_next_ < startup_->size()) {
+    value_ = (*startup_)[startup_next_++];
+    return value_;
+  }
   if (record_ != nullptr) {
     at_ = (at_ + 1) % record_->size();
     value_ = (*record_)[at_];

@@ -75,8 +75,8 @@ FlightResult fly_route(const protocol::Vessel& vessel, const simulation::WorldSp
   detail::RouteFollower follower(pilot, stops, start.eta.head<2>());
   std::optional<NavigationError> error;
   if (options.navigation_error != nullptr && !options.navigation_error->empty()) {
-    error.emplace(*options.navigation_error, dt, options.navigation_seed,
-                  options.navigation_stream);
+    error.emplace(*options.navigation_error, dt, options.navigation_seed, options.navigation_stream,
+                  options.navigation_from_start);
   }
 
   LegFlight leg;

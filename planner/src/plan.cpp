@@ -206,7 +206,8 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
     const detail::LegCost matrix_cost = [&](int a, int b) { return m.mean(a, b); };
     for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
       if (routes[k].size() < 2) continue;
-      detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position};
+      detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
+                               true};
       flown[k] = detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
                                         problem.vehicles[k].budget, matrix_cost, &dropped[k]);
       routes[k] = route.nodes;
@@ -223,8 +224,8 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
       }
       for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
         if (!flown[k]) continue;
-        detail::GroupRoute route{routes[k],
-                                 nodes[static_cast<std::size_t>(start_node[k])].position};
+        detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
+                                 true};
         detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
                               problem.vehicles[k].budget, matrix_cost, unrouted, *flown[k]);
         routes[k] = route.nodes;

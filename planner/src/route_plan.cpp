@@ -70,6 +70,7 @@ flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Ve
   options.scenarios = scenarios;
   options.seed = mission.planner.seed;
   options.threads = mission.planner.threads;
+  options.flight.navigation_from_start = route.mission_start;
   const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
   const energy::VesselState start =
       flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);

@@ -18,7 +18,8 @@ namespace waverley::planner::detail {
 // solver::ReplanProblem::kLocation for a replan's location `from`), home (0) last.
 struct GroupRoute {
   std::vector<int> nodes;
-  protocol::LocalPoint from;  // where the first node is
+  protocol::LocalPoint from;   // where the first node is
+  bool mission_start = false;  // flown from the mission's start (not a replan's location)
 };
 
 // Flies the route in `scenarios` worlds of the mission (the vehicle's vessel at its speed),

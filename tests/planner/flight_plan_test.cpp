@@ -27,6 +27,7 @@ flight::RouteEvaluation reflown(const protocol::Mission& m, const VehiclePlan& p
   o.scenarios = m.planner.route_scenarios;
   o.seed = m.planner.seed;
   o.threads = 2;
+  o.flight.navigation_from_start = true;  // a plan's route starts the mission
   protocol::Vessel vessel = m.vehicles[0].vessel;
   vessel.control.cruise_speed_mps = m.vehicles[0].speed_mps();
   return flight::evaluate_route(vessel, m.environment,

@@ -10,7 +10,6 @@
 namespace waverley::server::testing {
 namespace {
 
-
 std::string commands_path(const std::string& mission, const std::string& vehicle = "asv-1") {
   return "/v1/missions/" + mission + "/vehicles/" + vehicle + "/commands";
 }

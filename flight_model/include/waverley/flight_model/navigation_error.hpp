@@ -29,6 +29,10 @@ struct NavigationErrorModel {
   // The filter's error at every control tick of the calibration flights (step_s apart), once
   // the filter has settled. Replayed when a flight's step is step_s.
   std::vector<Sample> record;
+  // Per calibration flight, the error over the first seconds after the filter initialised (from
+  // the first GPS fix, about 1.5 m off, with no velocity): what the first leg of a mission flies
+  // through, and no later leg does.
+  std::vector<std::vector<Sample>> startups;
   double step_s = 0.0;
   // Per channel, the Gauss-Markov fit of the record (for the report, and for flights at another
   // control rate, which cannot replay it).
@@ -53,11 +57,12 @@ const NavigationErrorModel& navigation_error_for(const protocol::Vessel& vessel)
 
 // One realisation of the error, advanced at a fixed step: the record replayed from an offset
 // drawn from (seed, stream) when step_s is the record's step, otherwise the Gauss-Markov fit
-// (exact discretisation of each process).
+// (exact discretisation of each process). `from_start`: the flight starts with the filter just
+// initialised, so one of the start-up records (drawn too) plays first.
 class NavigationError {
  public:
   NavigationError(const NavigationErrorModel& model, double step_s, std::uint64_t seed,
-                  std::uint64_t stream);
+                  std::uint64_t stream, bool from_start = false);
   // Advances one step; returns [x, y, psi, u, v, r] errors.
   const NavigationErrorModel::Sample& step();
 
@@ -65,6 +70,8 @@ class NavigationError {
   energy::Rng rng_;
   const std::vector<NavigationErrorModel::Sample>* record_ = nullptr;  // null: the fit
   std::size_t at_ = 0;
+  const std::vector<NavigationErrorModel::Sample>* startup_ = nullptr;  // null: none (left)
+  std::size_t startup_next_ = 0;
   NavigationErrorModel::Sample decay_{}, noise_{}, value_{};
   bool active_ = false;
 };

@@ -42,6 +42,9 @@ struct FlightOptions {
   // The navigation error the pilot flies with (navigation_error.hpp); null: the true state.
   const NavigationErrorModel* navigation_error = nullptr;
   std::uint64_t navigation_seed = 1, navigation_stream = 0;  // its random stream
+  // The flight starts the mission: the filter has just initialised, and its start-up error
+  // plays first (a replan's flight starts with the filter long settled).
+  bool navigation_from_start = false;
 
   bool IsValid(std::string* why) const;
 };
