@@ -1,4 +1,5 @@
 #include "bench_commands.hpp"
+#include "waverley/protocol/command_line.hpp"
 
 #include <algorithm>
 #include <exception>
@@ -18,10 +19,9 @@ int main(int argc, char** argv) {
   std::sort(benches.begin(), benches.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& bench : benches) bench.add(app);
+  waverley::add_version_flag(app, "waverley-bench");
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "waverley/protocol/command_line.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <algorithm>
@@ -19,10 +20,9 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& command : commands) command.add(app);
+  waverley::add_version_flag(app, "waverley");
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
   } catch (const waverley::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return e.code() == waverley::ErrorCode::kInternal ? 1 : 2;

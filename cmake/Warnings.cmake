@@ -1,6 +1,8 @@
 # Project-wide warning and sanitizer flags, applied through an interface target so that
 # third-party headers (included as SYSTEM) do not trip -Werror.
 add_library(waverley_flags INTERFACE)
+# The version every program prints with --version (waverley/protocol/command_line.hpp).
+target_compile_definitions(waverley_flags INTERFACE WAVERLEY_VERSION="${PROJECT_VERSION}")
 target_compile_options(waverley_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                 -Wnon-virtual-dtor -Wold-style-cast)
 # GCC 12 reports false -Wrestrict on std::string concatenation at -O2+ (GCC bug 105329).

@@ -1,4 +1,5 @@
 // waverley-server: the shoreside planning server (see server/README.md).
+#include "waverley/protocol/command_line.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/server/server.hpp"
 
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
                  "get 503")
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  waverley::add_version_flag(app, "waverley-server");
+  if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
   config.max_body_bytes = static_cast<std::size_t>(max_body_mb * (1u << 20));
 
   try {

@@ -62,7 +62,8 @@ waverley_test_suite(identification_tests identification waverley_identification
                     waverley_mission_sim ONE_PROCESS Recovery)
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
-  add_dependencies(cli_tests waverley)
+  # Every program's command-line conventions are checked on its binary (conventions_test.cpp).
+  add_dependencies(cli_tests waverley waverley-server waverley-agent)
 endif()
 if(TARGET server_tests)
   add_dependencies(server_tests waverley-server)

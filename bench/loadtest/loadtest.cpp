@@ -6,6 +6,7 @@
 // energy so far; at the end of the route start over from home). Prints latency percentiles per
 // endpoint, errors by endpoint and status, requests/s, the initial planning time and the ratio
 // replan p50 / initial planning. Progress goes to stderr; the summary to stdout.
+#include "waverley/protocol/command_line.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission.hpp"
 #include "waverley/protocol/mission_io.hpp"
@@ -573,7 +574,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--json", o.json_out, "machine-readable summary on stdout");
-  CLI11_PARSE(app, argc, argv);
+  waverley::add_version_flag(app, "waverley-loadtest");
+  if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
   try {
     return run(o);
   } catch (const waverley::Error& e) {

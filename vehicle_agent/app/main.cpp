@@ -8,6 +8,7 @@
 #include "plan_fetch.hpp"
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/agent/range_limited_link.hpp"
+#include "waverley/protocol/command_line.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/simulation/plant.hpp"
@@ -87,7 +88,8 @@ int main(int argc, char** argv) {
       "position), return home or cut power."};
   waverley::agent::AgentArguments args;
   args.add_to(app);
-  CLI11_PARSE(app, argc, argv);
+  waverley::add_version_flag(app, "waverley-agent");
+  if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
