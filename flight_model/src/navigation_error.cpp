@@ -74,6 +74,11 @@ void record_course(const protocol::Vessel& vessel, std::uint64_t seed,
   }
 }
 
+// A uniform index in [0, n), n > 0.
+std::size_t draw_index(energy::Rng& rng, std::size_t n) {
+  return static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)) % n;
+}
+
 // Each channel's standard deviation and correlation time: the lag-1 autocorrelation of a
 // Gauss-Markov process sampled at dt is exp(-dt / tau).
 void fit_gauss_markov(NavigationErrorModel* model) {
@@ -136,15 +141,12 @@ NavigationError::NavigationError(const NavigationErrorModel& model, double step_
     : rng_(seed, stream) {
   if (!model.record.empty() && std::abs(step_s - model.step_s) <= 1e-9 * step_s) {
     record_ = &model.record;
-    at_ = static_cast<std::size_t>(rng_.uniform() * static_cast<double>(record_->size())) %
-          record_->size();
+    at_ = draw_index(rng_, record_->size());
     value_ = (*record_)[at_];
     active_ = true;
     if (from_start && !model.startups.empty()) {
-      const std::size_t k =
-          static_cast<std::size_t>(rng_.uniform() * static_cast<double>(model.startups.size())) %
-          model.startups.size();
-      if (!model.startups[k].empty()) startup_ = &model.startups[k];
+      const auto& startup = model.startups[draw_index(rng_, model.startups.size())];
+      if (!startup.empty()) startup_ = &startup;
     }
     return;
   }

@@ -204,10 +204,14 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
   std::vector<int> dropped(g.vehicles.size(), 0);
   if (g.mode == protocol::TrajectoryMode::kFlight) {
     const detail::LegCost matrix_cost = [&](int a, int b) { return m.mean(a, b); };
+    // Vehicle k's route as flown: from its start, at the mission's start.
+    const auto group_route = [&](std::size_t k) {
+      return detail::GroupRoute{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
+                                true};
+    };
     for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
       if (routes[k].size() < 2) continue;
-      detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
-                               true};
+      detail::GroupRoute route = group_route(k);
       flown[k] = detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
                                         problem.vehicles[k].budget, matrix_cost, &dropped[k]);
       routes[k] = route.nodes;
@@ -224,8 +228,7 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
       }
       for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
         if (!flown[k]) continue;
-        detail::GroupRoute route{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
-                                 true};
+        detail::GroupRoute route = group_route(k);
         detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
                               problem.vehicles[k].budget, matrix_cost, unrouted, *flown[k]);
         routes[k] = route.nodes;

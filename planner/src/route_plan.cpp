@@ -55,57 +55,20 @@ FlownRisk flown_risk(const flight::RouteEvaluation& e, double budget) {
   return r;
 }
 
-}  // namespace
-
-flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
-                            const GroupState& g, const GroupRoute& route, int scenarios) {
-  std::vector<flight::RouteStop> stops;
-  for (std::size_t k = 1; k < route.nodes.size(); ++k) {
-    const int node = route.nodes[k];
-    if (node == route.nodes[k - 1]) continue;  // at home already: no leg
-    const energy::MatrixNode& n = g.nodes[static_cast<std::size_t>(node)];
-    stops.push_back({at(n.position), n.hold_s});
-  }
-  flight::RouteEvaluationOptions options;
-  options.scenarios = scenarios;
-  options.seed = mission.planner.seed;
-  options.threads = mission.planner.threads;
-  options.flight.navigation_from_start = route.mission_start;
-  const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
-  const energy::VesselState start =
-      flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);
-  return flight::evaluate_route(flight::at_speed(vehicle.vessel, vehicle.speed_mps()),
-                                mission.environment, start, stops, options);
-}
-
-bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskOptions& risk) {
-  if (e.scenarios == 0) return true;
-  const FlownRisk r = flown_risk(e, budget);
-  switch (risk.mode) {
-    case protocol::RiskMode::kExpected:
-      // A flight that did not finish has no energy to average: more than a few of them and the
-      // route is not one to send.
-      return r.incomplete <= 0.05 && r.route.count > 0 && r.route.mean <= budget;
-    case protocol::RiskMode::kGaussian:
-      return r.p_exceed_gaussian <= risk.alpha;
-    case protocol::RiskMode::kScenarios:
-      return r.p_exceed_scenarios <= risk.alpha;
-  }
-  return false;
-}
-
-namespace {
-
 double reward_of(const GroupState& g, int node) {
   return g.problem.rewards[static_cast<std::size_t>(node)];
 }
 
 bool is_task(const GroupState& g, int node) { return node > 0 && node < g.first_start; }
 
+// The matrix energy of visiting b between a and c rather than going straight from a to c.
+double detour(int a, int b, int c, const LegCost& cost) {
+  return cost(a, b) + cost(b, c) - cost(a, c);
+}
+
 // The matrix's saving from removing the task at route position k.
 double removal_saving(const GroupRoute& route, std::size_t k, const LegCost& cost) {
-  const int a = route.nodes[k - 1], b = route.nodes[k], c = route.nodes[k + 1];
-  return cost(a, b) + cost(b, c) - cost(a, c);
+  return detour(route.nodes[k - 1], route.nodes[k], route.nodes[k + 1], cost);
 }
 
 GroupRoute without(GroupRoute route, std::size_t k) {
@@ -152,6 +115,43 @@ std::size_t most_saving_per_reward(const GroupState& g, const GroupRoute& route,
 
 }  // namespace
 
+flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
+                            const GroupState& g, const GroupRoute& route, int scenarios) {
+  std::vector<flight::RouteStop> stops;
+  for (std::size_t k = 1; k < route.nodes.size(); ++k) {
+    const int node = route.nodes[k];
+    if (node == route.nodes[k - 1]) continue;  // at home already: no leg
+    const energy::MatrixNode& n = g.nodes[static_cast<std::size_t>(node)];
+    stops.push_back({at(n.position), n.hold_s});
+  }
+  flight::RouteEvaluationOptions options;
+  options.scenarios = scenarios;
+  options.seed = mission.planner.seed;
+  options.threads = mission.planner.threads;
+  options.flight.navigation_from_start = route.mission_start;
+  const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
+  const energy::VesselState start =
+      flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);
+  return flight::evaluate_route(flight::at_speed(vehicle.vessel, vehicle.speed_mps()),
+                                mission.environment, start, stops, options);
+}
+
+bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskOptions& risk) {
+  if (e.scenarios == 0) return true;
+  const FlownRisk r = flown_risk(e, budget);
+  switch (risk.mode) {
+    case protocol::RiskMode::kExpected:
+      // A flight that did not finish has no energy to average: more than a few of them and the
+      // route is not one to send.
+      return r.incomplete <= 0.05 && r.route.count > 0 && r.route.mean <= budget;
+    case protocol::RiskMode::kGaussian:
+      return r.p_exceed_gaussian <= risk.alpha;
+    case protocol::RiskMode::kScenarios:
+      return r.p_exceed_scenarios <= risk.alpha;
+  }
+  return false;
+}
+
 flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
                                        const protocol::Vehicle& vehicle, const GroupState& g,
                                        GroupRoute& route, double budget, const LegCost& cost,
@@ -165,9 +165,14 @@ flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
     // just over its budget keeps its best task); else the task saving the most per reward, and
     // look again.
     std::size_t k = least_reward_fitting_removal(mission, vehicle, g, route, budget, cost, probe);
-    const bool probe_fits = k != 0;
-    if (!probe_fits) k = most_saving_per_reward(g, route, cost);
-    if (k == 0) break;
+    bool probe_fits = k != 0;
+    if (!probe_fits) {
+      k = most_saving_per_reward(g, route, cost);
+      if (k == 0) break;
+      // The shorter route may fit already: probe it before taking out more.
+      probe_fits =
+          fits(fly(mission, vehicle, g, without(route, k), probe), budget, mission.planner.risk);
+    }
     route = without(route, k);
     ++*dropped;
     if (probe_fits || route.nodes.size() <= 2) e = fly(mission, vehicle, g, route, full);
@@ -190,8 +195,7 @@ int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& veh
     for (int b : candidates) {
       if (std::find(tried.begin(), tried.end(), b) != tried.end()) continue;
       for (std::size_t k = 1; k < route.nodes.size(); ++k) {
-        const int a = route.nodes[k - 1], c = route.nodes[k];
-        const double extra = std::max(cost(a, b) + cost(b, c) - cost(a, c), 1.0);
+        const double extra = std::max(detour(route.nodes[k - 1], b, route.nodes[k], cost), 1.0);
         const double score = reward_of(g, b) / extra;
         if (score > best_score) best_score = score, best = b, best_at = k;
       }
