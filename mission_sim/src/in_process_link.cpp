@@ -1,21 +1,12 @@
 #include "waverley/mission_sim/in_process_link.hpp"
 
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/plan.hpp"
+#include "waverley/protocol/replan.hpp"
 
 #include <algorithm>
 
 namespace waverley::mission_sim {
-namespace {
-
-std::vector<std::string> strings(const nlohmann::json& j, const char* key) {
-  std::vector<std::string> out;
-  if (j.contains(key) && j[key].is_array()) {
-    for (const auto& s : j[key]) out.push_back(s.get<std::string>());
-  }
-  return out;
-}
-
-}  // namespace
 
 InProcessLink::InProcessLink(std::shared_ptr<const protocol::Mission> mission,
                              planner::PlannedMission planned, std::string vehicle)
@@ -33,11 +24,8 @@ InProcessLink::InProcessLink(std::shared_ptr<const protocol::Mission> mission,
 }
 
 nlohmann::json InProcessLink::plan_document() const {
-  return {{"mission", plan_.mission.empty() ? std::string("sim") : plan_.mission},
-          {"plan_version", plan_version_},
-          {"status", plan_.status},
-          {"method", plan_.method},
-          {"vehicle", planner::to_json(plan_.vehicles[vehicle_index_])}};
+  return protocol::vehicle_plan_document(plan_.mission.empty() ? std::string("sim") : plan_.mission,
+                                         plan_version_, plan_, plan_.vehicles[vehicle_index_]);
 }
 
 void InProcessLink::start_plan_fetch() {
@@ -64,31 +52,17 @@ std::optional<agent::LinkReply> InProcessLink::poll_replan() {
   return r;
 }
 
-// The server's replan (routes_replan.cpp) without HTTP or a store: one vehicle's route is
-// replaced, the other vehicles' tasks stay out of it.
+// The server's replan rule (planner::prepare_replan, apply_replan) without HTTP or a store.
 agent::LinkReply InProcessLink::answer(const nlohmann::json& request) {
   try {
-    const planner::VehiclePlan& current = plan_.vehicles[vehicle_index_];
-    planner::ReplanRequest r;
-    r.vehicle = vehicle_;
-    r.route = current.tasks;
-    r.completed = strings(request, "completed");
-    r.skipped = strings(request, "skipped");
-    for (std::size_t i = 0; i < plan_.vehicles.size(); ++i) {
-      if (i == vehicle_index_) continue;
-      for (const auto& t : plan_.vehicles[i].tasks) r.unavailable.push_back(t);
-    }
-    const nlohmann::json& where = request.at("location");
-    r.location_local = {where.at("x").get<double>(), where.at("y").get<double>()};
-    r.energy_consumed_j = request.at("energy_consumed_j").get<double>();
-    r.replan_basis_j = current.replan_basis_j;
-    const planner::ReplanOutcome outcome = planner::replan_vehicle(*mission_, *state_, r);
-    plan_.vehicles[vehicle_index_] = outcome.plan;
-    ++plan_version_;
+    const protocol::ReplanRequest report = protocol::parse_replan_request(request, *mission_);
+    const planner::PreparedReplan replan =
+        planner::prepare_replan(*mission_, *state_, plan_, plan_version_, vehicle_, report);
+    planner::apply_replan(*mission_, plan_, replan, ++plan_version_);
     ++replans_;
     nlohmann::json document = plan_document();
-    document["vehicle"]["return_home"] = outcome.return_home;
-    document["vehicle"]["replan_status"] = outcome.status;
+    document["replan"] = protocol::to_json(
+        planner::replan_summary(replan, report.request_id, replan.outcome.total_s));
     return {agent::LinkStatus::kOk, 200, std::move(document), ""};
   } catch (const std::exception& e) {
     return {agent::LinkStatus::kRejected, 400, {{"error", {{"message", e.what()}}}}, e.what()};

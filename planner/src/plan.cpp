@@ -1,6 +1,7 @@
 #include "waverley/planner/plan.hpp"
 
 #include "planner_support.hpp"
+#include "route_description.hpp"
 #include "route_plan.hpp"
 
 #include "waverley/energy_model/mission_matrix.hpp"
@@ -138,54 +139,24 @@ std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
   return state;
 }
 
-PlannedTask planned_task(const protocol::Task& task) {
-  return {task.id, task.position, task.reward, task.kind,
-          task.kind == protocol::TaskKind::kHold ? task.hold_s : 0.0};
-}
-
-protocol::Position home_position(const protocol::Mission& mission) {
-  return {mission.home_geo, {0.0, 0.0}};
-}
-
-SupervisorSettings supervisor_settings(const protocol::Mission& mission,
-                                       const protocol::Vehicle& vehicle) {
-  SupervisorSettings s;
-  s.battery_capacity_j = vehicle.vessel.battery.capacity_j;
-  s.battery_capacity_std_j = vehicle.vessel.battery.capacity_std_j;
-  s.limit_voltage_v = vehicle.vessel.battery.limit_voltage_v;
-  s.delta_b = mission.planner.delta_b;
-  s.delta_p = mission.planner.delta_p;
-  s.delta_t = mission.planner.delta_t;
-  return s;
-}
-
-GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
-  const energy::ScenarioMatrix& m = g.matrix;
+// The solver's routes for the group (or the mission's order for an ordered survey); sets the
+// status and the solve time.
+std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, const GroupState& g,
+                                           GroupResult& out) {
   const solver::Problem& problem = g.problem;
-  const std::vector<energy::MatrixNode>& nodes = g.nodes;
-  const std::vector<int>& start_node = g.start_node;
-  const int first_start = g.first_start;
-  const std::shared_ptr<const solver::ScenarioMatrix>& scenarios = problem.scenarios;
-  const solver::RiskOptions risk = detail::risk_options(mission.planner.risk);
-  GroupResult out;
-  out.timings.matrix_s = m.timings().total_s;
-  out.samples = m.samples();
-  out.scenarios = m.scenarios();
-  out.rejected = m.normality().fraction_rejected;
-
   const auto solve_start = std::chrono::steady_clock::now();
   std::vector<std::vector<int>> routes;
   if (mission.ordered) {
     // The survey order is the operator's: only the first vehicle flies it.
     routes.assign(g.vehicles.size(), {});
-    routes[0] = ordered_route(problem, start_node[0], first_start, problem.vehicles[0].budget);
+    routes[0] = ordered_route(problem, g.start_node[0], g.first_start, problem.vehicles[0].budget);
     out.status = "feasible";
   } else {
     solver::SolverOptions options;
     options.time_limit_seconds = mission.planner.time_limit_s;
     options.seed = mission.planner.seed;
     options.threads = mission.planner.threads;
-    options.risk = risk;
+    options.risk = detail::risk_options(mission.planner.risk);
     solver::SolveResult result;
     try {
       result = solver::Solve(problem, options);
@@ -196,89 +167,79 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
     for (const auto& route : result.routes) routes.push_back(route.nodes);
   }
   out.timings.solve_s = detail::seconds_since(solve_start);
+  return routes;
+}
 
-  // Flight mode: every route flown in every scenario, and repaired where the flights break the
-  // budget or the risk bound.
-  const auto routes_start = std::chrono::steady_clock::now();
-  std::vector<std::optional<flight::RouteEvaluation>> flown(g.vehicles.size());
-  std::vector<int> dropped(g.vehicles.size(), 0);
-  if (g.mode == protocol::TrajectoryMode::kFlight) {
-    const detail::LegCost matrix_cost = [&](int a, int b) { return m.mean(a, b); };
-    // Vehicle k's route as flown: from its start, at the mission's start.
-    const auto group_route = [&](std::size_t k) {
-      return detail::GroupRoute{routes[k], nodes[static_cast<std::size_t>(start_node[k])].position,
-                                true};
-    };
-    for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
-      if (routes[k].size() < 2) continue;
-      detail::GroupRoute route = group_route(k);
-      flown[k] = detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
-                                        problem.vehicles[k].budget, matrix_cost, &dropped[k]);
-      routes[k] = route.nodes;
-    }
-    // The budget the flights leave unused, offered to the tasks on no route (not to an
-    // ordered survey, whose order is the operator's).
-    if (!mission.ordered) {
-      std::vector<int> unrouted;
-      for (int node = 1; node < first_start; ++node) {
-        const bool routed = std::any_of(routes.begin(), routes.end(), [&](const auto& r) {
-          return std::find(r.begin(), r.end(), node) != r.end();
-        });
-        if (!routed) unrouted.push_back(node);
-      }
-      for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
-        if (!flown[k]) continue;
-        detail::GroupRoute route = group_route(k);
-        detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
-                              problem.vehicles[k].budget, matrix_cost, unrouted, *flown[k]);
-        routes[k] = route.nodes;
-      }
-    }
+// Flight mode: every route flown in every scenario and repaired where the flights break the
+// budget or the risk bound; then the budget the flights leave unused is offered to the tasks on
+// no route (not to an ordered survey, whose order is the operator's).
+struct FlownRoutes {
+  std::vector<std::optional<flight::RouteEvaluation>> flights;
+  std::vector<int> dropped;
+};
+FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
+                       std::vector<std::vector<int>>& routes) {
+  FlownRoutes out{std::vector<std::optional<flight::RouteEvaluation>>(g.vehicles.size()),
+                  std::vector<int>(g.vehicles.size(), 0)};
+  if (g.mode != protocol::TrajectoryMode::kFlight) return out;
+  const solver::Problem& problem = g.problem;
+  const detail::LegCost matrix_cost = [&](int a, int b) { return g.matrix.mean(a, b); };
+  // Vehicle k's route as flown: from its start, at the mission's start.
+  const auto group_route = [&](std::size_t k) {
+    return detail::GroupRoute{routes[k],
+                              g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true};
+  };
+  for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
+    if (routes[k].size() < 2) continue;
+    detail::GroupRoute route = group_route(k);
+    out.flights[k] =
+        detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
+                               problem.vehicles[k].budget, matrix_cost, &out.dropped[k]);
+    routes[k] = route.nodes;
   }
+  if (mission.ordered) return out;
+  std::vector<int> unrouted;
+  for (int node = 1; node < g.first_start; ++node) {
+    const bool routed = std::any_of(routes.begin(), routes.end(), [&](const auto& r) {
+      return std::find(r.begin(), r.end(), node) != r.end();
+    });
+    if (!routed) unrouted.push_back(node);
+  }
+  for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
+    if (!out.flights[k]) continue;
+    detail::GroupRoute route = group_route(k);
+    detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
+                          problem.vehicles[k].budget, matrix_cost, unrouted, *out.flights[k]);
+    routes[k] = route.nodes;
+  }
+  return out;
+}
+
+GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
+  const energy::ScenarioMatrix& m = g.matrix;
+  GroupResult out;
+  out.timings.matrix_s = m.timings().total_s;
+  out.samples = m.samples();
+  out.scenarios = m.scenarios();
+  out.rejected = m.normality().fraction_rejected;
+  std::vector<std::vector<int>> routes = solve_routes(mission, g, out);
+  const auto routes_start = std::chrono::steady_clock::now();
+  const FlownRoutes flown = fly_routes(mission, g, routes);
   out.timings.routes_s = detail::seconds_since(routes_start);
 
+  const detail::RouteLegs legs{g};
   for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
     const protocol::Vehicle& vehicle = mission.vehicles[g.vehicles[k]];
-    VehiclePlan plan;
-    plan.vehicle = vehicle.id;
-    plan.budget_j = vehicle.budget_j;
-    plan.start = vehicle.start;
-    plan.home = home_position(mission);
-    plan.supervisor = supervisor_settings(mission, vehicle);
-    const std::vector<int>& route = routes[k];
-    double variance = 0.0;
-    for (std::size_t r = 0; r + 1 < route.size(); ++r) {
-      const int a = route[r], b = route[r + 1];
-      plan.legs.push_back(PlannedLeg::of(nodes[a].id, nodes[b].id, m.mean(a, b), m.stddev(a, b)));
-      plan.energy_mean_j += m.mean(a, b);
-      variance += m.stddev(a, b) * m.stddev(a, b);
-      if (b > 0 && b < first_start) {
-        const auto task = static_cast<std::size_t>(g.task_of_node[b]);
-        plan.tasks.push_back(nodes[b].id);
-        plan.stops.push_back(planned_task(mission.tasks[task]));
-        plan.reward += problem.rewards[b];
-        out.visited_tasks.push_back(task);
+    VehiclePlan plan =
+        detail::describe_route(mission, vehicle, routes[k], vehicle.start, vehicle.budget_j, legs);
+    for (const int node : routes[k]) {
+      if (node > 0 && node < g.first_start) {
+        out.visited_tasks.push_back(static_cast<std::size_t>(g.task_of_node[node]));
       }
     }
-    plan.energy_std_j = std::sqrt(variance);
-    plan.replan_basis_j = plan.energy_mean_j;
-    if (!route.empty()) {
-      if (scenarios) {
-        const solver::RouteRisk r = solver::EvaluateRouteRisk(*scenarios, route, plan.budget_j);
-        plan.p_exceed_gaussian = r.p_exceed_gaussian;
-        plan.p_exceed_scenarios = r.p_exceed_scenarios;
-      } else {
-        plan.p_exceed_gaussian =
-            plan.energy_std_j > 0.0
-                ? solver::NormalSurvival((plan.budget_j - plan.energy_mean_j) / plan.energy_std_j)
-                : (plan.energy_mean_j > plan.budget_j ? 1.0 : 0.0);
-        plan.p_exceed_scenarios = std::numeric_limits<double>::quiet_NaN();
-      }
-    }
-    plan.cruise_speed_mps = vehicle.speed_mps();
-    if (flown[k]) {
-      detail::apply_flights(plan, *flown[k], plan.budget_j);
-      plan.repairs = dropped[k];
+    if (flown.flights[k]) {
+      detail::apply_flights(plan, *flown.flights[k], plan.budget_j);
+      plan.repairs = flown.dropped[k];
       plan.replan_basis_j = plan.energy_mean_j;
     }
     out.plans.push_back(std::move(plan));
@@ -418,89 +379,6 @@ std::size_t PlanState::bytes() const {
   std::size_t total = 0;
   for (const auto& g : groups) total += g ? g->bytes() : 0;
   return total;
-}
-
-namespace {
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
-}  // namespace
-
-nlohmann::json to_json(const protocol::Position& p) {
-  return {{"lat", p.geo.lat_deg},
-          {"lon", p.geo.lon_deg},
-          {"x_m", p.local.east_m},
-          {"y_m", p.local.north_m}};
-}
-
-nlohmann::json to_json(const VehiclePlan& v) {
-  nlohmann::json legs = nlohmann::json::array();
-  for (const PlannedLeg& leg : v.legs) {
-    nlohmann::json l = {
-        {"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}};
-    if (std::isfinite(leg.p50_j)) {
-      l["p05_j"] = leg.p05_j;
-      l["p50_j"] = leg.p50_j;
-      l["p95_j"] = leg.p95_j;
-    }
-    legs.push_back(std::move(l));
-  }
-  nlohmann::json stops = nlohmann::json::array();
-  for (const PlannedTask& t : v.stops) {
-    nlohmann::json stop = to_json(t.position);
-    stop["id"] = t.id;
-    stop["reward"] = t.reward;
-    stop["kind"] = std::string(protocol::to_string(t.kind));
-    stop["hold_s"] = t.hold_s;
-    stops.push_back(std::move(stop));
-  }
-  const SupervisorSettings& s = v.supervisor;
-  nlohmann::json energy = {
-      {"evaluation", v.evaluation}, {"route_scenarios", v.route_scenarios}, {"repairs", v.repairs}};
-  if (v.evaluation == "route_flights") {
-    energy["p05_j"] = number_or_null(v.energy_p05_j);
-    energy["p50_j"] = number_or_null(v.energy_p50_j);
-    energy["p95_j"] = number_or_null(v.energy_p95_j);
-    energy["duration_mean_s"] = number_or_null(v.duration_mean_s);
-  }
-  return {{"id", v.vehicle},
-          {"budget_j", v.budget_j},
-          {"tasks", v.tasks},
-          {"ordered_tasks", stops},
-          {"reward", v.reward},
-          {"energy_mean_j", v.energy_mean_j},
-          {"energy_std_j", v.energy_std_j},
-          {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
-          {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
-          {"legs", legs},
-          {"start", to_json(v.start)},
-          {"home", to_json(v.home)},
-          {"battery",
-           {{"capacity_j", s.battery_capacity_j},
-            {"capacity_std_j", s.battery_capacity_std_j},
-            {"limit_voltage_v", s.limit_voltage_v}}},
-          {"thresholds", {{"delta_b", s.delta_b}, {"delta_p", s.delta_p}, {"delta_t", s.delta_t}}},
-          {"replan_basis_j", v.replan_basis_j},
-          {"cruise_speed_mps", v.cruise_speed_mps},
-          {"energy", energy}};
-}
-
-nlohmann::json to_json(const Plan& plan) {
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (const VehiclePlan& v : plan.vehicles) vehicles.push_back(to_json(v));
-  return {{"mission", plan.mission},
-          {"status", plan.status},
-          {"method", plan.method},
-          {"reward", plan.reward},
-          {"reward_available", plan.reward_available},
-          {"vehicles", vehicles},
-          {"unassigned", plan.unassigned},
-          {"matrix",
-           {{"samples", plan.samples},
-            {"scenarios", plan.scenarios},
-            {"normality_rejected_fraction", plan.normality_rejected_fraction}}},
-          {"timings",
-           {{"matrix_s", plan.timings.matrix_s},
-            {"solve_s", plan.timings.solve_s},
-            {"routes_s", plan.timings.routes_s}}}};
 }
 
 namespace detail {

@@ -43,7 +43,7 @@ std::size_t limit_param(const httplib::Request& req) {
 // Vehicle events (new samples only, so a re-sent batch announces nothing twice) and the
 // vehicle's latest sample when the batch moved it forward in time.
 void announce(ServerContext& ctx, const std::string& mission, const std::string& vehicle,
-              const std::vector<TelemetrySample>& samples, const TelemetryInsert& result) {
+              const std::vector<TelemetryRecord>& samples, const TelemetryInsert& result) {
   std::vector<std::size_t> fresh;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (result.inserted[i]) fresh.push_back(i);
@@ -59,7 +59,7 @@ void announce(ServerContext& ctx, const std::string& mission, const std::string&
     }
   }
   if (fresh.empty()) return;
-  const TelemetrySample& latest = samples[fresh.back()];
+  const TelemetryRecord& latest = samples[fresh.back()];
   if (result.previous_last_t && latest.t <= *result.previous_last_t) return;  // an old buffer
   nlohmann::json data = latest.json;
   data.erase("events");
@@ -81,8 +81,8 @@ void add_telemetry_routes(ServerContext& ctx) {
         // Before any lookup: a vehicle learns nothing about other vehicles' missions.
         if (!ctx.authorize(req, res, &vehicle)) return;
         vehicles->require(id, vehicle);
-        const std::vector<TelemetrySample> samples =
-            parse_telemetry_batch(parse_body_json(req.body));
+        const std::vector<TelemetryRecord> samples =
+            protocol::parse_telemetry_batch(parse_body_json(req.body));
         std::vector<TelemetryRow> rows;
         rows.reserve(samples.size());
         for (const auto& s : samples) {

@@ -1,4 +1,4 @@
-// The vehicle's reading of the server's plan document (planner/src/plan.cpp to_json): fields,
+// The vehicle's reading of the server's plan document (protocol/plan.hpp): fields,
 // hold tasks, the leg count, errors naming the field, and the supervisor's view of the plan.
 #include "waverley/agent/onboard_plan.hpp"
 #include "waverley/protocol/error.hpp"
@@ -21,9 +21,12 @@ nlohmann::json plan_document() {
     "method": "exact",
     "vehicle": {
       "id": "asv-1",
+      "budget_j": 250000.0,
+      "tasks": ["T1", "T2"],
+      "reward": 7.0,
       "ordered_tasks": [
         {"id": "T1", "lat": 51.5001, "lon": -0.1001, "x_m": 12.5, "y_m": -7.0, "reward": 2.0,
-         "kind": "visit", "hold_s": 0},
+         "kind": "waypoint", "hold_s": 0},
         {"id": "T2", "lat": 51.5003, "lon": -0.1003, "x_m": -20.0, "y_m": 33.0, "reward": 5.0,
          "kind": "hold", "hold_s": 30}
       ],
@@ -114,6 +117,7 @@ TEST(OnboardPlan, OptionalFieldsTakeTheirDefaults) {
 TEST(OnboardPlan, HomeOnlyPlanHasOneLeg) {
   nlohmann::json d = plan_document();
   d["vehicle"]["ordered_tasks"] = nlohmann::json::array();
+  d["vehicle"]["tasks"] = nlohmann::json::array();
   d["vehicle"]["legs"] = {{{"from", "start"}, {"to", "home"}, {"mean_j", 300.0}, {"std_j", 20.0}}};
   d["vehicle"]["return_home"] = true;
   const OnboardPlan p = parse_onboard_plan(d);

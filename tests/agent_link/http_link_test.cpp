@@ -1,7 +1,6 @@
 // HttpShoreLink against the real server over loopback HTTP: plan fetch, replan (and its
 // idempotent retry), telemetry delivery, a server outage and restart with nothing lost or
 // doubled, operator commands once each, a refused batch, options, and a prompt destructor.
-#include "../../server/src/telemetry.hpp"
 #include "link_fixture.hpp"
 
 #include <netinet/in.h>
@@ -18,7 +17,6 @@ namespace {
 using HttpLink = LinkFixture;
 
 TEST(HttpLinkOptions, IsValidNamesTheField) {
-  static_assert(kServerMaxTelemetryBatch == server::kMaxTelemetryBatch);
   HttpLinkOptions o;
   o.server_url = "http://127.0.0.1:8080";
   o.token = "t";
@@ -36,7 +34,7 @@ TEST(HttpLinkOptions, IsValidNamesTheField) {
       {[](HttpLinkOptions& x) { x.telemetry_period_s = -1; }, "telemetry_period_s"},
       {[](HttpLinkOptions& x) { x.command_poll_period_s = std::nan(""); }, "command_poll_period_s"},
       {[](HttpLinkOptions& x) { x.max_batch = 0; }, "max_batch"},
-      {[](HttpLinkOptions& x) { x.max_batch = kServerMaxTelemetryBatch + 1; }, "max_batch"},
+      {[](HttpLinkOptions& x) { x.max_batch = protocol::kMaxTelemetryBatch + 1; }, "max_batch"},
       {[](HttpLinkOptions& x) { x.ca_file = "ca.pem"; }, "ca_file"}};
   for (const auto& [change, field] : cases) {
     HttpLinkOptions bad = o;

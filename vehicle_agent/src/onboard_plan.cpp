@@ -1,19 +1,15 @@
 #include "waverley/agent/onboard_plan.hpp"
 
-#include "waverley/protocol/error.hpp"
 #include "waverley/protocol/json_reader.hpp"
+#include "waverley/protocol/plan.hpp"
 
 #include <cmath>
 
 namespace waverley::agent {
 namespace {
 
-using protocol::Bound;
-using protocol::JsonReader;
-using protocol::ObjectReader;
-
-Eigen::Vector2d local_point(ObjectReader& o) {
-  return {o.number("x_m", Bound::any()), o.number("y_m", Bound::any())};
+Eigen::Vector2d local_point(const protocol::Position& p) {
+  return {p.local.east_m, p.local.north_m};
 }
 
 }  // namespace
@@ -24,68 +20,36 @@ double OnboardPlan::reward() const {
   return sum;
 }
 
-// Fields the agent does not use (risk figures, export data) are left alone: the plan document
-// may grow without breaking vehicles in the field.
+// The plan document's reader (protocol/plan.hpp) leaves alone the fields it does not know: the
+// document may grow without breaking vehicles in the field.
 OnboardPlan parse_onboard_plan(const nlohmann::json& document) {
-  const JsonReader root(document, "");
-  ObjectReader top = root.object();
+  const protocol::JsonReader root(document, "");
+  protocol::ObjectReader top = root.object();
   OnboardPlan p;
   p.mission = top.string("mission");
   p.plan_version = static_cast<int>(top.required("plan_version").integer(1, 1'000'000'000));
-  const JsonReader part = top.required("vehicle");
-  ObjectReader v = part.object();
-  p.vehicle = v.string("id");
-  {
-    const JsonReader list = v.required("ordered_tasks");
-    for (const JsonReader& item : list.elements()) {
-      ObjectReader t = item.object();
-      OnboardTask task;
-      task.id = t.string("id");
-      task.position_m = local_point(t);
-      task.reward = t.number("reward", Bound::non_negative());
-      task.hold = t.string("kind") == "hold";
-      task.hold_s = t.number_or("hold_s", 0.0, Bound::non_negative());
-      p.tasks.push_back(std::move(task));
-    }
+  const protocol::VehiclePlan v =
+      protocol::parse_vehicle_plan(top.required("vehicle").json(), "/vehicle");
+  p.vehicle = v.vehicle;
+  for (const protocol::PlannedTask& t : v.stops) {
+    p.tasks.push_back(
+        {t.id, local_point(t.position), t.reward, t.kind == protocol::TaskKind::kHold, t.hold_s});
   }
-  {
-    const JsonReader list = v.required("legs");
-    for (const JsonReader& item : list.elements()) {
-      ObjectReader l = item.object();
-      p.legs.push_back(
-          {l.number("mean_j", Bound::non_negative()), l.number("std_j", Bound::non_negative())});
-    }
-    if (p.legs.size() != p.tasks.size() + 1) {
-      list.fail("expected " + std::to_string(p.tasks.size() + 1) + " legs (start, " +
-                std::to_string(p.tasks.size()) + " tasks, home), got " +
-                std::to_string(p.legs.size()));
-    }
-  }
-  {
-    ObjectReader start = v.required("start").object();
-    p.start_m = local_point(start);
-    ObjectReader home = v.required("home").object();
-    p.home_m = local_point(home);
-    p.home_geo = {home.number("lat", Bound::closed(-90, 90)),
-                  home.number("lon", Bound::closed(-180, 180))};
-  }
-  p.energy_mean_j = v.number("energy_mean_j", Bound::non_negative());
-  p.energy_std_j = v.number("energy_std_j", Bound::non_negative());
-  p.replan_basis_j = v.number_or("replan_basis_j", p.energy_mean_j, Bound::non_negative());
-  {
-    ObjectReader b = v.required("battery").object();
-    p.battery_capacity_j = b.number("capacity_j", Bound::positive());
-    p.battery_capacity_std_j = b.number("capacity_std_j", Bound::non_negative());
-    p.limit_voltage_v = b.number_or("limit_voltage_v", 0.0, Bound::non_negative());
-  }
-  {
-    ObjectReader t = v.required("thresholds").object();
-    p.delta_b = t.number("delta_b", Bound::closed(-1e9, 1));
-    p.delta_p = t.number("delta_p", Bound::closed(-1e9, 1));
-    p.delta_t = t.number("delta_t", Bound::closed(-1e9, 1));
-  }
-  if (auto r = v.optional("return_home")) p.return_home = r->boolean();
-  p.cruise_speed_mps = v.number_or("cruise_speed_mps", 0.0, Bound::closed(0.0, 100.0));
+  for (const protocol::PlannedLeg& l : v.legs) p.legs.push_back({l.mean_j, l.std_j});
+  p.start_m = local_point(v.start);
+  p.home_m = local_point(v.home);
+  p.home_geo = v.home.geo;
+  p.energy_mean_j = v.energy_mean_j;
+  p.energy_std_j = v.energy_std_j;
+  p.replan_basis_j = v.replan_basis_j;
+  p.battery_capacity_j = v.supervisor.battery_capacity_j;
+  p.battery_capacity_std_j = v.supervisor.battery_capacity_std_j;
+  p.limit_voltage_v = v.supervisor.limit_voltage_v;
+  p.delta_b = v.supervisor.delta_b;
+  p.delta_p = v.supervisor.delta_p;
+  p.delta_t = v.supervisor.delta_t;
+  p.return_home = v.return_home;
+  p.cruise_speed_mps = v.cruise_speed_mps;
   return p;
 }
 

@@ -27,8 +27,8 @@ bool HttpLinkOptions::IsValid(std::string* why) const {
   if (!positive_seconds(command_poll_period_s)) {
     return invalid(why, "command_poll_period_s: expected > 0");
   }
-  if (max_batch < 1 || max_batch > kServerMaxTelemetryBatch) {
-    return invalid(why, "max_batch: expected 1 to " + std::to_string(kServerMaxTelemetryBatch));
+  if (max_batch < 1 || max_batch > protocol::kMaxTelemetryBatch) {
+    return invalid(why, "max_batch: expected 1 to " + std::to_string(protocol::kMaxTelemetryBatch));
   }
   if (!ca_file.empty() && server_url.rfind("https://", 0) != 0) {
     return invalid(why, "ca_file: only for an https:// server_url");

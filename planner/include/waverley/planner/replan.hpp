@@ -10,6 +10,7 @@
 #include "waverley/flight_model/flight_matrix.hpp"
 #include "waverley/planner/plan.hpp"
 #include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/replan.hpp"
 #include "waverley/solver/problem.hpp"
 
 #include <cstddef>
@@ -119,5 +120,33 @@ struct ReplanOutcome {
 // unknown vehicle.
 ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
                              const ReplanRequest& request, const ReplanOptions& options = {});
+
+// The replan rule, one for the server and the in-process link: a vehicle's report against the
+// plan in force (version `latest_version`), the vehicle's new route, and how it goes into the
+// plan. prepare_replan checks and solves without changing the plan; apply_replan writes the
+// result as the new version.
+struct PreparedReplan {
+  std::size_t vehicle = 0;  // index into plan.vehicles
+  ReplanRequest request;    // as given to replan_vehicle
+  ReplanOutcome outcome;
+  VehiclePlan part;  // the vehicle's new part: outcome.plan with what the vehicle reported
+};
+
+// Throws waverley::Error: kNotFound for a vehicle the plan does not have; kConflict (field
+// /plan_version) when the report names a version before the vehicle's route last changed or
+// after `latest_version`; the errors of replan_vehicle.
+PreparedReplan prepare_replan(const protocol::Mission& mission, PlanState& state,
+                              const protocol::Plan& plan, int latest_version,
+                              const std::string& vehicle, const protocol::ReplanRequest& report,
+                              const ReplanOptions& options = {});
+
+// The vehicle's part replaced (its route_version = `version`), the plan's reward and unassigned
+// tasks brought up to date.
+void apply_replan(const protocol::Mission& mission, protocol::Plan& plan,
+                  const PreparedReplan& replan, int version);
+
+// The answer's "replan" object.
+protocol::ReplanSummary replan_summary(const PreparedReplan& replan, const std::string& request_id,
+                                       double total_s);
 
 }  // namespace waverley::planner

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "waverley/agent/shore_link.hpp"
+#include "waverley/protocol/telemetry.hpp"
 
 #include <condition_variable>
 #include <cstddef>
@@ -25,10 +26,6 @@
 
 namespace waverley::agent {
 
-// The server's limit on samples per telemetry POST (kMaxTelemetryBatch in
-// server/src/telemetry.hpp; the link tests check that the two agree).
-inline constexpr std::size_t kServerMaxTelemetryBatch = 3600;
-
 // All times are wall-clock seconds.
 struct HttpLinkOptions {
   std::string server_url;  // "http://host:port" or "https://host:port", no path
@@ -40,7 +37,7 @@ struct HttpLinkOptions {
   double request_timeout_s = 5.0;
   double telemetry_period_s = 1.0;     // between telemetry posts (a backlog drains back to back)
   double command_poll_period_s = 1.0;  // between command polls
-  std::size_t max_batch = kServerMaxTelemetryBatch;  // samples per POST, [1, server limit]
+  std::size_t max_batch = protocol::kMaxTelemetryBatch;  // samples per POST, [1, server limit]
   std::string ca_file;  // https: PEM bundle to verify the server with (empty: system store)
   // Where the link's notes go (a dropped batch, ...); empty: stderr.
   std::function<void(const std::string&)> log;

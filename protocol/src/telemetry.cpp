@@ -1,16 +1,13 @@
-#include "telemetry.hpp"
+#include "waverley/protocol/telemetry.hpp"
 
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/json_reader.hpp"
 
+#include <cmath>
 #include <optional>
 
-namespace waverley::server {
+namespace waverley::protocol {
 namespace {
-
-using protocol::Bound;
-using protocol::JsonReader;
-using protocol::ObjectReader;
 
 std::string bounded_string(const JsonReader& r, std::size_t max_length) {
   std::string s = r.non_empty_string();
@@ -80,9 +77,9 @@ nlohmann::json parse_events(const JsonReader& r) {
   return out;
 }
 
-TelemetrySample parse_sample(const JsonReader& r) {
+TelemetryRecord parse_sample(const JsonReader& r) {
   ObjectReader o = r.object();
-  TelemetrySample s;
+  TelemetryRecord s;
   nlohmann::json& j = s.json;
   s.t = o.number("t", Bound::closed_open(0, 1e11));
   j["t"] = s.t;
@@ -112,7 +109,7 @@ TelemetrySample parse_sample(const JsonReader& r) {
 
 }  // namespace
 
-std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body) {
+std::vector<TelemetryRecord> parse_telemetry_batch(const nlohmann::json& body) {
   const JsonReader root(body, "");
   ObjectReader top = root.object();
   const JsonReader samples = top.required("samples");
@@ -125,7 +122,7 @@ std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body) {
                 "/samples");
   }
   top.finish();
-  std::vector<TelemetrySample> out;
+  std::vector<TelemetryRecord> out;
   out.reserve(n);
   std::size_t events = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -140,4 +137,25 @@ std::vector<TelemetrySample> parse_telemetry_batch(const nlohmann::json& body) {
   return out;
 }
 
-}  // namespace waverley::server
+nlohmann::json to_json(const TelemetrySample& s) {
+  const auto survival = [](double p) {
+    return std::isfinite(p) ? nlohmann::json(p) : nlohmann::json(nullptr);
+  };
+  nlohmann::json j = {
+      {"t", s.t}, {"mode", s.mode}, {"energy_j", s.energy_j}, {"power_w", s.power_w}};
+  if (s.pose) {
+    j["x"] = s.pose->x;
+    j["y"] = s.pose->y;
+    j["lat"] = s.pose->lat;
+    j["lon"] = s.pose->lon;
+    j["heading_deg"] = s.pose->heading_deg;
+    j["speed_mps"] = s.pose->speed_mps;
+  }
+  j["task"] = s.task.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.task);
+  j["survival"] = {
+      {"b", survival(s.survival_b)}, {"p", survival(s.survival_p)}, {"t", survival(s.survival_t)}};
+  if (!s.events.empty()) j["events"] = s.events;
+  return j;
+}
+
+}  // namespace waverley::protocol

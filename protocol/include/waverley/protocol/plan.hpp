@@ -1,0 +1,148 @@
+// The plan document: which tasks each vehicle visits, in which order, what every leg is expected
+// to cost, and the risk that the route's energy exceeds the vehicle's budget, both under the
+// Gaussian sum of independent legs and from the common-random-number scenarios. The planner
+// writes it, the server stores and edits it (replans), the vehicle reads its part.
+//
+// JSON: {"mission", "status", "method", "reward", "reward_available", "vehicles": [vehicle...],
+// "unassigned", "matrix": {samples, scenarios, normality_rejected_fraction}, "timings"}; per
+// vehicle: id, budget_j, tasks (ids, visiting order), ordered_tasks (objects: id, lat, lon, x_m,
+// y_m, reward, kind, hold_s), reward, energy_mean_j / energy_std_j (mu_Hp, sigma_Hp), both risk
+// figures (null when not computed), legs, start and home ({lat, lon, x_m, y_m}), battery
+// {capacity_j, capacity_std_j, limit_voltage_v}, thresholds {delta_b, delta_p, delta_t},
+// replan_basis_j, cruise_speed_mps, energy {evaluation, route_scenarios, repairs, quantiles}; after
+// a replan also completed, skipped, task_energies_j, route_version, return_home, replan_status.
+// One vehicle's plan as served to it: {"mission", "plan_version", "status", "method", "vehicle"}.
+#pragma once
+
+#include "waverley/protocol/mission.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace waverley::protocol {
+
+struct PlannedLeg {
+  std::string from, to;
+  double mean_j = 0.0, std_j = 0.0;
+  // Flight mode, where the route was flown in every scenario: the leg's 5 %, 50 % and 95 %
+  // quantiles, and its energy per scenario (in memory only, not in the JSON document). NaN and
+  // empty otherwise.
+  double p05_j = std::numeric_limits<double>::quiet_NaN();
+  double p50_j = std::numeric_limits<double>::quiet_NaN();
+  double p95_j = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> scenarios_j;
+
+  static PlannedLeg of(std::string from, std::string to, double mean_j, double std_j) {
+    PlannedLeg leg;
+    leg.from = std::move(from);
+    leg.to = std::move(to);
+    leg.mean_j = mean_j;
+    leg.std_j = std_j;
+    return leg;
+  }
+};
+
+// A task on a route, with what the vehicle needs to fly it.
+struct PlannedTask {
+  std::string id;
+  protocol::Position position;
+  double reward = 0.0;
+  protocol::TaskKind kind = protocol::TaskKind::kWaypoint;
+  double hold_s = 0.0;
+};
+
+// What the onboard supervisor (SPEC §3) needs besides the route: H_b and the thresholds.
+struct SupervisorSettings {
+  double battery_capacity_j = 0.0;      // mu_eb
+  double battery_capacity_std_j = 0.0;  // sigma_eb
+  double limit_voltage_v = 0.0;         // V_lim
+  double delta_b = 0.0, delta_p = 0.0, delta_t = 0.0;
+};
+
+struct VehiclePlan {
+  std::string vehicle;
+  // The budget the route was planned against: the vehicle's budget, or after a replan the
+  // energy left (replan_basis_j - energy consumed).
+  double budget_j = 0.0;
+  std::vector<std::string> tasks;  // in visiting order, without home
+  std::vector<PlannedTask> stops;  // the same tasks with positions, rewards, kinds
+  std::vector<PlannedLeg> legs;    // start -> ... -> home
+  protocol::Position start;        // where the route begins (the start, or a replan location)
+  protocol::Position home;
+  SupervisorSettings supervisor;
+  // The mu_Hp that a replan request's energy_consumed_j (energy used since the mission start)
+  // is measured against: energy_mean_j of the vehicle's initial route, kept by every replan.
+  double replan_basis_j = 0.0;
+  double reward = 0.0;
+  double energy_mean_j = 0.0;
+  // Flight mode: the std of the route's energy across the scenarios it was flown in (the legs'
+  // correlation included). Other modes: sqrt of the sum of leg variances.
+  double energy_std_j = 0.0;
+  double p_exceed_gaussian = 0.0;
+  double p_exceed_scenarios = 0.0;
+  // Flight mode: how the numbers above were made. "route_flights": the route flown in
+  // `route_scenarios` worlds; else "matrix" (sums of matrix legs).
+  std::string evaluation = "matrix";
+  int route_scenarios = 0;
+  double energy_p05_j = std::numeric_limits<double>::quiet_NaN();
+  double energy_p50_j = std::numeric_limits<double>::quiet_NaN();
+  double energy_p95_j = std::numeric_limits<double>::quiet_NaN();
+  double duration_mean_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> route_scenarios_j;  // per scenario (+infinity: the flight did not finish)
+  int repairs = 0;  // tasks dropped because the flown route broke the budget or the risk bound
+  double cruise_speed_mps = 0.0;  // the vehicle's speed set-point the plan was flown at
+
+  // Set by a replan (planner/replan.hpp apply_replan) and written only then: what the vehicle
+  // reported done and given up (cumulative), the energies it measured on its completed tasks,
+  // the plan version its route last changed in, and the replan's outcome.
+  bool replanned = false;
+  std::vector<std::string> completed, skipped;
+  std::map<std::string, double> task_energies_j;
+  int route_version = 0;
+  bool return_home = false;   // no task was affordable: the route is the leg home
+  std::string replan_status;  // the solver's status of the replan
+};
+
+struct PlanTimings {
+  double matrix_s = 0.0;
+  double solve_s = 0.0;
+  double routes_s = 0.0;  // flight mode: flying the planned routes in every scenario, repairs
+};
+
+struct Plan {
+  std::string mission;
+  std::string status;  // the solver's: optimal, feasible, time_limit, infeasible
+  // How the routes were found: "top" (team orienteering on one shared matrix), "ordered" (the
+  // mission's task order kept, tasks dropped to fit) or "sequential" (vehicles with different
+  // vessels, each planned on its own matrix in turn).
+  std::string method;
+  std::vector<VehiclePlan> vehicles;
+  std::vector<std::string> unassigned;
+  double reward = 0.0;
+  double reward_available = 0.0;
+  int samples = 0, scenarios = 0;
+  double normality_rejected_fraction = 0.0;
+  PlanTimings timings;
+};
+
+nlohmann::json to_json(const Position& position);  // {lat, lon, x_m, y_m}
+nlohmann::json to_json(const VehiclePlan& vehicle);
+nlohmann::json to_json(const Plan& plan);
+
+// The inverse of to_json (leg scenarios and route_scenarios_j are not in the document). Throws
+// waverley::Error (kInvalidField, kMissingField) naming the field. Keys it does not know are
+// left alone, so that a document may grow without breaking its readers.
+VehiclePlan parse_vehicle_plan(const nlohmann::json& vehicle, const std::string& path = "");
+Plan parse_plan(const nlohmann::json& plan);
+
+// One vehicle's plan as the server serves it (GET .../vehicles/{vehicle}/plan, the replan answer).
+nlohmann::json vehicle_plan_document(const std::string& mission, int plan_version, const Plan& plan,
+                                     const VehiclePlan& vehicle);
+
+}  // namespace waverley::protocol

@@ -1,0 +1,59 @@
+// The replan exchange on the wire (SPEC §3 "Replan request"; POST
+// /v1/missions/{id}/vehicles/{vehicle}/replan): what a vehicle asks and what the server answers.
+//
+// Request: {"request_id": 1-128 characters, "plan_version": the plan the vehicle flies (>= 1),
+// "completed": [task id], "skipped": [task id] (cumulative since the mission start, each task at
+// most once over both), "task_energies": {task id: E_t measured, J} (optional), "location":
+// {"x", "y"} local metres or {"lat", "lon"} WGS-84, within kMaxReplanDistanceKm of home,
+// "energy_consumed_j": E(k) since the mission start}. No other keys.
+//
+// Answer: the vehicle's plan document (plan.hpp vehicle_plan_document, its part marked as
+// replanned) and "replan": ReplanSummary.
+#pragma once
+
+#include "waverley/protocol/geo.hpp"
+#include "waverley/protocol/mission.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace waverley::protocol {
+
+// A location or goto target farther than this from home is a typo, not a position.
+inline constexpr double kMaxReplanDistanceKm = 50.0;
+
+struct ReplanRequest {
+  std::string request_id;  // a retry repeats it: the server answers it once
+  int plan_version = 0;
+  std::vector<std::string> completed, skipped;
+  std::map<std::string, double> task_energies_j;  // "task_energies" on the wire
+  // Where the vehicle is: WGS-84 when given, else local metres about home.
+  std::optional<LatLon> location_geo;
+  LocalPoint location_local;
+  double energy_consumed_j = 0.0;
+};
+
+nlohmann::json to_json(const ReplanRequest& request);
+// Validates against the mission (its task ids, its home's UTM zone). Throws waverley::Error
+// naming the field.
+ReplanRequest parse_replan_request(const nlohmann::json& body, const Mission& mission);
+
+// The "replan" object of the answer: how the new route was found.
+struct ReplanSummary {
+  std::string request_id;
+  double budget_j = 0.0;  // replan_basis_j - energy_consumed_j, at least 0
+  double energy_consumed_j = 0.0;
+  double replan_basis_j = 0.0;
+  std::string status;        // the solver's (infeasible: the route is the leg home)
+  bool return_home = false;  // no task affordable
+  std::string at_node;       // the node the location was taken as; empty: none (null)
+  int row_samples = 0;       // draws behind the legs from the location
+  double row_s = 0.0, solve_s = 0.0, time_limit_s = 0.0, total_s = 0.0;
+};
+nlohmann::json to_json(const ReplanSummary& summary);
+
+}  // namespace waverley::protocol

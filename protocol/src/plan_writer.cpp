@@ -1,0 +1,112 @@
+#include "waverley/protocol/plan.hpp"
+
+#include "waverley/protocol/mission_io.hpp"
+
+#include <cmath>
+
+namespace waverley::protocol {
+namespace {
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
+
+}  // namespace
+
+nlohmann::json to_json(const Position& p) {
+  return {{"lat", p.geo.lat_deg},
+          {"lon", p.geo.lon_deg},
+          {"x_m", p.local.east_m},
+          {"y_m", p.local.north_m}};
+}
+
+nlohmann::json to_json(const VehiclePlan& v) {
+  nlohmann::json legs = nlohmann::json::array();
+  for (const PlannedLeg& leg : v.legs) {
+    nlohmann::json l = {
+        {"from", leg.from}, {"to", leg.to}, {"mean_j", leg.mean_j}, {"std_j", leg.std_j}};
+    if (std::isfinite(leg.p50_j)) {
+      l["p05_j"] = leg.p05_j;
+      l["p50_j"] = leg.p50_j;
+      l["p95_j"] = leg.p95_j;
+    }
+    legs.push_back(std::move(l));
+  }
+  nlohmann::json stops = nlohmann::json::array();
+  for (const PlannedTask& t : v.stops) {
+    nlohmann::json stop = to_json(t.position);
+    stop["id"] = t.id;
+    stop["reward"] = t.reward;
+    stop["kind"] = std::string(to_string(t.kind));
+    stop["hold_s"] = t.hold_s;
+    stops.push_back(std::move(stop));
+  }
+  const SupervisorSettings& s = v.supervisor;
+  nlohmann::json energy = {
+      {"evaluation", v.evaluation}, {"route_scenarios", v.route_scenarios}, {"repairs", v.repairs}};
+  if (v.evaluation == "route_flights") {
+    energy["p05_j"] = number_or_null(v.energy_p05_j);
+    energy["p50_j"] = number_or_null(v.energy_p50_j);
+    energy["p95_j"] = number_or_null(v.energy_p95_j);
+    energy["duration_mean_s"] = number_or_null(v.duration_mean_s);
+  }
+  nlohmann::json j = {
+      {"id", v.vehicle},
+      {"budget_j", v.budget_j},
+      {"tasks", v.tasks},
+      {"ordered_tasks", stops},
+      {"reward", v.reward},
+      {"energy_mean_j", v.energy_mean_j},
+      {"energy_std_j", v.energy_std_j},
+      {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
+      {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
+      {"legs", legs},
+      {"start", to_json(v.start)},
+      {"home", to_json(v.home)},
+      {"battery",
+       {{"capacity_j", s.battery_capacity_j},
+        {"capacity_std_j", s.battery_capacity_std_j},
+        {"limit_voltage_v", s.limit_voltage_v}}},
+      {"thresholds", {{"delta_b", s.delta_b}, {"delta_p", s.delta_p}, {"delta_t", s.delta_t}}},
+      {"replan_basis_j", v.replan_basis_j},
+      {"cruise_speed_mps", v.cruise_speed_mps},
+      {"energy", energy}};
+  if (v.replanned) {
+    j["completed"] = v.completed;
+    j["skipped"] = v.skipped;
+    j["task_energies_j"] = v.task_energies_j;
+    j["route_version"] = v.route_version;
+    j["return_home"] = v.return_home;
+    j["replan_status"] = v.replan_status;
+  }
+  return j;
+}
+
+nlohmann::json to_json(const Plan& plan) {
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const VehiclePlan& v : plan.vehicles) vehicles.push_back(to_json(v));
+  return {{"mission", plan.mission},
+          {"status", plan.status},
+          {"method", plan.method},
+          {"reward", plan.reward},
+          {"reward_available", plan.reward_available},
+          {"vehicles", vehicles},
+          {"unassigned", plan.unassigned},
+          {"matrix",
+           {{"samples", plan.samples},
+            {"scenarios", plan.scenarios},
+            {"normality_rejected_fraction", plan.normality_rejected_fraction}}},
+          {"timings",
+           {{"matrix_s", plan.timings.matrix_s},
+            {"solve_s", plan.timings.solve_s},
+            {"routes_s", plan.timings.routes_s}}}};
+}
+
+nlohmann::json vehicle_plan_document(const std::string& mission, int plan_version, const Plan& plan,
+                                     const VehiclePlan& vehicle) {
+  return {{"mission", mission},
+          {"plan_version", plan_version},
+          {"status", plan.status},
+          {"method", plan.method},
+          {"vehicle", to_json(vehicle)}};
+}
+
+}  // namespace waverley::protocol

@@ -1,0 +1,233 @@
+// The typed wire documents (events, telemetry, replan request, commands, plan): each writer's
+// output is what its reader accepts, with the same values, and bad documents name their field.
+#include "protocol_test_support.hpp"
+
+#include "waverley/protocol/command.hpp"
+#include "waverley/protocol/events.hpp"
+#include "waverley/protocol/plan.hpp"
+#include "waverley/protocol/replan.hpp"
+#include "waverley/protocol/telemetry.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace waverley::protocol::test {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Mission two_task_mission() {
+  Mission m;
+  m.home_geo = {kDatumLat, kDatumLon};
+  for (const char* id : {"a", "b"}) {
+    Task t;
+    t.id = id;
+    m.tasks.push_back(t);
+  }
+  return m;
+}
+
+TEST(EventKinds, EveryNameReadsBackAndUnknownNamesAreNotKinds) {
+  int kinds = 0;
+  for (int k = 0; k <= static_cast<int>(EventKind::kStopped); ++k, ++kinds) {
+    const auto kind = static_cast<EventKind>(k);
+    EXPECT_NE(event_name(kind), "unknown");
+    EXPECT_EQ(parse_event_kind(event_name(kind)), kind) << event_name(kind);
+  }
+  EXPECT_EQ(kinds, 16);
+  EXPECT_FALSE(parse_event_kind("task_exploded").has_value());
+  const json e = event_json(EventKind::kTaskDone, {{"task", "a"}, {"kind", "spoof"}});
+  EXPECT_EQ(e["kind"], "task_done");
+  EXPECT_EQ(e["task"], "a");
+}
+
+TEST(TelemetryDocument, WrittenSampleIsAcceptedWithItsValues) {
+  TelemetrySample s;
+  s.t = 1.7e9 + 0.25;
+  s.pose = TelemetrySample::Pose{3.5, -4.0, kDatumLat, kDatumLon, 271.0, 1.2};
+  s.energy_j = 1234.5;
+  s.power_w = 61.0;
+  s.survival_b = 0.99;
+  s.survival_p = kNaN;  // not evaluated: null
+  s.survival_t = 0.5;
+  s.mode = "transit";
+  s.task = "a";
+  s.events = {event_json(EventKind::kHoldStarted, {{"task", "a"}, {"hold_s", 20.0}})};
+  const std::vector<TelemetryRecord> read = parse_telemetry_batch({{"samples", {to_json(s)}}});
+  ASSERT_EQ(read.size(), 1u);
+  const json& j = read[0].json;
+  EXPECT_DOUBLE_EQ(read[0].t, s.t);
+  EXPECT_DOUBLE_EQ(j["x"], 3.5);
+  EXPECT_DOUBLE_EQ(j["heading_deg"], 271.0);
+  EXPECT_TRUE(j["survival"]["p"].is_null());
+  EXPECT_DOUBLE_EQ(j["survival"]["t"], 0.5);
+  EXPECT_EQ(j["task"], "a");
+  ASSERT_EQ(read[0].events.size(), 1u);
+  EXPECT_EQ(read[0].events[0]["kind"], "hold_started");
+}
+
+TEST(TelemetryDocument, SampleWithoutPoseOrTaskHasNeither) {
+  TelemetrySample s;
+  s.t = 10.0;
+  s.mode = "starting";
+  const json j = to_json(s);
+  EXPECT_FALSE(j.contains("x"));
+  EXPECT_FALSE(j.contains("lat"));
+  EXPECT_TRUE(j["task"].is_null());
+  EXPECT_EQ(parse_telemetry_batch({{"samples", {j}}}).size(), 1u);
+}
+
+TEST(TelemetryDocument, TooManyEventsInASampleIsTooLarge) {
+  TelemetrySample s;
+  s.t = 1.0;
+  s.events.assign(kMaxEventsPerSample + 1, event_json(EventKind::kResumed));
+  EXPECT_TRUE(fails_with(
+      [&] {
+        parse_telemetry_batch({{"samples", {to_json(s)}}});
+      },
+      ErrorCode::kTooLarge, "/samples/0/events"));
+}
+
+TEST(ReplanRequestDocument, RoundTripsLocalAndGeoLocations) {
+  const Mission m = two_task_mission();
+  ReplanRequest r;
+  r.request_id = "asv-1-9";
+  r.plan_version = 3;
+  r.completed = {"a"};
+  r.skipped = {"b"};
+  r.task_energies_j = {{"a", 812.5}};
+  r.location_local = {12.0, -3.0};
+  r.energy_consumed_j = 5000.0;
+  ReplanRequest back = parse_replan_request(to_json(r), m);
+  EXPECT_EQ(back.request_id, r.request_id);
+  EXPECT_EQ(back.plan_version, 3);
+  EXPECT_EQ(back.completed, r.completed);
+  EXPECT_EQ(back.skipped, r.skipped);
+  EXPECT_EQ(back.task_energies_j, r.task_energies_j);
+  EXPECT_FALSE(back.location_geo.has_value());
+  EXPECT_DOUBLE_EQ(back.location_local.east_m, 12.0);
+  EXPECT_DOUBLE_EQ(back.energy_consumed_j, 5000.0);
+
+  r.location_geo = LatLon{kDatumLat + 1e-4, kDatumLon};
+  back = parse_replan_request(to_json(r), m);
+  ASSERT_TRUE(back.location_geo.has_value());
+  EXPECT_DOUBLE_EQ(back.location_geo->lat_deg, kDatumLat + 1e-4);
+}
+
+TEST(ReplanRequestDocument, ErrorsNameTheField) {
+  const Mission m = two_task_mission();
+  ReplanRequest r;
+  r.request_id = "x";
+  r.plan_version = 1;
+  r.completed = {"a"};
+  r.skipped = {"a"};
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(to_json(r), m); }, ErrorCode::kInvalidField,
+                         "/skipped/0", "listed twice"));
+  r.skipped = {};
+  r.location_local = {kMaxReplanDistanceKm * 1000.0 + 1.0, 0.0};
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(to_json(r), m); }, ErrorCode::kInvalidField,
+                         "/location", "km from the mission home"));
+}
+
+TEST(CommandDocument, GotoGetsBothTargetPairsAndReadsBackTyped) {
+  const LatLon home{kDatumLat, kDatumLon};
+  json stored =
+      parse_command({{"command", "goto"}, {"x", 30.0}, {"y", -40.0}, {"hold_s", 15}}, home);
+  EXPECT_TRUE(stored.contains("lat"));
+  stored["seq"] = 7;
+  const ReceivedCommand c = read_command(stored);
+  EXPECT_EQ(c.seq, 7);
+  ASSERT_TRUE(c.command.has_value());
+  EXPECT_EQ(c.command->kind, CommandKind::kGoto);
+  EXPECT_DOUBLE_EQ(c.command->target_local.east_m, 30.0);
+  EXPECT_DOUBLE_EQ(c.command->hold_s, 15.0);
+  EXPECT_NEAR(c.command->target_geo.lat_deg, stored["lat"].get<double>(), 1e-12);
+}
+
+TEST(CommandDocument, UnknownCommandsAreReportedNotFailed) {
+  const ReceivedCommand c = read_command({{"seq", 2}, {"command", "dance"}});
+  EXPECT_EQ(c.name, "dance");
+  EXPECT_FALSE(c.command.has_value());
+  EXPECT_TRUE(fails_with(
+      [] {
+        parse_command({{"command", "pause"}, {"x", 1.0}}, {0.0, 0.0});
+      },
+      ErrorCode::kInvalidField, "/x", "only goto"));
+}
+
+VehiclePlan replanned_part() {
+  VehiclePlan v;
+  v.vehicle = "asv-1";
+  v.budget_j = 9000.0;
+  v.tasks = {"b"};
+  v.stops = {{"b", {{kDatumLat, kDatumLon}, {5.0, 6.0}}, 2.0, TaskKind::kHold, 30.0}};
+  v.legs = {PlannedLeg::of("location", "b", 100.0, 10.0), PlannedLeg::of("b", "home", 90.0, 9.0)};
+  v.legs[0].p05_j = 80.0;
+  v.legs[0].p50_j = 99.0;
+  v.legs[0].p95_j = 120.0;
+  v.supervisor = {302400.0, 275.0, 10.2, 0.5, 0.85, -1.0};
+  v.replan_basis_j = 8000.0;
+  v.reward = 2.0;
+  v.energy_mean_j = 190.0;
+  v.energy_std_j = 13.5;
+  v.p_exceed_gaussian = 0.01;
+  v.p_exceed_scenarios = kNaN;  // no scenarios: null
+  v.evaluation = "route_flights";
+  v.route_scenarios = 64;
+  v.energy_p05_j = 150.0;
+  v.energy_p50_j = 188.0;
+  v.energy_p95_j = kNaN;
+  v.duration_mean_s = 61.0;
+  v.cruise_speed_mps = 1.2;
+  v.replanned = true;
+  v.completed = {"a"};
+  v.task_energies_j = {{"a", 400.0}};
+  v.route_version = 4;
+  v.replan_status = "optimal";
+  return v;
+}
+
+TEST(PlanDocument, ReaderIsTheWritersInverse) {
+  Plan p;
+  p.mission = "m";
+  p.status = "feasible";
+  p.method = "top";
+  p.vehicles = {replanned_part()};
+  p.reward = 2.0;
+  p.reward_available = 3.0;
+  p.samples = 20;
+  p.scenarios = 16;
+  p.timings = {0.5, 0.25, 0.125};
+  const json written = to_json(p);
+  const Plan back = parse_plan(written);
+  EXPECT_EQ(to_json(back), written);
+  const VehiclePlan& v = back.vehicles[0];
+  EXPECT_TRUE(v.replanned);
+  EXPECT_EQ(v.route_version, 4);
+  EXPECT_TRUE(std::isnan(v.p_exceed_scenarios));
+  EXPECT_TRUE(std::isnan(v.energy_p95_j));
+  EXPECT_EQ(v.stops[0].kind, TaskKind::kHold);
+}
+
+TEST(PlanDocument, PartsNeverReplannedHaveNoReplanFields) {
+  VehiclePlan v = replanned_part();
+  v.replanned = false;
+  const json j = to_json(v);
+  for (const char* key : {"completed", "skipped", "route_version", "replan_status"}) {
+    EXPECT_FALSE(j.contains(key)) << key;
+  }
+  EXPECT_FALSE(parse_vehicle_plan(j).replanned);
+}
+
+TEST(PlanDocument, TasksMustMatchTheOrderedTasks) {
+  json j = to_json(replanned_part());
+  j["tasks"] = {"a"};
+  EXPECT_TRUE(fails_with([&] { parse_vehicle_plan(j); }, ErrorCode::kInvalidField, "/tasks"));
+  j = to_json(replanned_part());
+  j["legs"].erase(1);
+  EXPECT_TRUE(fails_with([&] { parse_vehicle_plan(j); }, ErrorCode::kInvalidField, "/legs",
+                         "expected 2 legs"));
+}
+
+}  // namespace
+}  // namespace waverley::protocol::test
