@@ -5,6 +5,7 @@
 #include "waverley/energy_model/power_curve.hpp"
 #include "waverley/energy_model/power_curve_fit.hpp"
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission_io.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -122,11 +123,7 @@ void run_fit_power(const FitPowerArguments& a) {
                               {"max_relative_error", fit.max_relative_error},
                               {"rms_relative_error", fit.rms_relative_error},
                               {"converged", fit.converged},
-                              {"power",
-                               {{"k_forward", fit.curve.k_forward},
-                                {"k_reverse", fit.curve.k_reverse},
-                                {"exponent", fit.curve.exponent},
-                                {"dead_band_n", fit.curve.dead_band_n}}},
+                              {"power", protocol::to_json(fit.curve)},
                               {"residuals", rows},
                               {"solver", fit.report}};
   std::cout << out.dump(1) << "\n";

@@ -1,10 +1,7 @@
 #include "commands.hpp"
 #include "waverley/protocol/command_line.hpp"
-#include "waverley/protocol/error.hpp"
 
 #include <algorithm>
-#include <exception>
-#include <iostream>
 
 namespace waverley::cli {
 std::vector<CommandEntry>& command_registry() {
@@ -21,14 +18,7 @@ int main(int argc, char** argv) {
             [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& command : commands) command.add(app);
   waverley::add_version_flag(app, "waverley");
-  try {
-    if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
-  } catch (const waverley::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return e.code() == waverley::ErrorCode::kInternal ? 1 : 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  // Subcommands run inside parsing (their CLI11 callbacks).
+  return waverley::run_guarded(
+      "error: ", [&] { return waverley::parse_command_line(app, argc, argv).value_or(0); });
 }

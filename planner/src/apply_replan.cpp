@@ -1,16 +1,20 @@
 #include "waverley/planner/replan.hpp"
 #include "waverley/protocol/error.hpp"
 
+#include <algorithm>
 #include <set>
 
 namespace waverley::planner {
 namespace {
 
 std::size_t part_index(const protocol::Plan& plan, const std::string& vehicle) {
-  for (std::size_t v = 0; v < plan.vehicles.size(); ++v) {
-    if (plan.vehicles[v].vehicle == vehicle) return v;
+  const auto part =
+      std::find_if(plan.vehicles.begin(), plan.vehicles.end(),
+                   [&](const protocol::VehiclePlan& v) { return v.vehicle == vehicle; });
+  if (part == plan.vehicles.end()) {
+    throw Error(ErrorCode::kNotFound, "the plan has no vehicle " + vehicle);
   }
-  throw Error(ErrorCode::kNotFound, "the plan has no vehicle " + vehicle);
+  return static_cast<std::size_t>(part - plan.vehicles.begin());
 }
 
 void check_version(const protocol::VehiclePlan& part, int reported, int latest) {

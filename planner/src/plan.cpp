@@ -28,7 +28,7 @@ constexpr double kSameStartM = 0.01;
 struct GroupResult {
   std::vector<VehiclePlan> plans;
   std::vector<std::size_t> visited_tasks;
-  std::string status;
+  protocol::SolveStatus status = protocol::SolveStatus::kFeasible;
   int samples = 0, scenarios = 0;
   double rejected = 0.0;
   PlanTimings timings;
@@ -150,7 +150,7 @@ std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, con
     // The survey order is the operator's: only the first vehicle flies it.
     routes.assign(g.vehicles.size(), {});
     routes[0] = ordered_route(problem, g.start_node[0], g.first_start, problem.vehicles[0].budget);
-    out.status = "feasible";
+    out.status = protocol::SolveStatus::kFeasible;
   } else {
     solver::SolverOptions options;
     options.time_limit_seconds = mission.planner.time_limit_s;
@@ -163,7 +163,7 @@ std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, con
     } catch (const std::invalid_argument& e) {
       throw Error(ErrorCode::kInvalidField, e.what(), "/planner");
     }
-    out.status = solver::StatusName(result.status);
+    out.status = detail::plan_status(result.status);
     for (const auto& route : result.routes) routes.push_back(route.nodes);
   }
   out.timings.solve_s = detail::seconds_since(solve_start);
@@ -332,7 +332,8 @@ PlannedMission plan_mission_with_state(const protocol::Mission& mission,
     state.groups[g] = build_group_state(mission, state.group_vehicles[g], tasks, progress);
     GroupResult r = solve_group(mission, *state.groups[g]);
     for (std::size_t t : r.visited_tasks) visited[t] = true;
-    plan.status = plan.status.empty() || plan.status == r.status ? r.status : "feasible";
+    // Groups that end differently make a plan that is feasible, no more.
+    plan.status = g == 0 || plan.status == r.status ? r.status : protocol::SolveStatus::kFeasible;
     plan.samples = r.samples;
     plan.scenarios = r.scenarios;
     plan.normality_rejected_fraction = r.rejected;
@@ -398,6 +399,20 @@ solver::RiskOptions risk_options(const protocol::RiskOptions& risk) {
       break;
   }
   return r;
+}
+
+protocol::SolveStatus plan_status(solver::SolveStatus status) {
+  switch (status) {
+    case solver::SolveStatus::kOptimal:
+      return protocol::SolveStatus::kOptimal;
+    case solver::SolveStatus::kFeasible:
+      return protocol::SolveStatus::kFeasible;
+    case solver::SolveStatus::kTimeLimit:
+      return protocol::SolveStatus::kTimeLimit;
+    case solver::SolveStatus::kInfeasible:
+      return protocol::SolveStatus::kInfeasible;
+  }
+  return protocol::SolveStatus::kFeasible;
 }
 
 }  // namespace detail

@@ -2,6 +2,8 @@
 #pragma once
 
 #include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/plan.hpp"
+#include "waverley/solver/result.hpp"
 #include "waverley/solver/risk.hpp"
 
 #include <chrono>
@@ -14,5 +16,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // The mission's risk options in the solver's terms (solver/ depends on no other module).
 solver::RiskOptions risk_options(const protocol::RiskOptions& risk);
+// The solver's status in the plan document's terms.
+protocol::SolveStatus plan_status(solver::SolveStatus status);
 
 }  // namespace waverley::planner::detail

@@ -5,6 +5,7 @@
 #include "route_plan.hpp"
 
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/invalid.hpp"
 #include "waverley/solver/replan.hpp"
 #include "waverley/solver/risk.hpp"
 
@@ -132,7 +133,7 @@ std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState
   solver::SolverOptions solver_options;
   solver_options.time_limit_seconds = out.time_limit_s;
   solver_options.seed = mission.planner.seed;
-  solver_options.threads = std::max(1, options.solver_threads);
+  solver_options.threads = options.solver_threads;
   solver_options.risk = detail::risk_options(mission.planner.risk);
   solver::ReplanResult result;
   try {
@@ -140,15 +141,29 @@ std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState
   } catch (const std::invalid_argument& e) {
     throw Error(ErrorCode::kInvalidField, std::string("replan: ") + e.what());
   }
-  out.status = solver::StatusName(result.result.status);
+  out.status = detail::plan_status(result.result.status);
   return result.route_original;
 }
 
 }  // namespace
 
+bool ReplanOptions::IsValid(std::string* error) const {
+  if (!std::isfinite(time_limit_s)) return invalid(error, "time_limit_s must be finite");
+  if (!(std::isfinite(max_time_limit_s) && max_time_limit_s > 0.0)) {
+    return invalid(error, "max_time_limit_s must be > 0");
+  }
+  if (solver_threads < 1) return invalid(error, "solver_threads must be >= 1");
+  if (!(std::isfinite(at_node_radius_m) && at_node_radius_m >= 0.0)) {
+    return invalid(error, "at_node_radius_m must be >= 0");
+  }
+  return true;
+}
+
 ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
                              const ReplanRequest& request, const ReplanOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (std::string why; !options.IsValid(&why))
+    throw std::invalid_argument("replan options: " + why);
   const std::size_t vehicle = vehicle_index(mission, request.vehicle);
   check_tasks(mission, request.completed, "/completed");
   check_tasks(mission, request.skipped, "/skipped");
@@ -175,7 +190,7 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   if (route.size() < 2) {
     // Not even the way home fits: go home anyway.
     route = {from.node, 0};
-    out.status = "infeasible";
+    out.status = protocol::SolveStatus::kInfeasible;
     out.return_home = true;
   }
   const detail::RouteLegs legs{g, &from.row};

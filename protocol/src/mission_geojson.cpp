@@ -78,6 +78,47 @@ struct ParsedFeature {
   std::string path;
 };
 
+// The home feature's properties: the rendezvous, so no task keys, and an id of "home" if any.
+void check_home_properties(ObjectReader& p, const JsonReader& properties,
+                           const std::optional<ParsedFeature>& home) {
+  if (home) {
+    throw_invalid(p.field_path("home"), "a second home feature (the first is " + home->path + ")");
+  }
+  for (const auto key : kTaskKeys) {
+    if (p.has(key)) {
+      throw_invalid(p.field_path(key), "the home feature is the rendezvous, not a task: remove \"" +
+                                           std::string(key) + "\"");
+    }
+  }
+  if (const auto id = p.optional("id"); id && id_string(*id) != "home") {
+    id->fail("the home feature's id, if given, must be \"home\"");
+  }
+  ignore_annotations(p, properties.json());
+  p.finish();
+}
+
+// A task feature: its id from properties.id or the feature id (equal when both are given).
+Task task_feature(ObjectReader& p, const JsonReader& properties,
+                  const std::optional<JsonReader>& feature_id, std::vector<std::string>& id_paths) {
+  Task task;
+  if (const auto id = p.optional("id")) {
+    task.id = id_string(*id);
+    id_paths.push_back(id->path());
+    if (feature_id && id_string(*feature_id) != task.id) {
+      feature_id->fail("differs from properties.id \"" + task.id + "\"");
+    }
+  } else if (feature_id) {
+    task.id = id_string(*feature_id);
+    id_paths.push_back(feature_id->path());
+  } else {
+    throw_missing(p.field_path("id"));
+  }
+  parse_task_details(p, task);
+  ignore_annotations(p, properties.json());
+  p.finish();
+  return task;
+}
+
 }  // namespace
 
 Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions& options) {
@@ -104,45 +145,12 @@ Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions&
     const auto feature_id = f.optional("id");
     f.ignore("bbox");
     f.finish();
-
     if (is_home) {
-      if (home) {
-        throw_invalid(p.field_path("home"),
-                      "a second home feature (the first is " + home->path + ")");
-      }
-      for (const auto key : kTaskKeys) {
-        if (p.has(key)) {
-          throw_invalid(p.field_path(key),
-                        "the home feature is the rendezvous, not a task: remove \"" +
-                            std::string(key) + "\"");
-        }
-      }
-      if (const auto id = p.optional("id"); id && id_string(*id) != "home") {
-        id->fail("the home feature's id, if given, must be \"home\"");
-      }
-      ignore_annotations(p, properties.json());
-      p.finish();
+      check_home_properties(p, properties, home);
       home = ParsedFeature{geo, feature.path()};
       continue;
     }
-
-    Task task;
-    if (const auto id = p.optional("id")) {
-      task.id = id_string(*id);
-      id_paths.push_back(id->path());
-      if (feature_id && id_string(*feature_id) != task.id) {
-        feature_id->fail("differs from properties.id \"" + task.id + "\"");
-      }
-    } else if (feature_id) {
-      task.id = id_string(*feature_id);
-      id_paths.push_back(feature_id->path());
-    } else {
-      throw_missing(p.field_path("id"));
-    }
-    parse_task_details(p, task);
-    ignore_annotations(p, properties.json());
-    p.finish();
-    m.tasks.push_back(std::move(task));
+    m.tasks.push_back(task_feature(p, properties, feature_id, id_paths));
     task_points.push_back(
         {geo, json_pointer_append(json_pointer_append(feature.path(), "geometry"), "coordinates")});
   }
@@ -158,12 +166,7 @@ Mission parse_geojson_mission(const JsonReader& root, const MissionParseOptions&
   for (std::size_t i = 0; i < m.tasks.size(); ++i) {
     m.tasks[i].position = make_position(task_points[i].geo, frame, task_points[i].path);
   }
-
-  m.vehicles = parse_vehicles(o.optional("vehicles"), o.field_path("vehicles"), frame, options);
-  if (const auto ordered = o.optional("ordered")) m.ordered = ordered->boolean();
-  if (const auto env = o.optional("environment")) m.environment = parse_environment(*env);
-  if (const auto planner = o.optional("planner")) m.planner = parse_planner(*planner);
-  o.finish();
+  parse_mission_settings(o, frame, options, m);
   return m;
 }
 

@@ -33,11 +33,7 @@ Mission parse_native_mission(const JsonReader& root, const MissionParseOptions& 
   }
   check_task_ids(m.tasks, id_paths);
 
-  m.vehicles = parse_vehicles(o.optional("vehicles"), o.field_path("vehicles"), frame, options);
-  if (const auto ordered = o.optional("ordered")) m.ordered = ordered->boolean();
-  if (const auto env = o.optional("environment")) m.environment = parse_environment(*env);
-  if (const auto planner = o.optional("planner")) m.planner = parse_planner(*planner);
-  o.finish();
+  parse_mission_settings(o, frame, options, m);
   return m;
 }
 

@@ -283,4 +283,13 @@ void check_version(const JsonReader& r) {
   }
 }
 
+void parse_mission_settings(ObjectReader& o, const LocalFrame& frame,
+                            const MissionParseOptions& options, Mission& m) {
+  m.vehicles = parse_vehicles(o.optional("vehicles"), o.field_path("vehicles"), frame, options);
+  if (const auto ordered = o.optional("ordered")) m.ordered = ordered->boolean();
+  if (const auto env = o.optional("environment")) m.environment = parse_environment(*env);
+  if (const auto planner = o.optional("planner")) m.planner = parse_planner(*planner);
+  o.finish();
+}
+
 }  // namespace waverley::protocol::detail

@@ -35,6 +35,9 @@ std::vector<Vehicle> parse_vehicles(const std::optional<JsonReader>& vehicles,
                                     const MissionParseOptions& options);
 Environment parse_environment(const JsonReader& r);
 PlannerOptions parse_planner(const JsonReader& r);
+// What both formats end with: vehicles, ordered, environment and planner, then finish().
+void parse_mission_settings(ObjectReader& o, const LocalFrame& frame,
+                            const MissionParseOptions& options, Mission& m);
 void check_version(const JsonReader& r);
 
 // The two document formats (see mission_io.hpp); parse_mission picks one by the "type" member.

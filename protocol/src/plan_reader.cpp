@@ -34,6 +34,12 @@ std::vector<std::string> strings(ObjectReader& o, std::string_view key) {
   return out;
 }
 
+SolveStatus solve_status(const JsonReader& r) {
+  const auto status = parse_solve_status(r.string());
+  if (!status) r.fail("expected one of \"optimal\", \"feasible\", \"time_limit\", \"infeasible\"");
+  return *status;
+}
+
 PlannedTask planned_task(const JsonReader& r) {
   ObjectReader o = r.object();
   PlannedTask t;
@@ -82,9 +88,10 @@ void read_supervisor(ObjectReader& v, SupervisorSettings& s) {
 }
 
 void read_replan(ObjectReader& v, VehiclePlan& p) {
+  if (auto r = v.optional("return_home")) p.return_home = r->boolean();
   p.replanned = v.has("replan_status");
   if (!p.replanned) return;
-  p.replan_status = v.string("replan_status");
+  p.replan_status = solve_status(v.required("replan_status"));
   p.completed = strings(v, "completed");
   p.skipped = strings(v, "skipped");
   if (auto energies = v.optional("task_energies_j")) {
@@ -96,7 +103,6 @@ void read_replan(ObjectReader& v, VehiclePlan& p) {
   if (auto r = v.optional("route_version")) {
     p.route_version = static_cast<int>(r->integer(0, 1'000'000'000));
   }
-  if (auto r = v.optional("return_home")) p.return_home = r->boolean();
 }
 
 }  // namespace
@@ -144,7 +150,7 @@ Plan parse_plan(const nlohmann::json& plan) {
   ObjectReader o = root.object();
   Plan p;
   p.mission = o.string("mission");
-  p.status = o.string("status");
+  p.status = solve_status(o.required("status"));
   p.method = o.string("method");
   p.reward = o.number("reward", Bound::non_negative());
   p.reward_available = o.number_or("reward_available", 0.0, Bound::non_negative());

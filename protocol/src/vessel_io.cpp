@@ -264,6 +264,13 @@ json to_json(const Pid& p) {
 
 }  // namespace
 
+json to_json(const PowerCurve& p) {
+  return {{"k_forward", p.k_forward},
+          {"k_reverse", p.k_reverse},
+          {"exponent", p.exponent},
+          {"dead_band_n", p.dead_band_n}};
+}
+
 const std::vector<std::string>& identifiable_parameters() {
   static const std::vector<std::string> names = {"x_udot", "y_vdot",      "n_rdot", "x_u",  "x_uu",
                                                  "y_v",    "y_vv",        "n_r",    "n_rr", "y_r",
@@ -346,11 +353,7 @@ json to_json(const Vessel& v) {
                          {"f_min_n", t.f_min_n},
                          {"f_max_n", t.f_max_n},
                          {"time_constant_s", t.time_constant_s},
-                         {"power",
-                          {{"k_forward", t.power.k_forward},
-                           {"k_reverse", t.power.k_reverse},
-                           {"exponent", t.power.exponent},
-                           {"dead_band_n", t.power.dead_band_n}}},
+                         {"power", to_json(t.power)},
                          {"command", command}});
   }
   const Control& c = v.control;

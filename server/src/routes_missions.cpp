@@ -1,6 +1,8 @@
 // Mission lifecycle endpoints: create, status (with ?wait), the plan, one vehicle's plan.
 #include "context.hpp"
 
+#include "waverley/protocol/plan.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -79,15 +81,10 @@ void add_mission_routes(ServerContext& ctx) {
               if (!ctx.authorize(req, res, &vehicle)) return;
               const auto plan = ctx.missions.latest_plan(id);
               if (!plan) throw Error(ErrorCode::kNotFound, "no plan for mission " + id);
-              const nlohmann::json full = nlohmann::json::parse(plan->json);
-              for (const auto& v : full["vehicles"]) {
-                if (v["id"] == vehicle) {
-                  send_json(res, 200,
-                            {{"mission", id},
-                             {"plan_version", plan->version},
-                             {"status", full["status"]},
-                             {"method", full["method"]},
-                             {"vehicle", v}});
+              const protocol::Plan full = protocol::parse_plan(nlohmann::json::parse(plan->json));
+              for (const protocol::VehiclePlan& v : full.vehicles) {
+                if (v.vehicle == vehicle) {
+                  send_json(res, 200, protocol::vehicle_plan_document(id, plan->version, full, v));
                   return;
                 }
               }

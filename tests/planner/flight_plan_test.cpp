@@ -57,6 +57,9 @@ TEST(FlightPlan, NumbersAreTheRouteFlownInEveryScenario) {
   EXPECT_LE(v.energy_p05_j, v.energy_mean_j);
   EXPECT_GE(v.energy_p95_j, v.energy_mean_j);
   EXPECT_GT(v.duration_mean_s, 0.0);
+  // The plan document read back is the plan written (protocol/plan.hpp), quantiles included.
+  const nlohmann::json written = to_json(plan);
+  EXPECT_EQ(to_json(protocol::parse_plan(written)), written);
 
   // Flying the plan's route again reproduces its figures (common random numbers).
   const flight::RouteEvaluation again = reflown(m, v);

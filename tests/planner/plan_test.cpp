@@ -79,6 +79,9 @@ TEST(PlanMission, TwoVehiclesShareTheTasks) {
   ASSERT_EQ(plan.vehicles.size(), 2u);
   EXPECT_FALSE(plan.vehicles[0].tasks.empty());
   EXPECT_FALSE(plan.vehicles[1].tasks.empty());
+  // The plan document read back is the plan written (protocol/plan.hpp).
+  const nlohmann::json written = to_json(plan);
+  EXPECT_EQ(to_json(protocol::parse_plan(written)), written);
 }
 
 TEST(PlanMission, OrderedMissionKeepsTheListedOrder) {

@@ -78,7 +78,7 @@ TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
   EXPECT_NEAR(out.budget_j, before.energy_mean_j - r.energy_consumed_j, 1e-9);
   EXPECT_EQ(out.plan.budget_j, out.budget_j);
   EXPECT_FALSE(out.return_home);
-  EXPECT_NE(out.status, "infeasible");
+  EXPECT_NE(out.status, protocol::SolveStatus::kInfeasible);
   EXPECT_TRUE(out.at_node.empty());
   EXPECT_EQ(out.row_samples, 600);  // max(scenarios, min(samples, 1000))
   const VehiclePlan& after = out.plan;
@@ -134,7 +134,7 @@ TEST(Replan, NoEnergyLeftMeansStraightHome) {
   r.energy_consumed_j = r.replan_basis_j + 1.0;
   const ReplanOutcome out = replan_vehicle(m, *planned.state, r);
   EXPECT_TRUE(out.return_home);
-  EXPECT_EQ(out.status, "infeasible");
+  EXPECT_EQ(out.status, protocol::SolveStatus::kInfeasible);
   EXPECT_EQ(out.budget_j, 0.0);
   EXPECT_TRUE(out.plan.tasks.empty());
   ASSERT_EQ(out.plan.legs.size(), 1u);
@@ -252,6 +252,70 @@ TEST(PlanJson, VehiclePartsCarryWhatTheSupervisorNeeds) {
   EXPECT_DOUBLE_EQ(v["home"]["lat"].get<double>(), m.home_geo.lat_deg);
   EXPECT_DOUBLE_EQ(v["home"]["x_m"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(v["replan_basis_j"].get<double>(), v["energy_mean_j"].get<double>());
+}
+
+}  // namespace
+}  // namespace waverley::planner
+
+namespace waverley::planner {
+namespace {
+
+// The one replan rule (server and in-process link): the report is checked against the plan in
+// force, other vehicles' tasks (routed or done) stay theirs, measured energies accumulate, and
+// the new version's plan has the vehicle's part replaced with the totals brought up to date.
+TEST(ApplyReplan, ReplacesThePartAndRefreshesThePlan) {
+  const protocol::Mission m = replan_test_mission(14, 30000.0, 2);
+  PlannedMission planned = plan_mission_with_state(m);
+  protocol::Plan plan = planned.plan;
+  ASSERT_EQ(plan.vehicles.size(), 2u);
+  const VehiclePlan& first = plan.vehicles[0];
+  ASSERT_GE(first.tasks.size(), 2u);
+  ASSERT_FALSE(plan.vehicles[1].tasks.empty());
+  plan.vehicles[1].completed = {"done-by-2"};  // as a replan of vehicle 2 would have recorded
+
+  const ReplanRequest base = after_first_task(m, first);
+  protocol::ReplanRequest report;
+  report.request_id = "r1";
+  report.plan_version = 1;
+  report.completed = base.completed;
+  report.task_energies_j = {{base.completed[0], 777.0}};
+  report.location_local = base.location_local;
+  report.energy_consumed_j = base.energy_consumed_j;
+  const PreparedReplan replan = prepare_replan(m, *planned.state, plan, 1, first.vehicle, report);
+  EXPECT_EQ(replan.vehicle, 0u);
+  for (const std::string& t : plan.vehicles[1].tasks) {
+    EXPECT_NE(std::find(replan.request.unavailable.begin(), replan.request.unavailable.end(), t),
+              replan.request.unavailable.end())
+        << t;
+  }
+  EXPECT_NE(
+      std::find(replan.request.unavailable.begin(), replan.request.unavailable.end(), "done-by-2"),
+      replan.request.unavailable.end());
+  EXPECT_DOUBLE_EQ(replan.request.replan_basis_j, first.replan_basis_j);
+
+  apply_replan(m, plan, replan, 2);
+  const VehiclePlan& now = plan.vehicles[0];
+  EXPECT_TRUE(now.replanned);
+  EXPECT_EQ(now.route_version, 2);
+  EXPECT_EQ(now.completed, report.completed);
+  EXPECT_EQ(now.task_energies_j.at(base.completed[0]), 777.0);
+  EXPECT_EQ(now.replan_status, replan.outcome.status);
+  EXPECT_DOUBLE_EQ(plan.reward, now.reward + plan.vehicles[1].reward);
+  for (const std::string& t : plan.unassigned) {
+    EXPECT_EQ(std::find(now.tasks.begin(), now.tasks.end(), t), now.tasks.end()) << t;
+    EXPECT_NE(t, base.completed[0]);
+  }
+
+  // The version the vehicle flew is now before its route changed: stale.
+  try {
+    prepare_replan(m, *planned.state, plan, 2, first.vehicle, report);
+    FAIL() << "a stale plan_version was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConflict);
+    EXPECT_EQ(e.field(), "/plan_version");
+  }
+  report.plan_version = 3;  // not issued yet
+  EXPECT_THROW(prepare_replan(m, *planned.state, plan, 2, first.vehicle, report), Error);
 }
 
 }  // namespace

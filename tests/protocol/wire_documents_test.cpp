@@ -183,14 +183,14 @@ VehiclePlan replanned_part() {
   v.completed = {"a"};
   v.task_energies_j = {{"a", 400.0}};
   v.route_version = 4;
-  v.replan_status = "optimal";
+  v.replan_status = SolveStatus::kOptimal;
   return v;
 }
 
 TEST(PlanDocument, ReaderIsTheWritersInverse) {
   Plan p;
   p.mission = "m";
-  p.status = "feasible";
+  p.status = SolveStatus::kFeasible;
   p.method = "top";
   p.vehicles = {replanned_part()};
   p.reward = 2.0;

@@ -99,13 +99,14 @@ struct ReplanOptions {
   // A location this close to home, the vehicle's start or a task it completed or skipped is
   // taken as that node (its matrix row is used, nothing is simulated).
   double at_node_radius_m = 0.5;
+  bool IsValid(std::string* error) const;
 };
 
 struct ReplanOutcome {
   VehiclePlan plan;  // legs from "location" (or the node it is at), budget_j = budget below
-  // The solver's status; "infeasible" when the energy left cannot even bring the vehicle
-  // home: the plan is then the leg straight home (a vehicle must always be told where to go).
-  std::string status;
+  // The solver's status; infeasible when the energy left cannot even bring the vehicle home: the
+  // plan is then the leg straight home (a vehicle must always be told where to go).
+  protocol::SolveStatus status = protocol::SolveStatus::kFeasible;
   bool return_home = false;
   double budget_j = 0.0;  // replan_basis_j - energy_consumed_j, at least 0
   std::string at_node;    // id of the node the location was taken as, or empty
@@ -117,7 +118,7 @@ struct ReplanOutcome {
 };
 
 // Throws waverley::Error (kInvalidField / kNotFound) on ids that are not mission tasks or an
-// unknown vehicle.
+// unknown vehicle, std::invalid_argument for invalid options.
 ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
                              const ReplanRequest& request, const ReplanOptions& options = {});
 

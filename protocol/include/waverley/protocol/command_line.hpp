@@ -2,11 +2,15 @@
 // project's version; `--help` and `--version` print to stdout and exit 0; a usage error (an
 // unknown option, a missing or out-of-range value) prints CLI11's message, which names the
 // option, on stderr and exits 2, the project's exit code for bad input (CLI11's own codes are
-// 105-109).
+// 105-109); what the program throws maps to an exit code the same way in each (run_guarded).
 #pragma once
+
+#include "waverley/protocol/error.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
+#include <iostream>
 #include <optional>
 #include <string>
 
@@ -30,6 +34,21 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
     return code == 0 ? 0 : kUsageExitCode;
   }
   return std::nullopt;
+}
+
+// Runs the program's work and maps what escapes it to the exit code, with the message on stderr
+// after `prefix`: waverley::Error is bad input (2; 1 for kInternal), anything else a fault (1).
+template <typename Body>
+int run_guarded(const std::string& prefix, Body&& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::cerr << prefix << e.what() << "\n";
+    return e.code() == ErrorCode::kInternal ? 1 : kUsageExitCode;
+  } catch (const std::exception& e) {
+    std::cerr << prefix << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace waverley

@@ -83,6 +83,8 @@ std::vector<std::string> vessel_preset_names();
 
 Vessel parse_vessel(const nlohmann::json& j, const std::string& path = "");
 nlohmann::json to_json(const Vessel& v);
+// A thruster's power block {k_forward, k_reverse, exponent, dead_band_n}, as in the vessel file.
+nlohmann::json to_json(const PowerCurve& p);
 
 struct MissionParseOptions {
   VesselResolver resolve_vessel;  // empty: default_vessel_resolver(".")

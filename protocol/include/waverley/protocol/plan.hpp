@@ -21,11 +21,23 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace waverley::protocol {
+
+// How a plan's routes were found, as the solver reports it.
+enum class SolveStatus {
+  kOptimal,     // proven best
+  kFeasible,    // within every budget, not proven best (or a mix of groups)
+  kTimeLimit,   // the search stopped at its time limit
+  kInfeasible,  // nothing fits (a replan then sends the vehicle home)
+};
+std::string_view status_name(SolveStatus status);  // "optimal", "feasible", "time_limit", ...
+std::optional<SolveStatus> parse_solve_status(std::string_view name);
 
 struct PlannedLeg {
   std::string from, to;
@@ -105,8 +117,8 @@ struct VehiclePlan {
   std::vector<std::string> completed, skipped;
   std::map<std::string, double> task_energies_j;
   int route_version = 0;
-  bool return_home = false;   // no task was affordable: the route is the leg home
-  std::string replan_status;  // the solver's status of the replan
+  bool return_home = false;  // no task was affordable: the route is the leg home
+  SolveStatus replan_status = SolveStatus::kFeasible;
 };
 
 struct PlanTimings {
@@ -117,7 +129,7 @@ struct PlanTimings {
 
 struct Plan {
   std::string mission;
-  std::string status;  // the solver's: optimal, feasible, time_limit, infeasible
+  SolveStatus status = SolveStatus::kFeasible;
   // How the routes were found: "top" (team orienteering on one shared matrix), "ordered" (the
   // mission's task order kept, tasks dropped to fit) or "sequential" (vehicles with different
   // vessels, each planned on its own matrix in turn).

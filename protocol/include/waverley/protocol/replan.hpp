@@ -13,6 +13,7 @@
 
 #include "waverley/protocol/geo.hpp"
 #include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/plan.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -48,10 +49,10 @@ struct ReplanSummary {
   double budget_j = 0.0;  // replan_basis_j - energy_consumed_j, at least 0
   double energy_consumed_j = 0.0;
   double replan_basis_j = 0.0;
-  std::string status;        // the solver's (infeasible: the route is the leg home)
-  bool return_home = false;  // no task affordable
-  std::string at_node;       // the node the location was taken as; empty: none (null)
-  int row_samples = 0;       // draws behind the legs from the location
+  SolveStatus status = SolveStatus::kFeasible;  // infeasible: the route is the leg home
+  bool return_home = false;                     // no task affordable
+  std::string at_node;  // the node the location was taken as; empty: none (null)
+  int row_samples = 0;  // draws behind the legs from the location
   double row_s = 0.0, solve_s = 0.0, time_limit_s = 0.0, total_s = 0.0;
 };
 nlohmann::json to_json(const ReplanSummary& summary);

@@ -54,7 +54,7 @@ struct TelemetrySample {
   double energy_j = 0.0;
   double power_w = 0.0;
   double survival_b = 0.0, survival_p = 0.0, survival_t = 0.0;
-  std::string mode;
+  std::string mode;                    // empty: left out
   std::string task;                    // empty: null (no current task)
   std::vector<nlohmann::json> events;  // events.hpp, at most kMaxEventsPerSample
 };
