@@ -141,8 +141,8 @@ nlohmann::json to_json(const TelemetrySample& s) {
   const auto survival = [](double p) {
     return std::isfinite(p) ? nlohmann::json(p) : nlohmann::json(nullptr);
   };
-  nlohmann::json j = {
-      {"t", s.t}, {"mode", s.mode}, {"energy_j", s.energy_j}, {"power_w", s.power_w}};
+  nlohmann::json j = {{"t", s.t}, {"energy_j", s.energy_j}, {"power_w", s.power_w}};
+  if (!s.mode.empty()) j["mode"] = s.mode;
   if (s.pose) {
     j["x"] = s.pose->x;
     j["y"] = s.pose->y;
