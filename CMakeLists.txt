@@ -13,6 +13,10 @@ option(WAVERLEY_WERROR "Treat compiler warnings as errors (CI turns this on)" OF
 option(WAVERLEY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WAVERLEY_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WAVERLEY_BUILD_BENCH "Build the benchmark programs" ON)
+# OFF: only what runs on the vehicle (protocol, core, the energy model without identification and
+# optimisation, the agent, the simulator and the agent program), and neither Ceres nor NLopt is
+# needed. The planner, solver, server, CLI and benchmarks are shoreside.
+option(WAVERLEY_BUILD_SHORESIDE "Build the shoreside libraries and programs (Ceres, NLopt)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -24,33 +28,38 @@ include(cmake/Warnings.cmake)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(Ceres REQUIRED)
-# Debian's Ceres target is the static libceres.a. Linked statically into a sanitizer build, its
-# code and ours share one copy of each out-of-line Eigen template, compiled both ways, and ASan
-# stops on a buffer one copy allocates and the other frees. The shared library keeps its own.
-if(WAVERLEY_SANITIZE)
-  get_target_property(waverley_ceres_static Ceres::ceres IMPORTED_LOCATION_RELEASE)
-  string(REGEX REPLACE "\\.a$" ".so" waverley_ceres_shared "${waverley_ceres_static}")
-  if(EXISTS "${waverley_ceres_shared}")
-    set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION_RELEASE
-                                                  "${waverley_ceres_shared}")
+if(WAVERLEY_BUILD_SHORESIDE)
+  find_package(Ceres REQUIRED)
+  # Debian's Ceres target is the static libceres.a. Linked statically into a sanitizer build, its
+  # code and ours share one copy of each out-of-line Eigen template, compiled both ways, and ASan
+  # stops on a buffer one copy allocates and the other frees. The shared library keeps its own.
+  if(WAVERLEY_SANITIZE)
+    get_target_property(waverley_ceres_static Ceres::ceres IMPORTED_LOCATION_RELEASE)
+    string(REGEX REPLACE "\\.a$" ".so" waverley_ceres_shared "${waverley_ceres_static}")
+    if(EXISTS "${waverley_ceres_shared}")
+      set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION_RELEASE
+                                                    "${waverley_ceres_shared}")
+    endif()
   endif()
+  find_package(NLopt REQUIRED)
 endif()
-find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 
+add_subdirectory(core)
 add_subdirectory(protocol)
 add_subdirectory(energy_model)
-add_subdirectory(solver)
-add_subdirectory(planner)
 add_subdirectory(vehicle_agent)
 add_subdirectory(simulation)
-add_subdirectory(flight_model)
-add_subdirectory(mission_sim)
-add_subdirectory(server)
-add_subdirectory(cli)
+if(WAVERLEY_BUILD_SHORESIDE)
+  add_subdirectory(solver)
+  add_subdirectory(planner)
+  add_subdirectory(flight_model)
+  add_subdirectory(mission_sim)
+  add_subdirectory(server)
+  add_subdirectory(cli)
+endif()
 
 if(WAVERLEY_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -59,6 +68,6 @@ if(WAVERLEY_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(WAVERLEY_BUILD_BENCH)
+if(WAVERLEY_BUILD_BENCH AND WAVERLEY_BUILD_SHORESIDE)
   add_subdirectory(bench)
 endif()

@@ -11,6 +11,7 @@
 // the planner did not know of.
 #include "bench_commands.hpp"
 #include "calibration_report.hpp"
+#include "waverley/core/threads.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/energy_model/scenario.hpp"
 #include "waverley/mission_sim/simulate.hpp"
@@ -24,7 +25,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 namespace waverley::bench {
 namespace {
@@ -177,9 +177,7 @@ nlohmann::json operations(const planner::VehiclePlan& plan,
 
 void run_calibration(const CalibrationArgs& a) {
   const WeatherCase cases[] = {{"forecast", 0.0, 0.0}, {"drift", 2.0, 45.0}};
-  const int threads = a.threads > 0
-                          ? a.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = core::resolve_threads(a.threads);
   nlohmann::json report = {{"flights", a.flights}, {"reward_flights", a.reward_flights}};
   nlohmann::json missions = nlohmann::json::array();
   for (const std::string& name : a.missions) {

@@ -6,20 +6,10 @@
 #include <limits>
 #include <sstream>
 
+#include "waverley/core/normal.hpp"
+
 namespace waverley::bench {
 namespace {
-
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
-
-// Inverse of the normal cdf by bisection: the bench calls it a few hundred times.
-double normal_quantile(double q) {
-  double lo = -10.0, hi = 10.0;
-  for (int k = 0; k < 80; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (normal_cdf(mid) < q ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 double median(std::vector<double> x) {
   if (x.empty()) return std::nan("");
@@ -48,7 +38,7 @@ Prediction::Prediction(double mean_j, double std_j, std::vector<double> scenario
 double Prediction::cdf(double x) const {
   if (!empirical()) {
     if (!(std_ > 0.0)) return x >= mean_ ? 1.0 : 0.0;
-    return normal_cdf((x - mean_) / std_);
+    return core::normal_cdf((x - mean_) / std_);
   }
   // Mid-rank: ties count half, so a measured value equal to every scenario gets 0.5.
   const auto lo = std::lower_bound(sorted_.begin(), sorted_.end(), x);
@@ -58,7 +48,7 @@ double Prediction::cdf(double x) const {
 }
 
 double Prediction::quantile(double q) const {
-  if (!empirical()) return mean_ + std_ * normal_quantile(q);
+  if (!empirical()) return mean_ + std_ * core::normal_quantile(q);
   // Type 7 (linear between order statistics), as the planner's own quantiles.
   const double h = q * static_cast<double>(sorted_.size() - 1);
   const auto i = static_cast<std::size_t>(std::floor(h));

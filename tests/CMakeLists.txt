@@ -42,24 +42,28 @@ function(waverley_test_suite name dir)
 endfunction()
 
 waverley_test_suite(protocol_tests protocol waverley_protocol)
-waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_identification
-                    waverley_optimisation)
-waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
-waverley_test_suite(planner_tests planner waverley_planner
-                    ONE_PROCESS PlanMission Replan FlightPlan)
-waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
-waverley_test_suite(server_tests server waverley_server
-                    ONE_PROCESS ServerReplan Commands Telemetry)
+waverley_test_suite(core_tests core waverley_core)
 waverley_test_suite(agent_tests agent waverley_agent)
-# The HTTP link against a real in-process server (the link itself links no server code).
-waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server)
-waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
-                    waverley_server)
 waverley_test_suite(simulation_tests simulation waverley_sim)
-waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
-# Identification from logs flown by the agent against the simulated plant.
-waverley_test_suite(identification_tests identification waverley_identification
-                    waverley_mission_sim ONE_PROCESS Recovery)
+# The rest need the shoreside libraries.
+if(WAVERLEY_BUILD_SHORESIDE)
+  waverley_test_suite(energy_model_tests energy_model waverley_energy waverley_identification
+                      waverley_optimisation)
+  waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
+  waverley_test_suite(planner_tests planner waverley_planner
+                      ONE_PROCESS PlanMission Replan FlightPlan)
+  waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
+  waverley_test_suite(server_tests server waverley_server
+                      ONE_PROCESS ServerReplan Commands Telemetry)
+  # The HTTP link against a real in-process server (the link itself links no server code).
+  waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server)
+  waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
+                      waverley_server)
+  waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
+  # Identification from logs flown by the agent against the simulated plant.
+  waverley_test_suite(identification_tests identification waverley_identification
+                      waverley_mission_sim ONE_PROCESS Recovery)
+endif()
 # The CLI tests and some server tests run the real binaries.
 if(TARGET cli_tests)
   # Every program's command-line conventions are checked on its binary (conventions_test.cpp).

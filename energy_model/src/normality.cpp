@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace waverley::energy {
+#include "waverley/core/normal.hpp"
 
-namespace {
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
-}  // namespace
+namespace waverley::energy {
 
 NormalityTest anderson_darling(std::vector<double>& x) {
   NormalityTest result;
@@ -25,8 +23,9 @@ NormalityTest anderson_darling(std::vector<double>& x) {
   double sum = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     // Clamp so that extreme tails (CDF rounding to 0 or 1) do not produce log(0).
-    const double lo = std::clamp(normal_cdf((x[i] - mean) / sd), 1e-300, 1.0 - 1e-16);
-    const double hi = std::clamp(normal_cdf((x[count - 1 - i] - mean) / sd), 1e-300, 1.0 - 1e-16);
+    const double lo = std::clamp(core::normal_cdf((x[i] - mean) / sd), 1e-300, 1.0 - 1e-16);
+    const double hi =
+        std::clamp(core::normal_cdf((x[count - 1 - i] - mean) / sd), 1e-300, 1.0 - 1e-16);
     sum += (2.0 * static_cast<double>(i) + 1.0) * (std::log(lo) + std::log1p(-hi));
   }
   const double a2 = -n - sum / n;

@@ -2,6 +2,7 @@
 
 #include "heading_power_table.hpp"
 
+#include "waverley/core/threads.hpp"
 #include "waverley/energy_model/leg_energy.hpp"
 #include "waverley/energy_model/normality.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
@@ -222,9 +223,7 @@ ScenarioMatrix ScenarioMatrixBuilder::build(const std::vector<MatrixNode>& nodes
 
   ScenarioMatrix matrix(nodes, options.samples, options.scenarios);
   const int n = matrix.size();
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, n));
+  const int threads = std::clamp(core::resolve_threads(options.threads), 1, std::max(1, n));
   const auto size = static_cast<std::size_t>(n);
   std::vector<Trajectory> trajectories(size * size);
   parallel_for(size, threads, [&](std::size_t i) {

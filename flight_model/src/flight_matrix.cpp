@@ -1,5 +1,6 @@
 #include "waverley/flight_model/flight_matrix.hpp"
 
+#include "waverley/core/threads.hpp"
 #include "waverley/energy_model/leg_energy.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/energy_model/scenario.hpp"
@@ -8,7 +9,6 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 namespace waverley::flight {
 namespace {
@@ -35,10 +35,6 @@ double arrival_turn_j(std::vector<double> arrivals, double q) {
 constexpr double kApproachM = 25.0;
 constexpr double kLegM = 25.0;
 constexpr int kHeadings = 4;  // absolute headings the tables average over (wind and current)
-
-int resolve_threads(int threads) {
-  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 Eigen::Vector2d at(protocol::LocalPoint p) { return {p.east_m, p.north_m}; }
 Eigen::Vector2d unit(double psi) { return {std::cos(psi), std::sin(psi)}; }
@@ -99,7 +95,7 @@ TurnCosts::TurnCosts(const protocol::Vessel& vessel, const protocol::Environment
     }
   }
   std::vector<double> extra(cases.size(), 0.0);
-  energy::parallel_for(cases.size(), resolve_threads(threads), [&](std::size_t k) {
+  energy::parallel_for(cases.size(), core::resolve_threads(threads), [&](std::size_t k) {
     const Case& c = cases[k];
     const double psi_in = 2.0 * kPi * c.heading / kHeadings;
     const double theta = c.side * kPi * c.angle / (kAngles - 1);
@@ -174,7 +170,7 @@ energy::ScenarioMatrix build_flight_matrix(
     throw std::invalid_argument("build_flight_matrix: the base matrix is paper mode");
   }
   const protocol::Vessel flown = at_speed(vessel, paper.speed_mps);
-  const int threads = resolve_threads(options.threads);
+  const int threads = core::resolve_threads(options.threads);
   const FlightOptions flight = with_navigation(options.flight, flown);
   energy::ScenarioMatrix m =
       energy::build_scenario_matrix(nodes, vessel, environment, paper, matrix, progress);

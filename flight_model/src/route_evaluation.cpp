@@ -1,5 +1,6 @@
 #include "waverley/flight_model/route_evaluation.hpp"
 
+#include "waverley/core/threads.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/protocol/invalid.hpp"
 
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <thread>
 
 namespace waverley::flight {
 namespace {
@@ -40,9 +40,7 @@ RouteEvaluation evaluate_route(const protocol::Vessel& vessel,
   out.leg_j.assign(stops.size(), std::vector<double>(static_cast<std::size_t>(ns), kNaN));
   out.route_j.assign(static_cast<std::size_t>(ns), kNaN);
   out.duration_s.assign(static_cast<std::size_t>(ns), kNaN);
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = core::resolve_threads(options.threads);
   energy::parallel_for(static_cast<std::size_t>(ns), threads, [&](std::size_t s) {
     FlightOptions f = flight;
     f.navigation_seed = options.seed;

@@ -32,17 +32,7 @@ bool FlightOptions::IsValid(std::string* why) const {
   return true;
 }
 
-const char* to_string(FlightStatus status) {
-  switch (status) {
-    case FlightStatus::kCompleted:
-      return "completed";
-    case FlightStatus::kLegTimedOut:
-      return "leg_timed_out";
-    case FlightStatus::kBatteryDepleted:
-      return "battery_depleted";
-  }
-  return "unknown";
-}
+const char* to_string(FlightStatus status) { return core::name_of(status).data(); }
 
 double FlightResult::energy_j() const {
   double sum = 0.0;

@@ -8,16 +8,19 @@
 
 namespace waverley::solver::internal {
 
+// Restarts draw uniformly from the pool, so a small pool keeps them near the best solutions
+// found (docs/solver.md: 10 best distinct solutions).
+inline constexpr int kElitePoolSize = 10;
+
 class ElitePool {
  public:
-  explicit ElitePool(int capacity = 10) : capacity_(capacity) {}
+  explicit ElitePool(int capacity = kElitePoolSize) : capacity_(capacity) {}
 
   // Keeps t when it is not a duplicate (same visited set and reward) and beats the worst kept.
   bool Offer(const Tour& t) {
     const std::uint64_t f = t.Fingerprint();
     for (const auto& e : tours_) {
-      if (e.Fingerprint() == f && !RewardGreater(e.reward, t.reward) &&
-          !RewardGreater(t.reward, e.reward)) {
+      if (e.Fingerprint() == f && RewardEqual(e.reward, t.reward)) {
         if (t.BetterThan(e)) break;  // same set, cheaper order: replace below
         return false;
       }

@@ -75,99 +75,117 @@ std::vector<double> HeldKarp(const Model& m, int start, int end, double limit,
   return route;
 }
 
-}  // namespace
+// The DP's value of a set of customers T: the best (reward, cost) of the vehicles so far on
+// customers within T.
+struct Value {
+  double reward = 0.0;
+  double cost = 0.0;
+};
 
-Tour ExactTour(const Model& model) {
-  const auto& cust = model.customers();
-  const int k = static_cast<int>(cust.size());
-  if (k > 20) throw std::invalid_argument("exact solver: too many customers");
-  const size_t full = size_t{1} << k;
-  const int m = model.num_vehicles();
+// Costs in the DP are sums over the same legs in the same order, so a tiny absolute slack
+// suffices to keep exact ties (identical vehicles) from flipping.
+constexpr double kExactCostTol = 1e-12;
+
+bool Better(const Value& a, const Value& b) {
+  return BetterRewardThenCost(a.reward, a.cost, b.reward, b.cost, kExactCostTol);
+}
+
+// Reward of every subset of `cust` (bit b: cust[b]).
+std::vector<double> SubsetRewards(const Model& model, const std::vector<int>& cust) {
+  const std::size_t full = std::size_t{1} << cust.size();
   std::vector<double> reward(full, 0.0);
-  for (size_t s = 1; s < full; ++s) {
+  for (std::size_t s = 1; s < full; ++s) {
     const int low = __builtin_ctzll(s);
     reward[s] = reward[s & (s - 1)] + model.Reward(cust[low]);
   }
-  // Per vehicle: cheapest cost of exactly each subset (kInf infeasible); identical vehicles share.
-  std::map<std::tuple<int, int, double>, std::vector<double>> cache;
-  std::vector<const std::vector<double>*> cost_of(m, nullptr);
-  static const std::vector<double> kNone;
-  for (int v = 0; v < m; ++v) {
+  return reward;
+}
+
+// Per vehicle: the cheapest cost of exactly each subset (kInf when infeasible), nullptr for an
+// unusable vehicle. Vehicles with the same start, end and limit share one table in `cache`.
+using CostCache = std::map<std::tuple<int, int, double>, std::vector<double>>;
+std::vector<const std::vector<double>*> SubsetCosts(const Model& model,
+                                                    const std::vector<int>& cust,
+                                                    CostCache* cache) {
+  std::vector<const std::vector<double>*> cost_of(model.num_vehicles(), nullptr);
+  for (int v = 0; v < model.num_vehicles(); ++v) {
     const auto& mv = model.vehicle(v);
     if (!mv.usable) continue;
     auto key = std::make_tuple(mv.start, mv.end, mv.limit);
-    auto it = cache.find(key);
-    if (it == cache.end()) {
-      it = cache.emplace(key, HeldKarp(model, mv.start, mv.end, mv.limit, cust, nullptr)).first;
+    auto it = cache->find(key);
+    if (it == cache->end()) {
+      it = cache->emplace(key, HeldKarp(model, mv.start, mv.end, mv.limit, cust, nullptr)).first;
     }
     cost_of[v] = &it->second;
   }
-  // value(T): best (reward, -cost) of vehicles 0..v on customers within T. Objective as a pair
-  // compared lexicographically with the reward tolerance.
-  struct Value {
-    double reward = 0.0;
-    double cost = 0.0;
-  };
-  auto better = [](const Value& a, const Value& b) {
-    if (RewardGreater(a.reward, b.reward)) return true;
-    if (RewardGreater(b.reward, a.reward)) return false;
-    return a.cost < b.cost - 1e-12;
-  };
-  std::vector<Value> prev(full), cur(full);
-  std::vector<std::vector<std::uint32_t>> choice(m, std::vector<std::uint32_t>());
-  // Vehicle 0 via a subset-max sweep; the others by submask enumeration (3^k).
-  for (int v = 0; v < m; ++v) {
-    const bool last = v == m - 1;
-    auto& ch = choice[v];
-    ch.assign(full, 0);
-    const std::vector<double>* costs = cost_of[v];
-    if (v == 0) {
-      for (size_t s = 0; s < full; ++s) {
-        if (costs != nullptr && (*costs)[s] != kInf) {
-          cur[s] = {reward[s], (*costs)[s]};
-          ch[s] = static_cast<std::uint32_t>(s);
-        } else {
-          cur[s] = {0.0, costs != nullptr && (*costs)[0] != kInf ? (*costs)[0] : 0.0};
-          ch[s] = 0;
-        }
-      }
-      for (int b = 0; b < k; ++b) {
-        for (size_t s = 0; s < full; ++s) {
-          if (!(s & (size_t{1} << b))) continue;
-          const size_t t = s ^ (size_t{1} << b);
-          if (better(cur[t], cur[s])) {
-            cur[s] = cur[t];
-            ch[s] = ch[t];
-          }
-        }
-      }
+  return cost_of;
+}
+
+// Cost of the vehicle's empty route (0 for an unusable vehicle, which stays home).
+double EmptyCost(const std::vector<double>* costs) {
+  return costs != nullptr && (*costs)[0] != kInf ? (*costs)[0] : 0.0;
+}
+
+// The first vehicle: value(T) = best over subsets S of T of its route on exactly S, by a
+// subset-max sweep over the bits (k 2^k instead of 3^k).
+void FirstVehicle(const std::vector<double>* costs, const std::vector<double>& reward, int k,
+                  std::vector<Value>* cur, std::vector<std::uint32_t>* choice) {
+  const std::size_t full = reward.size();
+  for (std::size_t s = 0; s < full; ++s) {
+    if (costs != nullptr && (*costs)[s] != kInf) {
+      (*cur)[s] = {reward[s], (*costs)[s]};
+      (*choice)[s] = static_cast<std::uint32_t>(s);
     } else {
-      std::swap(prev, cur);
-      const size_t from = last ? full - 1 : 0;
-      for (size_t t = from; t < full; ++t) {
-        const double empty_cost = costs != nullptr && (*costs)[0] != kInf ? (*costs)[0] : 0.0;
-        Value best{prev[t].reward, prev[t].cost + empty_cost};
-        std::uint32_t arg = 0;
-        if (costs != nullptr) {
-          for (size_t s = t; s != 0; s = (s - 1) & t) {
-            const double c = (*costs)[s];
-            if (c == kInf) continue;
-            const Value& rest = prev[t & ~s];
-            Value val{reward[s] + rest.reward, c + rest.cost};
-            if (better(val, best)) {
-              best = val;
-              arg = static_cast<std::uint32_t>(s);
-            }
-          }
-        }
-        cur[t] = best;
-        ch[t] = arg;
+      (*cur)[s] = {0.0, EmptyCost(costs)};
+      (*choice)[s] = 0;
+    }
+  }
+  for (int b = 0; b < k; ++b) {
+    for (std::size_t s = 0; s < full; ++s) {
+      if (!(s & (std::size_t{1} << b))) continue;
+      const std::size_t t = s ^ (std::size_t{1} << b);
+      if (Better((*cur)[t], (*cur)[s])) {
+        (*cur)[s] = (*cur)[t];
+        (*choice)[s] = (*choice)[t];
       }
     }
   }
-  // Walk back from the full set.
-  std::vector<size_t> subset(m, 0);
-  size_t rest = full - 1;
+}
+
+// A further vehicle: value(T) = best over submasks S of T of its route on S plus the previous
+// vehicles' value on T \ S (3^k). The last vehicle needs T = all customers only.
+void NextVehicle(const std::vector<double>* costs, const std::vector<double>& reward, bool last,
+                 const std::vector<Value>& prev, std::vector<Value>* cur,
+                 std::vector<std::uint32_t>* choice) {
+  const std::size_t full = reward.size();
+  for (std::size_t t = last ? full - 1 : 0; t < full; ++t) {
+    Value best{prev[t].reward, prev[t].cost + EmptyCost(costs)};
+    std::uint32_t arg = 0;
+    if (costs != nullptr) {
+      for (std::size_t s = t; s != 0; s = (s - 1) & t) {
+        const double c = (*costs)[s];
+        if (c == kInf) continue;
+        const Value& rest = prev[t & ~s];
+        const Value val{reward[s] + rest.reward, c + rest.cost};
+        if (Better(val, best)) {
+          best = val;
+          arg = static_cast<std::uint32_t>(s);
+        }
+      }
+    }
+    (*cur)[t] = best;
+    (*choice)[t] = arg;
+  }
+}
+
+// Walks the choices back from the full set and orders each vehicle's subset by Held-Karp.
+Tour BuildTour(const Model& model, const std::vector<int>& cust,
+               const std::vector<std::vector<std::uint32_t>>& choice,
+               const std::vector<const std::vector<double>*>& cost_of) {
+  const int m = model.num_vehicles();
+  const int k = static_cast<int>(cust.size());
+  std::vector<std::size_t> subset(m, 0);
+  std::size_t rest = (std::size_t{1} << k) - 1;
   for (int v = m - 1; v >= 0; --v) {
     subset[v] = choice[v][rest];
     rest &= ~subset[v];
@@ -177,7 +195,7 @@ Tour ExactTour(const Model& model) {
     if (subset[v] == 0 || cost_of[v] == nullptr) continue;
     std::vector<int> nodes;
     for (int b = 0; b < k; ++b) {
-      if (subset[v] & (size_t{1} << b)) nodes.push_back(cust[b]);
+      if (subset[v] & (std::size_t{1} << b)) nodes.push_back(cust[b]);
     }
     std::vector<int> order;
     const auto& mv = model.vehicle(v);
@@ -185,6 +203,30 @@ Tour ExactTour(const Model& model) {
     t.SetRoute(model, v, std::move(order));
   }
   return t;
+}
+
+}  // namespace
+
+Tour ExactTour(const Model& model) {
+  const auto& cust = model.customers();
+  const int k = static_cast<int>(cust.size());
+  if (k > kMaxExactCustomers) throw std::invalid_argument("exact solver: too many customers");
+  const std::size_t full = std::size_t{1} << k;
+  const int m = model.num_vehicles();
+  const std::vector<double> reward = SubsetRewards(model, cust);
+  CostCache cache;
+  const auto cost_of = SubsetCosts(model, cust, &cache);
+  std::vector<Value> prev(full), cur(full);
+  std::vector<std::vector<std::uint32_t>> choice(m, std::vector<std::uint32_t>(full, 0));
+  for (int v = 0; v < m; ++v) {
+    if (v == 0) {
+      FirstVehicle(cost_of[v], reward, k, &cur, &choice[v]);
+    } else {
+      std::swap(prev, cur);
+      NextVehicle(cost_of[v], reward, v == m - 1, prev, &cur, &choice[v]);
+    }
+  }
+  return BuildTour(model, cust, choice, cost_of);
 }
 
 }  // namespace waverley::solver::internal

@@ -6,8 +6,11 @@
 
 namespace waverley::solver::internal {
 
+// The DP's memory is 2^k * k doubles for k customers: 20 is 160 MB, the most we allow.
+inline constexpr int kMaxExactCustomers = 20;
+
 // Optimal tour: most reward, then least total cost among the subsets chosen. Requires
-// model.customers().size() <= 20 (memory 2^k * k doubles).
+// model.customers().size() <= kMaxExactCustomers.
 Tour ExactTour(const Model& model);
 
 }  // namespace waverley::solver::internal

@@ -33,6 +33,9 @@ class Model {
 
   double Cost(int i, int j) const { return cost_[static_cast<size_t>(i) * n_ + j]; }
   const double* Row(int i) const { return cost_.data() + static_cast<size_t>(i) * n_; }
+  // Cost added by visiting x between p and n (or saved by leaving it out): the one formula of
+  // insertion and removal deltas.
+  double Detour(int p, int x, int n) const { return Cost(p, x) + Cost(x, n) - Cost(p, n); }
   int num_nodes() const { return n_; }
   double Reward(int i) const { return reward_[i]; }
   const std::vector<ModelVehicle>& vehicles() const { return vehicles_; }

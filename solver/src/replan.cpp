@@ -12,6 +12,12 @@
 namespace waverley::solver {
 namespace {
 
+// A replan's automatic stagnation stop: max(kMinReplanStagnation, kReplanStagnationPerNode *
+// nodes) iterations. Far below the initial planning's (solve.cpp), since the search starts from
+// the previous plan's remaining route.
+constexpr std::int64_t kMinReplanStagnation = 100;
+constexpr std::int64_t kReplanStagnationPerNode = 10;
+
 [[noreturn]] void Fail(const std::string& message) { throw std::invalid_argument(message); }
 
 void CheckNodes(const std::vector<int>& nodes, int n, const char* field) {
@@ -56,9 +62,11 @@ bool ReplanRequest::IsValid(int num_nodes, int num_vehicles, std::string* error)
   return true;
 }
 
-ReplanProblem BuildReplanProblem(const Problem& previous,
-                                 const std::vector<std::vector<int>>& previous_routes,
-                                 const ReplanRequest& request) {
+namespace {
+
+void CheckReplanInputs(const Problem& previous,
+                       const std::vector<std::vector<int>>& previous_routes,
+                       const ReplanRequest& request) {
   std::string why;
   if (!previous.IsValid(&why)) Fail("previous problem: " + why);
   const int n = previous.num_nodes;
@@ -68,12 +76,14 @@ ReplanProblem BuildReplanProblem(const Problem& previous,
     Fail("previous_routes: expected one route per vehicle");
   }
   for (const auto& r : previous_routes) CheckNodes(r, n, "previous_routes");
-  const auto& spec = previous.vehicles[static_cast<size_t>(request.vehicle)];
-  const auto& route = previous_routes[static_cast<size_t>(request.vehicle)];
-  const ScenarioMatrix* sc = previous.scenarios.get();
+}
 
-  // Which previous nodes stay as tasks.
-  std::vector<char> keep(static_cast<size_t>(n), 1);
+// Which previous nodes stay as tasks: not a start or end, not completed or skipped, not the
+// location, and (by default) not another vehicle's.
+std::vector<char> KeptTasks(const Problem& previous,
+                            const std::vector<std::vector<int>>& previous_routes,
+                            const ReplanRequest& request) {
+  std::vector<char> keep(static_cast<std::size_t>(previous.num_nodes), 1);
   for (const auto& v : previous.vehicles) {
     keep[v.start] = 0;
     keep[v.end] = 0;
@@ -81,46 +91,57 @@ ReplanProblem BuildReplanProblem(const Problem& previous,
   for (int i : request.completed) keep[i] = 0;
   for (int i : request.skipped) keep[i] = 0;
   if (request.exclude_other_vehicles_tasks) {
-    for (int v = 0; v < nv; ++v) {
+    for (int v = 0; v < static_cast<int>(previous_routes.size()); ++v) {
       if (v == request.vehicle) continue;
       for (int i : previous_routes[v]) keep[i] = 0;
     }
   }
   if (request.location_node >= 0) keep[request.location_node] = 0;
+  return keep;
+}
 
-  ReplanProblem out;
-  auto& to = out.to_original;
-  const bool new_location = request.location_node < 0;
-  const int end = spec.end;
-  to.push_back(new_location ? ReplanProblem::kLocation : request.location_node);
-  const bool at_end = !new_location && request.location_node == end;
+// The reduced problem's nodes as previous indices: the location (kLocation when new), the end
+// unless the vehicle stands on it, then the kept tasks.
+std::vector<int> ReducedNodes(const std::vector<char>& keep, const ReplanRequest& request, int end,
+                              bool at_end) {
+  std::vector<int> to;
+  to.push_back(request.location_node < 0 ? ReplanProblem::kLocation : request.location_node);
   if (!at_end) to.push_back(end);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < static_cast<int>(keep.size()); ++i) {
     if (keep[i]) to.push_back(i);
   }
+  return to;
+}
+
+// Costs and rewards of the reduced problem. Legs into a new location are never used since it is
+// only a start; they mirror the outgoing ones to keep the matrix valid.
+void ReducedCosts(const Problem& previous, const ReplanRequest& request, const std::vector<int>& to,
+                  bool at_end, Problem* p) {
   const int m = static_cast<int>(to.size());
-  Problem& p = out.problem;
-  p.num_nodes = m;
-  p.cost.assign(static_cast<size_t>(m) * m, 0.0);
-  p.rewards.assign(static_cast<size_t>(m), 0.0);
-  // Cost of a previous leg, with the new location as a node of its own (legs into it are never
-  // used since it is only a start; they mirror the outgoing ones to keep the matrix valid).
+  p->num_nodes = m;
+  p->cost.assign(static_cast<std::size_t>(m) * m, 0.0);
+  p->rewards.assign(static_cast<std::size_t>(m), 0.0);
   auto leg = [&](int a, int b) {
     if (a == ReplanProblem::kLocation) return request.location_cost[b];
     if (b == ReplanProblem::kLocation) return request.location_cost[a];
     return previous.Cost(a, b);
   };
   for (int a = 0; a < m; ++a) {
-    if (to[a] >= 0 && a > 0 && (at_end || a > 1)) p.rewards[a] = previous.rewards[to[a]];
+    if (to[a] >= 0 && a > 0 && (at_end || a > 1)) p->rewards[a] = previous.rewards[to[a]];
     for (int b = 0; b < m; ++b) {
-      if (a != b) p.cost[static_cast<size_t>(a) * m + b] = leg(to[a], to[b]);
+      if (a != b) p->cost[static_cast<std::size_t>(a) * m + b] = leg(to[a], to[b]);
     }
   }
-  // Budget: what the plan expected minus what was used (paper), or battery minus reserve.
+}
+
+// Budget: what the plan expected minus what was used (paper), or battery minus reserve; >= 0.
+double ReplanBudgetOf(const Problem& previous, const std::vector<int>& route,
+                      const ReplanRequest& request) {
+  const ScenarioMatrix* sc = previous.scenarios.get();
   double budget = 0.0;
   if (request.budget_mode == ReplanBudget::kPlanMeanMinusConsumed) {
     double plan_mean = 0.0;
-    for (size_t k = 1; k < route.size(); ++k) {
+    for (std::size_t k = 1; k < route.size(); ++k) {
       plan_mean +=
           sc != nullptr ? sc->Mean(route[k - 1], route[k]) : previous.Cost(route[k - 1], route[k]);
     }
@@ -128,62 +149,111 @@ ReplanProblem BuildReplanProblem(const Problem& previous,
   } else {
     budget = request.battery_capacity - request.energy_consumed - request.reserve;
   }
-  out.budget = std::max(0.0, budget);
+  return std::max(0.0, budget);
+}
+
+// The reduced scenario matrix's storage: samples [a][b][s] with given moments.
+struct ReducedSamples {
+  std::vector<float> samples;
+  std::vector<double> mean, sd;
+};
+
+// Leg a -> b of the reduced matrix where one end is the new location and `j` the previous node
+// at the other end: the request's samples when given, else the cost taken as certain.
+void LocationLeg(const ReplanRequest& request, int ns, bool have_samples, int j, std::size_t ab,
+                 ReducedSamples* out) {
+  float* dst = out->samples.data() + ab * ns;
+  if (have_samples) {
+    const float* src = request.location_samples.data() + static_cast<std::size_t>(j) * ns;
+    std::copy(src, src + ns, dst);
+    double s = 0.0, ss = 0.0;
+    for (int k = 0; k < ns; ++k) s += src[k];
+    const double mu = s / ns;
+    for (int k = 0; k < ns; ++k) ss += (src[k] - mu) * (src[k] - mu);
+    out->mean[ab] = mu;
+    out->sd[ab] = ns > 1 ? std::sqrt(ss / (ns - 1)) : 0.0;
+  } else {
+    std::fill(dst, dst + ns, static_cast<float>(request.location_cost[j]));
+    out->mean[ab] = request.location_cost[j];
+  }
+}
+
+// The previous scenario matrix reduced to the nodes `to` (legs from a new location from the
+// request's samples, else certain).
+std::shared_ptr<ScenarioMatrix> ReducedScenarios(const ScenarioMatrix& sc, int previous_nodes,
+                                                 const ReplanRequest& request,
+                                                 const std::vector<int>& to) {
+  const int m = static_cast<int>(to.size());
+  const int ns = sc.num_scenarios();
+  const bool new_location = request.location_node < 0;
+  const bool have_samples = new_location && request.location_samples.size() ==
+                                                static_cast<std::size_t>(previous_nodes) * ns;
+  if (new_location && !request.location_samples.empty() && !have_samples) {
+    Fail("location_samples: expected num_nodes * num_scenarios floats");
+  }
+  ReducedSamples r;
+  r.samples.assign(static_cast<std::size_t>(m) * m * ns, 0.0f);
+  r.mean.assign(static_cast<std::size_t>(m) * m, 0.0);
+  r.sd.assign(r.mean.size(), 0.0);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      if (a == b) continue;
+      const std::size_t ab = static_cast<std::size_t>(a) * m + b;
+      const int oa = to[a], ob = to[b];
+      if (oa >= 0 && ob >= 0) {
+        std::copy(sc.Leg(oa, ob), sc.Leg(oa, ob) + ns, r.samples.data() + ab * ns);
+        r.mean[ab] = sc.Mean(oa, ob);
+        r.sd[ab] = sc.StdDev(oa, ob);
+      } else {
+        LocationLeg(request, ns, have_samples, oa >= 0 ? oa : ob, ab, &r);
+      }
+    }
+  }
+  auto reduced = std::make_shared<ScenarioMatrix>(m, ns, std::move(r.samples));
+  reduced->SetMoments(std::move(r.mean), std::move(r.sd));
+  return reduced;
+}
+
+// Warm start: the remaining planned tasks, in the planned order, as reduced indices.
+std::vector<int> WarmStart(const std::vector<int>& route, const std::vector<int>& to, int n,
+                           bool at_end) {
+  std::vector<int> reduced_of(static_cast<std::size_t>(n), -1);
+  for (int a = 0; a < static_cast<int>(to.size()); ++a) {
+    if (to[a] >= 0 && (a >= 2 || (at_end && a >= 1))) reduced_of[to[a]] = a;
+  }
+  std::vector<int> warm;
+  for (std::size_t k = 1; k + 1 < route.size(); ++k) {
+    if (reduced_of[route[k]] >= 0) warm.push_back(reduced_of[route[k]]);
+  }
+  return warm;
+}
+
+}  // namespace
+
+ReplanProblem BuildReplanProblem(const Problem& previous,
+                                 const std::vector<std::vector<int>>& previous_routes,
+                                 const ReplanRequest& request) {
+  CheckReplanInputs(previous, previous_routes, request);
+  const auto& spec = previous.vehicles[static_cast<std::size_t>(request.vehicle)];
+  const auto& route = previous_routes[static_cast<std::size_t>(request.vehicle)];
+  const bool at_end = request.location_node >= 0 && request.location_node == spec.end;
+
+  ReplanProblem out;
+  out.to_original =
+      ReducedNodes(KeptTasks(previous, previous_routes, request), request, spec.end, at_end);
+  Problem& p = out.problem;
+  ReducedCosts(previous, request, out.to_original, at_end, &p);
+  out.budget = ReplanBudgetOf(previous, route, request);
   VehicleSpec vs;
   vs.budget = out.budget;
   vs.start = 0;
   vs.end = at_end ? 0 : 1;
   p.vehicles.push_back(vs);
-
-  if (sc != nullptr) {
-    const int ns = sc->num_scenarios();
-    const bool have_samples =
-        new_location && request.location_samples.size() == static_cast<size_t>(n) * ns;
-    if (new_location && !request.location_samples.empty() && !have_samples) {
-      Fail("location_samples: expected num_nodes * num_scenarios floats");
-    }
-    std::vector<float> samples(static_cast<size_t>(m) * m * ns, 0.0f);
-    std::vector<double> mean(static_cast<size_t>(m) * m, 0.0), sd(mean.size(), 0.0);
-    for (int a = 0; a < m; ++a) {
-      for (int b = 0; b < m; ++b) {
-        if (a == b) continue;
-        const size_t ab = static_cast<size_t>(a) * m + b;
-        float* dst = samples.data() + ab * ns;
-        const int oa = to[a], ob = to[b];
-        if (oa >= 0 && ob >= 0) {
-          std::copy(sc->Leg(oa, ob), sc->Leg(oa, ob) + ns, dst);
-          mean[ab] = sc->Mean(oa, ob);
-          sd[ab] = sc->StdDev(oa, ob);
-        } else {
-          const int j = oa >= 0 ? oa : ob;  // the previous node at the other end
-          if (have_samples) {
-            const float* src = request.location_samples.data() + static_cast<size_t>(j) * ns;
-            std::copy(src, src + ns, dst);
-            double s = 0.0, ss = 0.0;
-            for (int k = 0; k < ns; ++k) s += src[k];
-            const double mu = s / ns;
-            for (int k = 0; k < ns; ++k) ss += (src[k] - mu) * (src[k] - mu);
-            mean[ab] = mu;
-            sd[ab] = ns > 1 ? std::sqrt(ss / (ns - 1)) : 0.0;
-          } else {
-            std::fill(dst, dst + ns, static_cast<float>(request.location_cost[j]));
-            mean[ab] = request.location_cost[j];
-          }
-        }
-      }
-    }
-    auto reduced = std::make_shared<ScenarioMatrix>(m, ns, std::move(samples));
-    reduced->SetMoments(std::move(mean), std::move(sd));
-    p.scenarios = std::move(reduced);
+  if (previous.scenarios != nullptr) {
+    p.scenarios =
+        ReducedScenarios(*previous.scenarios, previous.num_nodes, request, out.to_original);
   }
-  // Warm start: the remaining planned tasks, in the planned order.
-  std::vector<int> reduced_of(static_cast<size_t>(n), -1);
-  for (int a = 0; a < m; ++a) {
-    if (to[a] >= 0 && (a >= 2 || (at_end && a >= 1))) reduced_of[to[a]] = a;
-  }
-  for (size_t k = 1; k + 1 < route.size(); ++k) {
-    if (reduced_of[route[k]] >= 0) out.warm_start.push_back(reduced_of[route[k]]);
-  }
+  out.warm_start = WarmStart(route, out.to_original, previous.num_nodes, at_end);
   return out;
 }
 
@@ -195,8 +265,8 @@ ReplanResult Replan(const Problem& previous, const std::vector<std::vector<int>>
   // A replan must be a small fraction of the initial planning time: it starts from the old
   // plan, so a short stagnation window suffices unless the caller chose one.
   if (options.stagnation_iterations == 0) {
-    options.stagnation_iterations =
-        std::max<std::int64_t>(100, 10 * static_cast<std::int64_t>(out.reduced.problem.num_nodes));
+    options.stagnation_iterations = std::max<std::int64_t>(
+        kMinReplanStagnation, kReplanStagnationPerNode * out.reduced.problem.num_nodes);
   }
   out.result = Solve(out.reduced.problem, options);
   for (int a : out.result.routes.front().nodes)

@@ -4,19 +4,7 @@
 
 namespace waverley::solver {
 
-const char* StatusName(SolveStatus status) {
-  switch (status) {
-    case SolveStatus::kOptimal:
-      return "optimal";
-    case SolveStatus::kFeasible:
-      return "feasible";
-    case SolveStatus::kTimeLimit:
-      return "time_limit";
-    case SolveStatus::kInfeasible:
-      return "infeasible";
-  }
-  return "unknown";
-}
+const char* StatusName(SolveStatus status) { return core::name_of(status).data(); }
 
 std::string SolveResult::BriefReport() const {
   char buf[256];

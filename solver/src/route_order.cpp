@@ -1,10 +1,18 @@
 #include "route_order.hpp"
 
+#include "objective.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace waverley::solver::internal {
 namespace {
+
+// The classic or-opt neighbourhood (Or, 1976): segments of one to three consecutive customers.
+constexpr int kMaxOrOptSegment = 3;
+// Each round strictly lowers the cost, so the sweeps end on their own; the cap only guards
+// against a cycle on rounding noise.
+constexpr int kMaxRounds = 100;
 
 struct Sequence {
   std::vector<int> seq;     // start, nodes..., end
@@ -42,7 +50,7 @@ bool TwoOpt(const Model& m, int v, Sequence* s, std::vector<int>* nodes, double*
   for (int i = 1; i < static_cast<int>(s->seq.size()) - 2; ++i) {
     const auto& q = s->seq;
     const int last = static_cast<int>(q.size()) - 2;
-    const double eps = 1e-10 * (1.0 + std::abs(*cost));
+    const double eps = MoveSlack(*cost);
     const double in_old = m.Cost(q[i - 1], q[i]);
     for (int j = i + 1; j <= last; ++j) {
       const double old_cost = in_old + (s->fwd[j] - s->fwd[i]) + m.Cost(q[j], q[j + 1]);
@@ -65,11 +73,11 @@ bool TwoOpt(const Model& m, int v, Sequence* s, std::vector<int>* nodes, double*
 bool OrOpt(const Model& m, int v, Sequence* s, std::vector<int>* nodes, double* cost) {
   bool changed = false;
   const auto& mv = m.vehicle(v);
-  for (int len = 1; len <= 3; ++len) {
+  for (int len = 1; len <= kMaxOrOptSegment; ++len) {
     for (int i = 1; i + len - 1 <= static_cast<int>(s->seq.size()) - 2; ++i) {
       const auto& q = s->seq;
       const int last = static_cast<int>(q.size()) - 2;
-      const double eps = 1e-10 * (1.0 + std::abs(*cost));
+      const double eps = MoveSlack(*cost);
       const int k = i + len - 1;  // last position of the segment
       const int first_node = q[i];
       const int last_node = q[k];
@@ -118,7 +126,7 @@ bool ImproveRouteOrder(const Model& model, int v, std::vector<int>* nodes, doubl
   s.Build(model, mv.start, *nodes, mv.end);
   bool changed = false;
   // Sweeps until neither move helps; bounded so that rounding cannot make it cycle.
-  for (int round = 0; round < 100; ++round) {
+  for (int round = 0; round < kMaxRounds; ++round) {
     const bool two = TwoOpt(model, v, &s, nodes, cost);
     const bool orx = OrOpt(model, v, &s, nodes, cost);
     if (!two && !orx) break;

@@ -14,20 +14,33 @@
 #include "exact.hpp"
 #include "model.hpp"
 #include "result_builder.hpp"
+#include "waverley/core/random.hpp"
+#include "waverley/core/threads.hpp"
 #include "waverley/solver/solver.hpp"
 #include "worker.hpp"
 
 namespace waverley::solver {
 namespace {
 
+// Odd 64-bit multiplier (from the xoshiro authors' LXM constants) spreading the worker index
+// over all bits before splitmix64, so that consecutive workers get unrelated streams.
+constexpr std::uint64_t kWorkerSeedMultiplier = 0xD1B54A32D192ED03ULL;
+
 std::uint64_t WorkerSeed(std::uint64_t seed, int index) {
-  std::uint64_t s = seed ^ (0xD1B54A32D192ED03ULL * (static_cast<std::uint64_t>(index) + 1));
-  return internal::SplitMix64(s);
+  std::uint64_t s = seed ^ (kWorkerSeedMultiplier * (static_cast<std::uint64_t>(index) + 1));
+  return core::splitmix64(s);
 }
 
+// Automatic stagnation stop: max(kMinAutoStagnation, kAutoStagnationPerCustomer * customers)
+// iterations without improvement. Small instances converge fast but are cheap to iterate on:
+// 2000 stopped p1.3.o 4.7 % short; larger instances need proportionally longer between
+// improvements.
+constexpr std::int64_t kMinAutoStagnation = 10000;
+constexpr std::int64_t kAutoStagnationPerCustomer = 300;
+
 std::int64_t AutoStagnation(int customers) {
-  // Small instances converge fast but are cheap to iterate on: 2000 stopped p1.3.o 4.7 % short.
-  return std::max<std::int64_t>(10000, 300 * static_cast<std::int64_t>(customers));
+  return std::max<std::int64_t>(kMinAutoStagnation,
+                                kAutoStagnationPerCustomer * static_cast<std::int64_t>(customers));
 }
 
 void Validate(const Problem& problem, const SolverOptions& options) {
@@ -48,8 +61,7 @@ SolveResult Solve(const Problem& problem, const SolverOptions& options) {
   Validate(problem, options);
   internal::Model model(problem, options.risk);
   const int k = static_cast<int>(model.customers().size());
-  int threads = options.threads;
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = core::resolve_threads(options.threads);
 
   if (!model.has_risk() && k <= options.exact_max_customers) {
     internal::Tour tour = internal::ExactTour(model);
@@ -124,7 +136,10 @@ SolveResult SolveExact(const Problem& problem, int max_customers) {
   const auto started = internal::Deadline::Clock::now();
   std::string why;
   if (!problem.IsValid(&why)) throw std::invalid_argument(why);
-  if (max_customers > 20) throw std::invalid_argument("max_customers: at most 20");
+  if (max_customers > internal::kMaxExactCustomers) {
+    throw std::invalid_argument("max_customers: at most " +
+                                std::to_string(internal::kMaxExactCustomers));
+  }
   internal::Model model(problem, RiskOptions{});
   const int k = static_cast<int>(model.customers().size());
   if (k > max_customers) {

@@ -48,9 +48,22 @@ void Tour::Recount() {
 }
 
 bool Tour::BetterThan(const Tour& other) const {
-  if (RewardGreater(reward, other.reward)) return true;
-  if (RewardGreater(other.reward, reward)) return false;
-  return cost < other.cost - 1e-9 * (1.0 + std::abs(other.cost));
+  return BetterRewardThenCost(reward, cost, other.reward, other.cost,
+                              kTourCostRelTol * (1.0 + std::abs(other.cost)));
+}
+
+int Tour::NodeAt(const Model& model, int v, int p) const {
+  const auto& nodes = routes[v].nodes;
+  if (p == 0) return model.vehicle(v).start;
+  if (p == static_cast<int>(nodes.size()) + 1) return model.vehicle(v).end;
+  return nodes[p - 1];
+}
+
+void Tour::Unvisited(const Model& model, std::vector<int>* out) const {
+  out->clear();
+  for (int i : model.customers()) {
+    if (route_of[i] < 0 && model.Reward(i) > 0.0) out->push_back(i);
+  }
 }
 
 std::uint64_t Tour::Fingerprint() const {

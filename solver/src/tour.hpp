@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "model.hpp"
+#include "objective.hpp"
 
 namespace waverley::solver::internal {
 
@@ -37,9 +38,10 @@ class Tour {
   bool BetterThan(const Tour& other) const;
   // Order-independent fingerprint of the visited set per route (elite pool duplicates).
   std::uint64_t Fingerprint() const;
+  // Node at position p of route v's full sequence: start (p = 0), customers..., end.
+  int NodeAt(const Model& model, int v, int p) const;
+  // The customers with a reward that no route visits, in increasing index order.
+  void Unvisited(const Model& model, std::vector<int>* out) const;
 };
-
-// Rewards compared with a small tolerance so that summation order does not matter.
-inline bool RewardGreater(double a, double b) { return a > b + 1e-9 * (1.0 + b); }
 
 }  // namespace waverley::solver::internal

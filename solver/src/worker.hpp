@@ -13,8 +13,8 @@
 #include "elite_pool.hpp"
 #include "local_search.hpp"
 #include "model.hpp"
-#include "rng.hpp"
 #include "tour.hpp"
+#include "waverley/core/random.hpp"
 
 namespace waverley::solver::internal {
 
@@ -48,11 +48,22 @@ class Worker {
  private:
   void Construct();
   void Iterate(const ElitePool& shared);
+  // Ruin (ruin.cpp): removes some customers with a random operator, marking them in removed_.
   void Destroy(Tour* t);
+  void RemoveRandom(int q);
+  void RemoveSegment(const Tour& t, int q);
+  void RemoveRelated(int q);
+  void RemoveWorst(const Tour& t, int q);
+  void RemoveRoute(const Tour& t);
+  int RandomNonEmptyRoute(const Tour& t);
+  // Takes the marked customers out of their routes, except where that breaks a route.
+  void DropRemoved(Tour* t);
+  // Hands two routes to each other's vehicles when both fit.
+  void HandOverRoutes(Tour* t);
 
   const Model& model_;
   const Deadline& deadline_;
-  Rng rng_;
+  core::Rng rng_;
   int index_;
   const std::vector<std::vector<int>>* warm_start_;
   WorkerParams params_;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "waverley/agent/los_guidance.hpp"
+#include "waverley/core/enum_names.hpp"
 #include "waverley/energy_model/dynamics.hpp"
 #include "waverley/flight_model/navigation_error.hpp"
 #include "waverley/protocol/mission.hpp"
@@ -61,6 +62,12 @@ enum class FlightStatus {
   kLegTimedOut,      // a leg did not arrive within max_leg_s
   kBatteryDepleted,  // the battery could no longer deliver
 };
+inline constexpr core::EnumName<FlightStatus> kFlightStatusNames[] = {
+    {FlightStatus::kCompleted, "completed"},
+    {FlightStatus::kLegTimedOut, "leg_timed_out"},
+    {FlightStatus::kBatteryDepleted, "battery_depleted"},
+};
+constexpr const auto& enum_names(FlightStatus) { return kFlightStatusNames; }
 const char* to_string(FlightStatus status);
 
 struct FlightResult {

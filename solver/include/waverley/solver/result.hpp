@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "waverley/core/enum_names.hpp"
 #include "waverley/solver/risk.hpp"
 
 namespace waverley::solver {
@@ -16,6 +17,13 @@ enum class SolveStatus {
   kTimeLimit,   // the time limit stopped the search; best found so far
   kInfeasible,  // some vehicle cannot complete its fixed prefix and reach its end in budget
 };
+inline constexpr core::EnumName<SolveStatus> kSolveStatusNames[] = {
+    {SolveStatus::kOptimal, "optimal"},
+    {SolveStatus::kFeasible, "feasible"},
+    {SolveStatus::kTimeLimit, "time_limit"},
+    {SolveStatus::kInfeasible, "infeasible"},
+};
+constexpr const auto& enum_names(SolveStatus) { return kSolveStatusNames; }
 const char* StatusName(SolveStatus status);  // "optimal", "feasible", "time_limit", "infeasible"
 
 struct RoutePlan {

@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "waverley/core/enum_names.hpp"
+#include "waverley/core/normal.hpp"
+
 namespace waverley::solver {
 
 enum class RiskMode {
@@ -15,6 +18,12 @@ enum class RiskMode {
   kGaussian,   // route feasible when mean + z * sigma <= budget, sigma^2 = sum of leg variances
   kScenarios,  // route feasible when the fraction of scenarios whose sum exceeds budget <= alpha
 };
+inline constexpr core::EnumName<RiskMode> kRiskModeNames[] = {
+    {RiskMode::kExpected, "expected"},
+    {RiskMode::kGaussian, "gaussian"},
+    {RiskMode::kScenarios, "scenarios"},
+};
+constexpr const auto& enum_names(RiskMode) { return kRiskModeNames; }
 const char* RiskModeName(RiskMode mode);  // "expected", "gaussian", "scenarios"
 
 struct RiskOptions {
@@ -79,9 +88,9 @@ RouteRisk EvaluateRouteRisk(const ScenarioMatrix& scenarios, const std::vector<i
 // Whether `route` satisfies the risk constraint of `options` (always true for kExpected).
 bool RouteSatisfiesRisk(const ScenarioMatrix& scenarios, const RiskOptions& options,
                         const std::vector<int>& route, double budget);
-// Standard normal quantile (Acklam's rational approximation, |error| < 1.2e-9).
-double NormalQuantile(double p);
-// Standard normal survival function P(Z > x).
-double NormalSurvival(double x);
+// The standard normal's quantile and survival function P(Z > x), as the solver's callers name
+// them; the one implementation is waverley/core/normal.hpp.
+inline double NormalQuantile(double p) { return core::normal_quantile(p); }
+inline double NormalSurvival(double x) { return core::normal_survival(x); }
 
 }  // namespace waverley::solver
