@@ -6,23 +6,19 @@ target_include_directories(waverley_energy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(waverley_energy PUBLIC waverley_core waverley_protocol Eigen3::Eigen
                       Threads::Threads PRIVATE waverley_flags)
 
-# The shoreside libraries keep their public headers beside their sources (same include paths,
-# waverley/energy_model/...), so that only targets linking them see them and a vehicle-only build
-# (WAVERLEY_BUILD_SHORESIDE=OFF) needs neither Ceres nor NLopt.
-if(WAVERLEY_BUILD_SHORESIDE)
-  # Identification from data (Ceres).
-  file(GLOB IDENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/identification/*.cpp)
-  add_library(waverley_identification STATIC ${IDENT_SOURCES})
-  target_include_directories(waverley_identification
-                             PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/identification/include)
-  target_link_libraries(waverley_identification PUBLIC waverley_energy PRIVATE Ceres::ceres
-                        waverley_flags)
+# A shoreside library over the energy model: the sources of src/<folder>, its public headers in
+# src/<folder>/include (same include paths, waverley/energy_model/...) so that only targets
+# linking it see them, and the third-party optimiser it needs (private). A vehicle-only build
+# (WAVERLEY_BUILD_SHORESIDE=OFF) then needs neither Ceres nor NLopt.
+function(waverley_energy_shoreside_library name folder optimiser)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.cpp)
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/include)
+  target_link_libraries(${name} PUBLIC waverley_energy PRIVATE ${optimiser} waverley_flags)
+endfunction()
 
-  # Optimisation over the model (NLopt).
-  file(GLOB OPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/optimisation/*.cpp)
-  add_library(waverley_optimisation STATIC ${OPT_SOURCES})
-  target_include_directories(waverley_optimisation
-                             PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/optimisation/include)
-  target_link_libraries(waverley_optimisation PUBLIC waverley_energy PRIVATE NLopt::nlopt
-                        waverley_flags)
+if(WAVERLEY_BUILD_SHORESIDE)
+  # Identification from data (Ceres) and optimisation over the model (NLopt).
+  waverley_energy_shoreside_library(waverley_identification identification Ceres::ceres)
+  waverley_energy_shoreside_library(waverley_optimisation optimisation NLopt::nlopt)
 endif()

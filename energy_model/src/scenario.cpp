@@ -108,30 +108,36 @@ SampleModel nominal_sample_model(const protocol::Vessel& vessel, const protocol:
   return s;
 }
 
+namespace {
+
+// Which hydrodynamic draw scales which hull coefficient, by exp(sigma * draw) with the added-mass
+// or the damping sigma. Y_rdot and N_vdot are one coupling term of the added-mass matrix, which
+// is symmetric for a body in an ideal fluid at rest: scaling them by independent factors would
+// make M asymmetric (and the sampled M_A unphysical). They share draw 2; draw 3 is kept unused
+// so that the draw layout, and every other coefficient's factor, stays the same.
+struct HydroDraw {
+  double HullModel::*coefficient;
+  int draw;
+  bool added_mass;  // else damping
+};
+constexpr HydroDraw kHydroDraws[] = {
+    {&HullModel::xudot, 0, true}, {&HullModel::yvdot, 1, true}, {&HullModel::yrdot, 2, true},
+    {&HullModel::nvdot, 2, true}, {&HullModel::nrdot, 4, true}, {&HullModel::xu, 5, false},
+    {&HullModel::yv, 6, false},   {&HullModel::yr, 7, false},   {&HullModel::nv, 8, false},
+    {&HullModel::nr, 9, false},   {&HullModel::xuu, 10, false}, {&HullModel::yvv, 11, false},
+    {&HullModel::nrr, 12, false},
+};
+
+}  // namespace
+
 SampleModel make_sample_model(const protocol::Vessel& vessel, const protocol::Environment& env,
                               const ScenarioDraw& d) {
   SampleModel s = nominal_sample_model(vessel, env);
   const auto& u = vessel.uncertainty;
-  auto added = [&](int i) { return std::exp(u.added_mass_sigma * d.hydro[i]); };
-  auto damp = [&](int i) { return std::exp(u.damping_sigma * d.hydro[i]); };
-  HullModel& h = s.hull;
-  h.xudot *= added(0);
-  h.yvdot *= added(1);
-  // Y_rdot and N_vdot are one coupling term of the added-mass matrix, which is symmetric for a
-  // body in an ideal fluid at rest: scaling them by independent factors would make M asymmetric
-  // (and the sampled M_A unphysical). They share draw 2; draw 3 is kept unused so that the draw
-  // layout, and every other coefficient's factor, stays the same.
-  h.yrdot *= added(2);
-  h.nvdot *= added(2);
-  h.nrdot *= added(4);
-  h.xu *= damp(5);
-  h.yv *= damp(6);
-  h.yr *= damp(7);
-  h.nv *= damp(8);
-  h.nr *= damp(9);
-  h.xuu *= damp(10);
-  h.yvv *= damp(11);
-  h.nrr *= damp(12);
+  for (const HydroDraw& c : kHydroDraws) {
+    const double sigma = c.added_mass ? u.added_mass_sigma : u.damping_sigma;
+    s.hull.*c.coefficient *= std::exp(sigma * d.hydro[c.draw]);
+  }
   s.power_scale = std::exp(u.power_curve_sigma * d.power);
   s.hotel_w = std::max(0.0, vessel.hotel.mean_w + vessel.hotel.std_w * d.hotel);
   if (!u.identified.empty()) apply_identified(vessel, d, s);

@@ -21,6 +21,10 @@ struct HullCoefficients {
     return {T(h.m),  T(h.xg), T(h.iz), T(h.xudot), T(h.yvdot), T(h.yrdot), T(h.nvdot), T(h.nrdot),
             T(h.xu), T(h.yv), T(h.yr), T(h.nv),    T(h.nr),    T(h.xuu),   T(h.yvv),   T(h.nrr)};
   }
+  // Back to a HullModel (T = double only): the fitted model.
+  HullModel to_model() const {
+    return {m, xg, iz, xudot, yvdot, yrdot, nvdot, nrdot, xu, yv, yr, nv, nr, xuu, yvv, nrr};
+  }
 };
 
 // nu_dot = M^-1 (tau - C(nu) nu - D(nu) nu).

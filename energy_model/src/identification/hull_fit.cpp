@@ -321,20 +321,9 @@ bool HullFit::covariance(const std::array<bool, kHullFactors>& free, Eigen::Matr
 }
 
 HullModel HullFit::model() const {
-  const HullCoefficients<double> h = scaled_hull(prior_, theta_.data());
-  HullModel m = prior_;
-  m.xudot = h.xudot;
-  m.yvdot = h.yvdot;
-  m.nrdot = h.nrdot;
-  m.xu = h.xu;
-  m.xuu = h.xuu;
-  m.yv = h.yv;
-  m.yvv = h.yvv;
-  m.nr = h.nr;
-  m.nrr = h.nrr;
-  m.yr = h.yr;
-  m.nv = h.nv;
-  return m;
+  // scaled_hull leaves the coefficients that are not fitted (mass, x_g, I_z, Y_rdot, N_vdot) at
+  // the prior's values.
+  return scaled_hull(prior_, theta_.data()).to_model();
 }
 
 bool HullFit::at_bound(int factor) const {

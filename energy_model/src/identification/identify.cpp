@@ -245,6 +245,109 @@ GroupOutcome fit_group(const Fit& start, std::vector<FactorInfo> factors,
   return out;
 }
 
+// Power: the two factors after the hull's eleven, fitted to the logged power.
+GroupOutcome fit_power(const std::vector<VehicleLog>& logs, const std::vector<LogForces>& forces,
+                       const protocol::Vessel& prior, const Factors& factors,
+                       const IdentificationOptions& options, IdentificationResult* result) {
+  std::vector<FactorInfo> power_factors(factors.info.begin() + kHullFactors, factors.info.end());
+  PowerFit power_fit(logs, forces, prior.hotel.mean_w, options.max_factor);
+  result->power_samples = power_fit.samples();
+  if (power_fit.samples() == 0) {
+    exclude_all(power_factors, "not excited: the logs hold no power samples (column P empty)");
+  } else if (power_fit.propulsion_energy() == 0.0 && power_factors[0].candidate) {
+    power_factors[0].candidate = false;
+    power_factors[0].excluded_reason = "not excited: the logs have no thrust";
+  }
+  PowerFit power_final = power_fit;
+  const GroupOutcome power = fit_group<PowerFit, kPowerFactors>(
+      power_fit, power_factors, options,
+      [&](PowerFit& f, const std::array<bool, kPowerFactors>& free) {
+        const auto solved = f.solve(free, options.max_iterations);
+        power_final = f;
+        return std::pair{solved.converged || f.samples() == 0, solved.brief};
+      },
+      {});
+  result->power_inflation = power.inflation;
+  result->residuals.push_back({"power_w", power_fit.rms(), power_final.rms(), power_fit.samples()});
+  return power;
+}
+
+// Hull: the prior first (initial velocities only, channel weights from its residuals), then the
+// screened factors; `advance` reports each round.
+GroupOutcome fit_hull(const std::vector<VehicleLog>& logs, const std::vector<LogForces>& forces,
+                      const protocol::Vessel& prior, const Factors& factors,
+                      const IdentificationOptions& options, const std::function<void()>& advance,
+                      IdentificationResult* result) {
+  std::vector<FactorInfo> hull_factors(factors.info.begin(), factors.info.begin() + kHullFactors);
+  HullFit hull_fit(logs, forces, HullModel::from(prior.hull), options.window_s, options.max_factor);
+  result->windows = hull_fit.windows();
+  if (hull_fit.windows() == 0) {
+    exclude_all(hull_factors, "not excited: the logs hold no stretch of motion to fit");
+  }
+  const std::array<bool, kHullFactors> none{};
+  hull_fit.solve(none, options.max_iterations, options.threads);
+  hull_fit.reweight();
+  hull_fit.solve(none, options.max_iterations, options.threads);
+  const Eigen::Vector3d prior_rms = hull_fit.rms();
+  advance();
+  HullFit hull_final = hull_fit;
+  const GroupOutcome hull = fit_group<HullFit, kHullFactors>(
+      hull_fit, hull_factors, options,
+      [&](HullFit& f, const std::array<bool, kHullFactors>& free) {
+        const auto first = f.solve(free, options.max_iterations, options.threads);
+        f.reweight();
+        const auto second = f.solve(free, options.max_iterations, options.threads);
+        hull_final = f;
+        return std::pair{(first.converged && second.converged) || f.windows() == 0, second.brief};
+      },
+      advance);
+  result->hull_inflation = hull.inflation;
+  const Eigen::Vector3d identified_rms = hull_final.rms();
+  const char* channels[3] = {"u_mps", "v_mps", "r_rps"};
+  for (int c = 0; c < 3; ++c) {
+    result->residuals.push_back(
+        {channels[c], prior_rms(c), identified_rms(c), hull_final.samples()});
+  }
+  return hull;
+}
+
+// The estimates, in identifiable order (the hull's eleven, then power_scale, hotel_w), and the
+// joint covariance block of the identified ones (each group's block; none across groups).
+void collect_estimates(const protocol::Vessel& prior, const Factors& factors,
+                       const GroupOutcome& hull, const GroupOutcome& power,
+                       IdentificationResult* result) {
+  const std::vector<std::string>& names = protocol::identifiable_parameters();
+  std::vector<double> theta(names.size(), 0.0);
+  std::vector<bool> identified(names.size(), false);
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(names.size()),
+                                                     static_cast<Eigen::Index>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool is_hull = i < static_cast<std::size_t>(kHullFactors);
+    const std::size_t g = is_hull ? i : i - kHullFactors;
+    const GroupOutcome& outcome = is_hull ? hull : power;
+    ParameterEstimate e;
+    e.name = names[i];
+    e.group = group_of(names[i]);
+    e.prior = factors.prior_value[i];
+    e.prior_sigma = factors.info[i].prior_sigma;
+    e.identified = outcome.identified[g];
+    e.sigma = outcome.sigma[g];
+    e.reason = e.identified ? "" : outcome.reason[g];
+    theta[i] = e.identified ? outcome.theta[g] : 0.0;
+    e.estimate = e.prior * std::exp(theta[i]);
+    identified[i] = e.identified;
+    result->parameters.push_back(e);
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const bool same_group = (j < static_cast<std::size_t>(kHullFactors)) == is_hull;
+      if (!same_group) continue;
+      const std::size_t h = is_hull ? j : j - kHullFactors;
+      covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          outcome.covariance(static_cast<Eigen::Index>(g), static_cast<Eigen::Index>(h));
+    }
+  }
+  result->joint = identification::joint_block(prior.uncertainty.identified, identified, covariance);
+}
+
 }  // namespace
 
 bool IdentificationOptions::IsValid(std::string* error) const {
@@ -277,7 +380,7 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
   check_logs(logs, prior);
   constexpr std::size_t kSteps = 4 + kMaxRounds;
   std::size_t step = 0;
-  const auto advance = [&] {
+  const std::function<void()> advance = [&] {
     if (progress) progress(++step, kSteps);
   };
 
@@ -287,99 +390,15 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
     forces.push_back(identification::reconstruct_forces(log, prior, options.max_gap_s));
     result.rows += log.rows();
   }
-  Factors factors = describe(prior);
+  const Factors factors = describe(prior);
   advance();
-
-  // Power: the two factors after the hull's eleven.
-  std::vector<FactorInfo> power_factors(factors.info.begin() + kHullFactors, factors.info.end());
-  PowerFit power_fit(logs, forces, prior.hotel.mean_w, options.max_factor);
-  result.power_samples = power_fit.samples();
-  if (power_fit.samples() == 0) {
-    exclude_all(power_factors, "not excited: the logs hold no power samples (column P empty)");
-  } else if (power_fit.propulsion_energy() == 0.0 && power_factors[0].candidate) {
-    power_factors[0].candidate = false;
-    power_factors[0].excluded_reason = "not excited: the logs have no thrust";
-  }
-  PowerFit power_final = power_fit;
-  const GroupOutcome power = fit_group<PowerFit, kPowerFactors>(
-      power_fit, power_factors, options,
-      [&](PowerFit& f, const std::array<bool, kPowerFactors>& free) {
-        const auto solved = f.solve(free, options.max_iterations);
-        power_final = f;
-        return std::pair{solved.converged || f.samples() == 0, solved.brief};
-      },
-      {});
-  result.power_inflation = power.inflation;
-  result.residuals.push_back({"power_w", power_fit.rms(), power_final.rms(), power_fit.samples()});
+  const GroupOutcome power = fit_power(logs, forces, prior, factors, options, &result);
   advance();
-
-  // Hull: the prior first (initial velocities only, channel weights from its residuals).
-  std::vector<FactorInfo> hull_factors(factors.info.begin(), factors.info.begin() + kHullFactors);
-  HullFit hull_fit(logs, forces, HullModel::from(prior.hull), options.window_s, options.max_factor);
-  result.windows = hull_fit.windows();
-  if (hull_fit.windows() == 0) {
-    exclude_all(hull_factors, "not excited: the logs hold no stretch of motion to fit");
-  }
-  const std::array<bool, kHullFactors> none{};
-  hull_fit.solve(none, options.max_iterations, options.threads);
-  hull_fit.reweight();
-  hull_fit.solve(none, options.max_iterations, options.threads);
-  const Eigen::Vector3d prior_rms = hull_fit.rms();
-  advance();
-  HullFit hull_final = hull_fit;
-  const GroupOutcome hull = fit_group<HullFit, kHullFactors>(
-      hull_fit, hull_factors, options,
-      [&](HullFit& f, const std::array<bool, kHullFactors>& free) {
-        const auto first = f.solve(free, options.max_iterations, options.threads);
-        f.reweight();
-        const auto second = f.solve(free, options.max_iterations, options.threads);
-        hull_final = f;
-        return std::pair{(first.converged && second.converged) || f.windows() == 0, second.brief};
-      },
-      advance);
-  result.hull_inflation = hull.inflation;
-  const Eigen::Vector3d identified_rms = hull_final.rms();
-  const char* channels[3] = {"u_mps", "v_mps", "r_rps"};
-  for (int c = 0; c < 3; ++c) {
-    result.residuals.push_back(
-        {channels[c], prior_rms(c), identified_rms(c), hull_final.samples()});
-  }
+  const GroupOutcome hull = fit_hull(logs, forces, prior, factors, options, advance, &result);
   result.converged = power.converged && hull.converged;
   result.power_report = power.report;
   result.hull_report = hull.report;
-
-  // The estimates, in identifiable order: the hull's eleven, then power_scale, hotel_w.
-  const std::vector<std::string>& names = protocol::identifiable_parameters();
-  std::vector<double> theta(names.size(), 0.0);
-  std::vector<bool> identified(names.size(), false);
-  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(names.size()),
-                                                     static_cast<Eigen::Index>(names.size()));
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const bool is_hull = i < static_cast<std::size_t>(kHullFactors);
-    const std::size_t g = is_hull ? i : i - kHullFactors;
-    const GroupOutcome& outcome = is_hull ? hull : power;
-    ParameterEstimate e;
-    e.name = names[i];
-    e.group = group_of(names[i]);
-    e.prior = factors.prior_value[i];
-    e.prior_sigma = factors.info[i].prior_sigma;
-    e.identified = outcome.identified[g];
-    e.sigma = outcome.sigma[g];
-    e.reason = e.identified ? "" : outcome.reason[g];
-    theta[i] = e.identified ? outcome.theta[g] : 0.0;
-    e.estimate = e.prior * std::exp(theta[i]);
-    identified[i] = e.identified;
-    result.parameters.push_back(e);
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      const bool same_group = (j < static_cast<std::size_t>(kHullFactors)) == is_hull;
-      if (!same_group) continue;
-      const std::size_t h = is_hull ? j : j - kHullFactors;
-      covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          outcome.covariance(static_cast<Eigen::Index>(g), static_cast<Eigen::Index>(h));
-    }
-  }
-
-  result.joint = identification::joint_block(prior.uncertainty.identified, identified, covariance);
+  collect_estimates(prior, factors, hull, power, &result);
   result.vessel = identification::identified_vessel(prior, result, logs, options);
   if (progress) progress(kSteps, kSteps);
   return result;

@@ -16,6 +16,11 @@ namespace {
 // not a thruster bollard curve.
 constexpr double kMinExponent = 0.5;
 constexpr double kMaxExponent = 3.0;
+// Ceres stops: tight, since a bollard table has a handful of rows and the fit costs milliseconds
+// even so.
+constexpr double kFunctionTolerance = 1e-12;
+constexpr double kGradientTolerance = 1e-14;
+constexpr double kParameterTolerance = 1e-12;
 
 // Relative residual (k |T|^a - P) / P: every table row weighs alike whatever its power.
 struct RelativeResidual {
@@ -68,15 +73,12 @@ bool PowerCurveFitOptions::IsValid(std::string* error) const {
   return true;
 }
 
-PowerCurveFit fit_power_curve(const std::vector<PowerSample>& table,
-                              const PowerCurveFitOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) {
-    const std::string field = why.substr(0, why.find(':'));
-    throw Error(ErrorCode::kInvalidField, why.substr(why.find(':') + 2), "/options/" + field);
-  }
-  // Fields are JSON pointers into the table as an array of {thrust_n, power_w} rows ("" is the
-  // whole table).
+namespace {
+
+// Checks every row (fields are JSON pointers into the table as an array of {thrust_n, power_w}
+// rows; "" is the whole table) and that the table determines the free parameters. Returns the
+// number of reverse rows.
+int check_table(const std::vector<PowerSample>& table, const PowerCurveFitOptions& options) {
   int forward = 0;
   int reverse = 0;
   for (size_t i = 0; i < table.size(); ++i) {
@@ -104,52 +106,75 @@ PowerCurveFit fit_power_curve(const std::vector<PowerSample>& table,
         "the table has fewer rows than free parameters (" + std::to_string(free_parameters) + ")",
         "");
   }
+  return reverse;
+}
 
-  double exponent = options.initial_exponent;
-  double k_forward = initial_k(table, true, exponent);
-  double k_reverse = reverse > 0 ? initial_k(table, false, exponent) : k_forward;
-
+// The least-squares fit of the relative power errors, from the start values in *curve (k_reverse
+// is left alone without reverse rows).
+ceres::Solver::Summary solve_curve(const std::vector<PowerSample>& table,
+                                   const PowerCurveFitOptions& options, bool has_reverse,
+                                   protocol::PowerCurve* curve) {
   ceres::Problem problem;
   for (const PowerSample& s : table) {
     auto* cost = new ceres::AutoDiffCostFunction<RelativeResidual, 1, 1, 1>(
         new RelativeResidual(std::abs(s.thrust_n), s.power_w));
-    problem.AddResidualBlock(cost, nullptr, s.thrust_n > 0.0 ? &k_forward : &k_reverse, &exponent);
+    problem.AddResidualBlock(
+        cost, nullptr, s.thrust_n > 0.0 ? &curve->k_forward : &curve->k_reverse, &curve->exponent);
   }
-  problem.SetParameterLowerBound(&k_forward, 0, 0.0);
-  if (reverse > 0) problem.SetParameterLowerBound(&k_reverse, 0, 0.0);
+  problem.SetParameterLowerBound(&curve->k_forward, 0, 0.0);
+  if (has_reverse) problem.SetParameterLowerBound(&curve->k_reverse, 0, 0.0);
   if (options.fit_exponent) {
-    problem.SetParameterLowerBound(&exponent, 0, kMinExponent);
-    problem.SetParameterUpperBound(&exponent, 0, kMaxExponent);
+    problem.SetParameterLowerBound(&curve->exponent, 0, kMinExponent);
+    problem.SetParameterUpperBound(&curve->exponent, 0, kMaxExponent);
   } else {
-    problem.SetParameterBlockConstant(&exponent);
+    problem.SetParameterBlockConstant(&curve->exponent);
   }
-
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.parameter_tolerance = 1e-12;
+  solver_options.function_tolerance = kFunctionTolerance;
+  solver_options.gradient_tolerance = kGradientTolerance;
+  solver_options.parameter_tolerance = kParameterTolerance;
   solver_options.logging_type = ceres::SILENT;
   solver_options.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
+  return summary;
+}
 
+// Largest and RMS relative error of the fitted curve over the table.
+void measure_errors(const std::vector<PowerSample>& table, PowerCurveFit* fit) {
+  double sum_sq = 0.0;
+  for (const PowerSample& s : table) {
+    const double e = std::abs(thruster_power_w(fit->curve, s.thrust_n) - s.power_w) / s.power_w;
+    fit->max_relative_error = std::max(fit->max_relative_error, e);
+    sum_sq += e * e;
+  }
+  fit->rms_relative_error = std::sqrt(sum_sq / static_cast<double>(table.size()));
+}
+
+}  // namespace
+
+PowerCurveFit fit_power_curve(const std::vector<PowerSample>& table,
+                              const PowerCurveFitOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) {
+    const std::string field = why.substr(0, why.find(':'));
+    throw Error(ErrorCode::kInvalidField, why.substr(why.find(':') + 2), "/options/" + field);
+  }
+  const int reverse = check_table(table, options);
   PowerCurveFit fit;
-  fit.curve.k_forward = k_forward;
+  fit.curve.exponent = options.initial_exponent;
+  fit.curve.k_forward = initial_k(table, true, fit.curve.exponent);
+  fit.curve.k_reverse =
+      reverse > 0 ? initial_k(table, false, fit.curve.exponent) : fit.curve.k_forward;
+  const ceres::Solver::Summary summary = solve_curve(table, options, reverse > 0, &fit.curve);
   // No reverse rows: assume a symmetric curve rather than invent a reverse penalty.
-  fit.curve.k_reverse = reverse > 0 ? k_reverse : k_forward;
-  fit.curve.exponent = exponent;
+  if (reverse == 0) fit.curve.k_reverse = fit.curve.k_forward;
   fit.curve.dead_band_n = options.dead_band_n;
   fit.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
   fit.report = summary.BriefReport();
-  double sum_sq = 0.0;
-  for (const PowerSample& s : table) {
-    const double e = std::abs(thruster_power_w(fit.curve, s.thrust_n) - s.power_w) / s.power_w;
-    fit.max_relative_error = std::max(fit.max_relative_error, e);
-    sum_sq += e * e;
-  }
-  fit.rms_relative_error = std::sqrt(sum_sq / static_cast<double>(table.size()));
+  measure_errors(table, &fit);
   return fit;
 }
 
