@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
   libcpp-httplib-dev nlohmann-json3-dev libgeographiclib-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
+  libvalijson-dev  # the server tests validate every answer against /openapi.json
   openssl  # the TLS test makes a self-signed certificate
   curl jq  # the demo talks to the server
 )

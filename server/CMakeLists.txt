@@ -13,10 +13,11 @@ target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisat
                       PRIVATE waverley_flags)
 
 waverley_regex_sanitizer_workaround(waverley_server)
-# The OpenAPI document is built once per process from nested initializer lists, which take the
+# The OpenAPI document (src/openapi*.cpp) is built once per process from nested initializer lists, which take the
 # optimiser a long time to compile (about 45 s at -O3 against 13 s unoptimised) for no run-time
 # gain; it is compiled on its own, unoptimised.
-set_source_files_properties(src/openapi.cpp PROPERTIES COMPILE_OPTIONS -O0
+file(GLOB OPENAPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/openapi*.cpp)
+set_source_files_properties(${OPENAPI_SOURCES} PROPERTIES COMPILE_OPTIONS -O0
                             SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_executable(waverley-server main.cpp)

@@ -48,6 +48,10 @@ waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
 waverley_test_suite(planner_tests planner waverley_planner
                     ONE_PROCESS PlanMission Replan FlightPlan)
 waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
+# The server tests (and the link and acceptance tests, through tests/server/test_server.hpp)
+# validate every answer against /openapi.json with valijson, header-only
+# (scripts/install-deps.sh installs libvalijson-dev).
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 waverley_test_suite(server_tests server waverley_server
                     ONE_PROCESS ServerReplan Commands Telemetry)
 waverley_test_suite(agent_tests agent waverley_agent)

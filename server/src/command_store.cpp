@@ -1,6 +1,7 @@
 #include "command_store.hpp"
 
 #include "sqlite.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <chrono>
 #include <exception>
@@ -19,8 +20,7 @@ nlohmann::json served(const std::string& body, std::int64_t seq, std::int64_t cr
 }  // namespace
 
 CommandStore::CommandStore(Database& db) : db_(db) {
-  std::lock_guard lock(db_.mutex());
-  db_.exec(
+  db_.create_table(
       "CREATE TABLE IF NOT EXISTS commands ("
       " mission TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
       " seq INTEGER NOT NULL, body TEXT NOT NULL, created_at INTEGER NOT NULL,"
@@ -29,39 +29,28 @@ CommandStore::CommandStore(Database& db) : db_(db) {
 
 nlohmann::json CommandStore::append(const std::string& mission, const std::string& vehicle,
                                     const nlohmann::json& command) {
-  const std::string body = command.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  const std::int64_t now = std::chrono::duration_cast<std::chrono::seconds>(
-                               std::chrono::system_clock::now().time_since_epoch())
-                               .count();
+  const std::string body = json_text(command);
+  const std::int64_t now = unix_seconds_now();
   std::lock_guard lock(db_.mutex());
   // Next seq and insert in one transaction: two operators posting at once get 1 and 2.
-  db_.exec("BEGIN IMMEDIATE");
-  try {
-    std::int64_t seq = 0;
-    {
-      Statement s(
-          db_, "SELECT COALESCE(MAX(seq), 0) + 1 FROM commands WHERE mission = ? AND vehicle = ?");
-      s.bind(1, mission).bind(2, vehicle);
-      if (!s.step()) db_.fail("next command seq");
-      seq = s.integer(0);
-    }
-    {
-      Statement s(db_,
-                  "INSERT INTO commands (mission, vehicle, seq, body, created_at)"
-                  " VALUES (?, ?, ?, ?, ?)");
-      s.bind(1, mission).bind(2, vehicle).bind(3, seq).bind(4, body).bind(5, now);
-      s.step();
-    }
-    db_.exec("COMMIT");
-    return served(body, seq, now);
-  } catch (...) {
-    try {
-      db_.exec("ROLLBACK");
-    } catch (const std::exception&) {
-      // The first error is the one to report.
-    }
-    throw;
+  Transaction transaction(db_);
+  std::int64_t seq = 0;
+  {
+    Statement s(db_,
+                "SELECT COALESCE(MAX(seq), 0) + 1 FROM commands WHERE mission = ? AND vehicle = ?");
+    s.bind(1, mission).bind(2, vehicle);
+    if (!s.step()) db_.fail("next command seq");
+    seq = s.integer(0);
   }
+  {
+    Statement s(db_,
+                "INSERT INTO commands (mission, vehicle, seq, body, created_at)"
+                " VALUES (?, ?, ?, ?, ?)");
+    s.bind(1, mission).bind(2, vehicle).bind(3, seq).bind(4, body).bind(5, now);
+    s.step();
+  }
+  transaction.commit();
+  return served(body, seq, now);
 }
 
 std::vector<nlohmann::json> CommandStore::after(const std::string& mission,

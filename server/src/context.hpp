@@ -80,6 +80,12 @@ struct ServerContext {
   std::map<std::string, std::map<std::string, Handler>> handlers_;  // path -> method -> handler
 };
 
+// OPTIONS on a registered path: 204 with `Allow` (its methods and OPTIONS); with CORS on, the
+// preflight's Access-Control-Allow-Methods/-Headers too (http_options.cpp).
+Handler options_handler(const std::string& allow, const std::string& cors_origin);
+// With CORS on (a non-empty origin), the headers every answer carries (http_options.cpp).
+void add_cors_headers(const std::string& cors_origin, httplib::Response& res);
+
 // The route pattern of the request being served on this thread, for metrics labels
 // ("unmatched" when no route took it).
 const std::string& current_route();

@@ -35,11 +35,6 @@ std::size_t JobPool::queued() const {
   return queue_.size();
 }
 
-std::size_t JobPool::running() const {
-  std::lock_guard lock(mutex_);
-  return running_;
-}
-
 void JobPool::run() {
   for (;;) {
     std::function<void()> job;
@@ -55,6 +50,12 @@ void JobPool::run() {
     std::lock_guard lock(mutex_);
     --running_;
   }
+}
+
+// Counted by run() above, under the same mutex.
+std::size_t JobPool::running() const {
+  std::lock_guard lock(mutex_);
+  return running_;
 }
 
 }  // namespace waverley::server

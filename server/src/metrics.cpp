@@ -41,14 +41,18 @@ void append_label(std::string& out, std::string_view name, std::string_view valu
   out += name;
   out += "=\"";
   for (char c : value) {
-    if (c == '\\') {
-      out += "\\\\";
-    } else if (c == '"') {
-      out += "\\\"";
-    } else if (c == '\n') {
-      out += "\\n";
-    } else {
-      out += c;
+    switch (c) {
+      case '\\':
+        out += "\\\\";
+        break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      default:
+        out += c;
     }
   }
   out += '"';
@@ -88,18 +92,16 @@ void append_histogram(std::string& out, std::string_view name, const std::string
     out += '\n';
   }
   const std::string braces = labels.empty() ? "" : "{" + labels + "}";
-  out += name;
-  out += "_sum";
-  out += braces;
-  out += ' ';
-  append_number(out, h.sum);
-  out += '\n';
-  out += name;
-  out += "_count";
-  out += braces;
-  out += ' ';
-  append_number(out, h.count);
-  out += '\n';
+  const auto total = [&](std::string_view suffix, auto value) {
+    out += name;
+    out += suffix;
+    out += braces;
+    out += ' ';
+    append_number(out, value);
+    out += '\n';
+  };
+  total("_sum", h.sum);
+  total("_count", h.count);
 }
 
 void append_gauge(std::string& out, std::string_view name, std::string_view help, double value) {

@@ -7,6 +7,7 @@
 #include "waverley/server/error_json.hpp"
 
 #include "array_counts.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <algorithm>
 #include <iomanip>
@@ -207,7 +208,7 @@ void MissionService::run_job(const std::string& id, const std::string& body) {
           progress_[id] =
               total ? 0.95 * static_cast<double>(done) / static_cast<double>(total) : 0.0;
         });
-    const int version = store_.add_plan(id, planner::to_json(planned.plan).dump());
+    const int version = store_.add_plan(id, json_text(planner::to_json(planned.plan)));
     // Kept for replans (before "ready" is announced, so that the first replan finds it).
     plan_states_.put(id, {mission, std::move(planned.state)});
     if (events_) events_->publish(id, "plan", {{"id", id}, {"plan_version", version}});

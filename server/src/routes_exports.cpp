@@ -1,6 +1,7 @@
 // Plan exports: GeoJSON of the whole plan and a QGroundControl .plan per vehicle. The
 // conversions are pure (plan_export.hpp); here only access, version choice and lookups.
 #include "context.hpp"
+#include "waverley/server/json_text.hpp"
 #include "waverley/server/plan_export.hpp"
 
 #include <charconv>
@@ -53,7 +54,7 @@ void send_document(httplib::Response& res, const nlohmann::ordered_json& doc, co
                    const std::string& filename) {
   res.status = 200;
   res.set_header("Content-Disposition", "attachment; filename=\"" + filename + "\"");
-  res.set_content(doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace), type);
+  res.set_content(json_text(doc, 1), type);
 }
 
 }  // namespace

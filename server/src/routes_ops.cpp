@@ -1,5 +1,6 @@
 // Operations endpoints: health check, metrics, the API description.
 #include "context.hpp"
+#include "waverley/server/json_text.hpp"
 #include "waverley/server/openapi.hpp"
 
 namespace waverley::server {
@@ -24,11 +25,12 @@ void add_ops_routes(ServerContext& ctx) {
   });
 
   // No token: it describes the API and reveals no data. Built once.
-  ctx.route("/openapi.json", "GET",
-            [text = openapi_document().dump(1)](const httplib::Request&, httplib::Response& res) {
-              res.status = 200;
-              res.set_content(text, kJsonType);
-            });
+  ctx.route(
+      "/openapi.json", "GET",
+      [text = json_text(openapi_document(), 1)](const httplib::Request&, httplib::Response& res) {
+        res.status = 200;
+        res.set_content(text, kJsonType);
+      });
 }
 
 }  // namespace waverley::server

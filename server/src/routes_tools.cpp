@@ -8,6 +8,7 @@
 #include "waverley/energy_model/mission_matrix.hpp"
 #include "waverley/flight_model/mode_matrix.hpp"
 #include "waverley/planner/solve_json.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -173,7 +174,7 @@ void add_tool_routes(ServerContext& ctx) {
         const nlohmann::ordered_json out =
             planner::to_json(planner::solve_instance(problem, options));
         res.status = 200;
-        res.set_content(out.dump(), kJsonType);
+        res.set_content(json_text(out), kJsonType);
       });
 }
 

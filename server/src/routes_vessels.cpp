@@ -4,6 +4,7 @@
 #include "context.hpp"
 #include "waverley/energy_model/thruster_set.hpp"
 #include "waverley/protocol/mission_io.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -66,7 +67,7 @@ void add_vessel_routes(ServerContext& ctx) {
     const std::string name = named ? req.get_param_value("name") : vessel.name;
     check_profile_name(name, named ? "?name" : "/name");
     vessel.name = name;
-    const VesselProfile profile{name, vessel.description, protocol::to_json(vessel).dump(),
+    const VesselProfile profile{name, vessel.description, json_text(protocol::to_json(vessel)),
                                 profile_clock_now()};
     const bool created = ctx.vessels.put(profile, ctx.config.max_vessel_profiles);
     const auto stored = ctx.vessels.get(name);

@@ -2,6 +2,7 @@
 
 #include "context.hpp"
 #include "waverley/server/error_json.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <sys/socket.h>
 
@@ -49,25 +50,24 @@ void send_error(httplib::Response& res, ErrorCode code, const std::string& messa
                 const std::string& field) {
   res.status = http_status(code);
   // Messages may quote what the client sent, invalid UTF-8 included: replace, never throw.
-  res.set_content(error_json(code, message, field)
-                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
-                  kJsonType);
+  res.set_content(json_text(error_json(code, message, field)), kJsonType);
 }
 
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
-  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), kJsonType);
+  res.set_content(json_text(body), kJsonType);
 }
 
 const std::string& current_route() { return request_route.empty() ? kUnmatched : request_route; }
 
 namespace {
 
+ServerConfig validated(ServerConfig c) {
+  c.validate();
+  return c;
+}
+
 std::unique_ptr<httplib::Server> make_http_server(const ServerConfig& c) {
-  if (c.tls_cert.empty() != c.tls_key.empty()) {
-    throw Error(ErrorCode::kInvalidField, "TLS needs both a certificate and a key",
-                c.tls_cert.empty() ? "--tls-cert" : "--tls-key");
-  }
   if (c.tls_cert.empty()) return std::make_unique<httplib::Server>();
   auto server = std::make_unique<httplib::SSLServer>(c.tls_cert.c_str(), c.tls_key.c_str());
   // httplib reports a bad certificate or key only through is_valid().
@@ -82,7 +82,7 @@ std::unique_ptr<httplib::Server> make_http_server(const ServerConfig& c) {
 }  // namespace
 
 ServerContext::ServerContext(ServerConfig c)
-    : config(std::move(c)),
+    : config(validated(std::move(c))),
       store(config.db),
       vessels(store.database()),
       missions(store, config.job_workers, config.queue_capacity, config.limits, &events,
@@ -146,6 +146,12 @@ void ServerContext::install_routes() {
       return it != methods.end() ? it->second : Handler(not_allowed);
     };
     const std::string pattern = path_regex(path);
+    // OPTIONS needs no token: browsers send preflights without credentials.
+    const Handler options = options_handler(allow, config.cors_origin);
+    http.Options(pattern, [path, options](const httplib::Request& req, httplib::Response& res) {
+      request_route = path;
+      options(req, res);
+    });
     http.Get(pattern, pick("GET"));
     http.Post(pattern, pick("POST"));
     http.Put(pattern, pick("PUT"));
@@ -191,6 +197,10 @@ struct Server::Impl {
            << std::setprecision(1) << seconds * 1000.0 << "ms\n";
       ctx.log(line.str());
       --in_flight;
+    });
+    // Every answer, the errors and 503s above included (httplib runs this before writing any).
+    http.set_post_routing_handler([this](const httplib::Request&, httplib::Response& res) {
+      add_cors_headers(ctx.config.cors_origin, res);
     });
     // httplib's own errors (no route, body too large) get the one error shape too.
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {

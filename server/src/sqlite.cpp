@@ -4,6 +4,8 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
+
 namespace waverley::server {
 
 Database::Database(const std::string& path) {
@@ -21,6 +23,32 @@ Database::Database(const std::string& path) {
 }
 
 Database::~Database() { sqlite3_close(db_); }
+
+void Database::create_table(const char* sql) {
+  std::lock_guard lock(mutex_);
+  exec(sql);
+}
+
+Transaction::Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+
+Transaction::~Transaction() {
+  if (!open_) return;
+  try {
+    db_.exec("ROLLBACK");
+  } catch (...) {  // NOLINT(bugprone-empty-catch): the first error is the one to report
+  }
+}
+
+void Transaction::commit() {
+  db_.exec("COMMIT");
+  open_ = false;
+}
+
+std::int64_t unix_seconds_now() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 void Database::fail(const std::string& what) const {
   throw Error(ErrorCode::kInternal, "store: " + what + ": " + sqlite3_errmsg(db_));

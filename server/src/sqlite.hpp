@@ -15,12 +15,13 @@ class Database {
  public:
   // Opens (creating if needed) the file in WAL mode with synchronous=FULL, so that a commit
   // is on disk before the client sees its acknowledgement. ":memory:" works for throwaways.
+  // Not copyable (the mutex), as a connection must not be.
   explicit Database(const std::string& path);
   ~Database();
-  Database(const Database&) = delete;
-  Database& operator=(const Database&) = delete;
 
   void exec(const char* sql);  // for schema statements; throws Error(kInternal)
+  // Under the mutex: a store's CREATE TABLE IF NOT EXISTS, run from its constructor.
+  void create_table(const char* sql);
   [[noreturn]] void fail(const std::string& what) const;
 
   sqlite3* handle() const { return db_; }
@@ -59,5 +60,23 @@ class Statement {
   const Database& db_;
   sqlite3_stmt* stmt_ = nullptr;
 };
+
+// BEGIN IMMEDIATE on construction; ROLLBACK on destruction unless commit() ran, so a throw
+// half-way through a store method leaves nothing behind. Hold the Database mutex around it.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit();
+
+ private:
+  Database& db_;
+  bool open_ = true;
+};
+
+// Unix seconds now: the created/created_at column of the stores.
+std::int64_t unix_seconds_now();
 
 }  // namespace waverley::server

@@ -14,11 +14,11 @@ MissionRecord read_mission(const Statement& s) {
 }  // namespace
 
 Store::Store(const std::string& path) : db_(std::make_unique<Database>(path)) {
-  db_->exec(
+  db_->create_table(
       "CREATE TABLE IF NOT EXISTS missions ("
       " id TEXT PRIMARY KEY, body TEXT NOT NULL, status TEXT NOT NULL,"
       " error TEXT NOT NULL DEFAULT '', created INTEGER NOT NULL)");
-  db_->exec(
+  db_->create_table(
       "CREATE TABLE IF NOT EXISTS plans ("
       " mission_id TEXT NOT NULL REFERENCES missions(id), version INTEGER NOT NULL,"
       " json TEXT NOT NULL, PRIMARY KEY (mission_id, version))");

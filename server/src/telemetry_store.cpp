@@ -6,37 +6,8 @@
 #include <mutex>
 
 namespace waverley::server {
-namespace {
-
-// Rolls the open transaction back unless commit() ran, so a throw mid-batch leaves nothing.
-class Transaction {
- public:
-  explicit Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
-  ~Transaction() {
-    if (open_) {
-      try {
-        db_.exec("ROLLBACK");
-      } catch (...) {  // NOLINT(bugprone-empty-catch): nothing better to do in a destructor
-      }
-    }
-  }
-  Transaction(const Transaction&) = delete;
-  Transaction& operator=(const Transaction&) = delete;
-  void commit() {
-    db_.exec("COMMIT");
-    open_ = false;
-  }
-
- private:
-  Database& db_;
-  bool open_ = true;
-};
-
-}  // namespace
-
 TelemetryStore::TelemetryStore(Database& db) : db_(db) {
-  std::lock_guard lock(db_.mutex());
-  db_.exec(
+  db_.create_table(
       "CREATE TABLE IF NOT EXISTS telemetry ("
       " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
       " t REAL NOT NULL, sample TEXT NOT NULL,"

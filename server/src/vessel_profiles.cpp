@@ -14,7 +14,7 @@ VesselProfile read_profile(const Statement& s) {
 }  // namespace
 
 VesselProfiles::VesselProfiles(Database& db) : db_(db) {
-  db_.exec(
+  db_.create_table(
       "CREATE TABLE IF NOT EXISTS vessels ("
       " name TEXT PRIMARY KEY, description TEXT NOT NULL, body TEXT NOT NULL,"
       " created INTEGER NOT NULL)");

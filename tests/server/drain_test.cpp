@@ -15,6 +15,7 @@ TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
   server.start();
   const auto client = [&] {
     httplib::Client cli("127.0.0.1", server.port());
+    validate_answers(cli, server.port());
     cli.set_bearer_token_auth(kOperatorToken.c_str());
     cli.set_read_timeout(60, 0);
     return cli;

@@ -2,10 +2,13 @@
 // routes the server serves (Server::routes()), in both directions.
 #include "test_server.hpp"
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <set>
+#include <vector>
 
 namespace waverley::server::testing {
 namespace {
@@ -142,6 +145,108 @@ TEST(ServerOpenApi, IsAUsableOpenApi31Document) {
       }
     }
   }
+}
+
+// Every object schema says what it holds (properties or additionalProperties): a bare
+// {"type": "object"} makes generated clients type answers as unknown.
+void check_no_bare_objects(const json& node, const std::string& where,
+                           std::vector<std::string>& bare) {
+  if (node.is_object()) {
+    const bool object_type =
+        node.contains("type") && (node["type"] == "object" ||
+                                  (node["type"].is_array() &&
+                                   std::count(node["type"].begin(), node["type"].end(), "object")));
+    if (object_type && !node.contains("properties") && !node.contains("additionalProperties")) {
+      bare.push_back(where);
+    }
+    for (const auto& [k, v] : node.items()) check_no_bare_objects(v, where + "/" + k, bare);
+  } else if (node.is_array()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_no_bare_objects(node[i], where + "/" + std::to_string(i), bare);
+    }
+  }
+}
+
+TEST(ServerOpenApi, HasNoBareObjectSchemas) {
+  TempDb db;
+  TestServer server(db.path());
+  const json doc = fetch_document(server);
+  std::vector<std::string> bare;
+  check_no_bare_objects(doc["components"], "#/components", bare);
+  check_no_bare_objects(doc["paths"], "#/paths", bare);
+  std::string list;
+  for (const auto& b : bare) list += "\n  " + b;
+  EXPECT_TRUE(bare.empty()) << "object schemas without properties or additionalProperties:" << list;
+}
+
+TEST(ServerOpenApi, DocumentsTheAcceptedMediaTypesAndTheFieldsAnswersCarry) {
+  TempDb db;
+  TestServer server(db.path());
+  const json doc = fetch_document(server);
+  const json& upload = doc["paths"]["/v1/missions"]["post"]["requestBody"]["content"];
+  EXPECT_TRUE(upload.contains("application/json"));
+  EXPECT_TRUE(upload.contains("application/geo+json"));
+  const json& schemas = doc["components"]["schemas"];
+  for (const char* field : {"replan_status", "return_home", "task_energies_j"}) {
+    EXPECT_TRUE(schemas["VehiclePlan"]["properties"].contains(field)) << field;
+  }
+  EXPECT_TRUE(schemas["EnergyMatrix"]["properties"].contains("scenario_bytes"));
+  EXPECT_EQ(schemas["EnergyMatrix"]["properties"]["nodes"]["items"]["type"], "string");
+  EXPECT_TRUE(schemas["GeoJsonFeatureCollection"]["properties"].contains("name"));
+}
+
+// The validator every test's answers go through (openapi_validator.hpp) does reject what does
+// not match, names where, and accepts what does.
+TEST(ServerOpenApi, TheAnswerValidatorRejectsWhatTheDocumentDoesNotDescribe) {
+  TempDb db;
+  TestServer server(db.path());
+  OpenApiValidator& v = OpenApiValidator::instance();
+  EXPECT_EQ(v.check("GET", "/healthz", 200, "application/json", R"({"status":"ok"})"), "");
+  const std::string wrong =
+      v.check("GET", "/healthz", 200, "application/json", R"({"status":"fine"})");
+  EXPECT_NE(wrong.find("GET /healthz 200"), std::string::npos) << wrong;
+  const std::string extra =
+      v.check("GET", "/healthz", 200, "application/json", R"({"status":"ok","x":1})");
+  EXPECT_NE(extra, "");
+  EXPECT_NE(v.check("GET", "/healthz", 418, "application/json", "{}"), "");
+  EXPECT_NE(v.check("GET", "/healthz", 200, "text/html", "<p>"), "");
+  // Templated paths resolve, refs into components/responses too.
+  EXPECT_EQ(v.check("GET", "/v1/missions/abc?wait=1", 404, "application/json; charset=utf-8",
+                    R"({"error":{"code":"not_found","message":"no mission abc","field":""}})"),
+            "");
+  EXPECT_NE(v.check("GET", "/v1/missions/abc", 404, "application/json", R"({"error":"no"})"), "");
+}
+
+// The hook itself: a client of TestServer (or validate_answers) fails the running test when an
+// answer does not match. Shown with a stand-in server whose /healthz says something else.
+TEST(ServerOpenApi, AClientOfATestServerFailsTheTestOnAMismatchingAnswer) {
+  TempDb db;
+  TestServer server(db.path());  // loads the document
+  httplib::Server impostor;
+  impostor.Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(R"({"status":"fine"})", "application/json");
+  });
+  const int port = impostor.bind_to_any_port("127.0.0.1");
+  std::thread serving([&] { impostor.listen_after_bind(); });
+  while (!impostor.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  httplib::Client cli("127.0.0.1", port);
+  validate_answers(cli, port);
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter capture(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    auto r = cli.Get("/healthz");
+    EXPECT_TRUE(r);
+  }
+  impostor.stop();
+  serving.join();
+  ASSERT_EQ(failures.size(), 1);
+  const std::string message = failures.GetTestPartResult(0).message();
+  EXPECT_NE(message.find("OpenAPI mismatch: GET /healthz 200"), std::string::npos) << message;
+  // The real server's answer passes.
+  auto real = server.client().Get("/healthz");
+  ASSERT_TRUE(real);
+  EXPECT_EQ(real->status, 200);
 }
 
 }  // namespace

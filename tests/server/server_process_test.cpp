@@ -100,6 +100,23 @@ class ServerProcess {
   std::string stderr_;
 };
 
+// The options every test gives: any free port, a database and the tokens in `scratch`.
+std::vector<std::string> base_args(const Scratch& scratch, std::vector<std::string> more = {}) {
+  std::vector<std::string> args{
+      "--port", "0", "--db", scratch.path("w.db"), "--tokens", scratch.path("tokens.json")};
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+// An operator's client of the server on `port`, its answers checked against /openapi.json.
+httplib::Client operator_client(int port) {
+  httplib::Client cli("127.0.0.1", port);
+  validate_answers(cli, port);
+  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  cli.set_read_timeout(60, 0);
+  return cli;
+}
+
 TEST(ServerProcess, RefusesToStartWithoutTokens) {
   Scratch scratch;
   ServerProcess server({"--port", "0", "--db", scratch.path("w.db")});
@@ -107,6 +124,25 @@ TEST(ServerProcess, RefusesToStartWithoutTokens) {
   EXPECT_EQ(server.wait_exit(), 2);
   EXPECT_NE(server.stderr_text().find("refusing to start without --tokens"), std::string::npos)
       << server.stderr_text();
+}
+
+TEST(ServerProcess, ABadConfigurationExits2NamingTheOption) {
+  Scratch scratch;
+  ServerProcess server(base_args(scratch, {"--cors-origin", "ops.example.org"}));
+  EXPECT_EQ(server.port(), 0);
+  EXPECT_EQ(server.wait_exit(), 2);
+  EXPECT_NE(server.stderr_text().find("--cors-origin"), std::string::npos) << server.stderr_text();
+  EXPECT_FALSE(fs::exists(scratch.path("w.db")));  // refused before the store was opened
+}
+
+TEST(ServerProcess, ServesCorsWhenGivenAnOrigin) {
+  Scratch scratch;
+  ServerProcess server(base_args(scratch, {"--cors-origin", "https://ops.example.org"}));
+  ASSERT_GT(server.port(), 0) << server.stderr_text();
+  auto r = operator_client(server.port()).Get("/healthz");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Access-Control-Allow-Origin"), "https://ops.example.org");
+  EXPECT_EQ(server.wait_exit(SIGTERM), 0) << server.stderr_text();
 }
 
 TEST(ServerProcess, ReadsItsOptionsFromAConfigFile) {
@@ -117,6 +153,7 @@ TEST(ServerProcess, ReadsItsOptionsFromAConfigFile) {
   ServerProcess server({"--config", scratch.path("server.toml")});
   ASSERT_GT(server.port(), 0) << server.stderr_text();
   httplib::Client cli("127.0.0.1", server.port());
+  validate_answers(cli, server.port());
   cli.set_bearer_token_auth(kOperatorToken.c_str());
   // The limit from the file applies: the 30-task example is over 3 tasks.
   auto r = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
@@ -128,11 +165,9 @@ TEST(ServerProcess, ReadsItsOptionsFromAConfigFile) {
 
 TEST(ServerProcess, SigtermDrainsAndExitsCleanly) {
   Scratch scratch;
-  ServerProcess server({"--port", "0", "--db", scratch.path("w.db"), "--tokens",
-                        scratch.path("tokens.json"), "--drain", "5"});
+  ServerProcess server(base_args(scratch, {"--drain", "5"}));
   ASSERT_GT(server.port(), 0) << server.stderr_text();
-  httplib::Client cli("127.0.0.1", server.port());
-  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  httplib::Client cli = operator_client(server.port());
   auto created = cli.Post("/v1/missions", medium_mission().dump(), "application/json");
   ASSERT_TRUE(created);
   ASSERT_EQ(created->status, 201);
@@ -140,12 +175,9 @@ TEST(ServerProcess, SigtermDrainsAndExitsCleanly) {
   EXPECT_NE(server.stderr_text().find("draining"), std::string::npos);
 
   // Whatever state the job was in, the mission is there after a restart and gets planned.
-  ServerProcess again(
-      {"--port", "0", "--db", scratch.path("w.db"), "--tokens", scratch.path("tokens.json")});
+  ServerProcess again(base_args(scratch));
   ASSERT_GT(again.port(), 0) << again.stderr_text();
-  httplib::Client cli2("127.0.0.1", again.port());
-  cli2.set_bearer_token_auth(kOperatorToken.c_str());
-  cli2.set_read_timeout(60, 0);
+  httplib::Client cli2 = operator_client(again.port());
   auto status =
       cli2.Get("/v1/missions/" + body_json(created)["id"].get<std::string>() + "?wait=30");
   ASSERT_TRUE(status);
@@ -188,6 +220,7 @@ TEST(ServerProcess, ServesTheOperatorPageFromWeb) {
                         scratch.path("tokens.json"), "--web", scratch.path("web")});
   ASSERT_GT(server.port(), 0) << server.stderr_text();
   httplib::Client cli("127.0.0.1", server.port());
+  validate_answers(cli, server.port());
   auto page = cli.Get("/");
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);

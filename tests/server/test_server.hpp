@@ -4,6 +4,8 @@
 
 #include "waverley/server/server.hpp"
 
+#include "openapi_validator.hpp"
+
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
@@ -83,6 +85,7 @@ class TestServer {
     };
     server_ = std::make_unique<Server>(std::move(c));
     server_->start();
+    OpenApiValidator::instance().load(server_->port());
   }
   ~TestServer() { server_->stop(); }
 
@@ -90,8 +93,10 @@ class TestServer {
   // Stops serving now (the destructor would too): ends event streams, joins the HTTP threads.
   void stop() { server_->stop(); }
 
+  // Every answer this client receives is checked against /openapi.json (openapi_validator.hpp).
   httplib::Client client(const std::string& token = kOperatorToken) const {
     httplib::Client cli("127.0.0.1", server_->port());
+    validate_answers(cli, server_->port());
     cli.set_read_timeout(30, 0);
     if (!token.empty()) cli.set_bearer_token_auth(token.c_str());
     return cli;
@@ -207,7 +212,10 @@ inline std::pair<pid_t, int> fork_server(const std::string& db) {
 // SIGKILL; the destructor kills it too, so a failed assertion leaves no stray server.
 class ForkedServer {
  public:
-  explicit ForkedServer(const std::string& db) { std::tie(pid_, port_) = fork_server(db); }
+  explicit ForkedServer(const std::string& db) {
+    std::tie(pid_, port_) = fork_server(db);
+    if (started()) OpenApiValidator::instance().load(port_);
+  }
   ~ForkedServer() {
     if (pid_ > 0) {
       kill(pid_, SIGKILL);
@@ -220,6 +228,7 @@ class ForkedServer {
   bool started() const { return pid_ > 0 && port_ > 0; }
   httplib::Client client() const {
     httplib::Client cli("127.0.0.1", port_);
+    validate_answers(cli, port_);
     cli.set_bearer_token_auth(kOperatorToken.c_str());
     cli.set_read_timeout(30, 0);
     return cli;

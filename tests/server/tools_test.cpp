@@ -71,14 +71,42 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path.string();
 }
 
+// The status and JSON body of `client`'s POST of `body` to `target`.
+std::pair<int, json> post_for_json(httplib::Client& client, const std::string& target,
+                                   const std::string& body) {
+  auto r = client.Post(target, body, "application/json");
+  EXPECT_TRUE(r);
+  if (!r) return {0, nullptr};
+  return {r->status, json::parse(r->body, nullptr, false)};
+}
+
+// The CLI, when built, prints `got` (but for its `varying` member) for `body` written to a
+// temporary `file`: `command` is the CLI's arguments with FILE where the file goes.
+void expect_cli_prints(const json& got, const char* varying, const std::string& command,
+                       const std::string& file, const std::string& body) {
+  const std::string path = write_temp(file, body);
+  std::string args = command;
+  args.replace(args.find("FILE"), 4, path);
+  if (auto cli = run_cli(args)) {
+    EXPECT_EQ(without(got, varying), without(*cli, varying));
+  }
+  std::filesystem::remove(path);
+}
+
+// The status and the `error` member of the answer.
+std::pair<int, json> error_of(httplib::Client& client, const std::string& target,
+                              const std::string& body) {
+  auto [status, answer] = post_for_json(client, target, body);
+  return {status, answer.is_object() ? answer["error"] : json()};
+}
+
 TEST(ServerTools, EnergyGivesTheCliDocument) {
   TempDb db;
   TestServer server(db.path());
   const json mission = small_mission();
-  auto r = server.client().Post("/v1/energy", mission.dump(), "application/json");
-  ASSERT_TRUE(r);
-  ASSERT_EQ(r->status, 200) << r->body;
-  const json got = body_json(r);
+  auto op = server.client();
+  const auto [status, got] = post_for_json(op, "/v1/energy", mission.dump());
+  ASSERT_EQ(status, 200) << got;
   EXPECT_EQ(got["vehicle"], "asv-1");
   EXPECT_EQ(got["nodes"].size(), 7u);
   EXPECT_FALSE(got.contains("scenarios_j"));
@@ -89,11 +117,8 @@ TEST(ServerTools, EnergyGivesTheCliDocument) {
   EXPECT_EQ(without(got, "timings"), without(expected, "timings"));
 
   // And the CLI itself, when built.
-  const std::string file = write_temp("waverley-tools-test-mission.geojson", mission.dump());
-  if (auto cli = run_cli("energy --mission " + file)) {
-    EXPECT_EQ(without(got, "timings"), without(*cli, "timings"));
-  }
-  std::filesystem::remove(file);
+  expect_cli_prints(got, "timings", "energy --mission FILE", "waverley-tools-test-mission.geojson",
+                    mission.dump());
 
   // ?scenarios=1 adds the scenario vectors, ?vehicle by id or index.
   auto s = server.client().Post("/v1/energy?scenarios=1&vehicle=asv-1", mission.dump(),
@@ -112,24 +137,19 @@ TEST(ServerTools, EnergyRejectsBadInputNamingTheField) {
   TempDb db;
   TestServer server(db.path());
   auto cli = server.client();
-  const auto error_of = [&](const std::string& target, const std::string& body) {
-    auto r = cli.Post(target, body, "application/json");
-    EXPECT_TRUE(r);
-    return std::make_pair(r->status, body_json(r)["error"]);
-  };
-  auto [status, e] = error_of("/v1/energy", "{oops");
+  auto [status, e] = error_of(cli, "/v1/energy", "{oops");
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["code"], "parse_error");
 
   json bad = small_mission();
   bad["features"][2]["properties"]["reward"] = "lots";
-  std::tie(status, e) = error_of("/v1/energy", bad.dump());
+  std::tie(status, e) = error_of(cli, "/v1/energy", bad.dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "/features/2/properties/reward");
 
   json big = small_mission();
   big["planner"]["samples"] = 1000000;
-  std::tie(status, e) = error_of("/v1/energy", big.dump());
+  std::tie(status, e) = error_of(cli, "/v1/energy", big.dump());
   EXPECT_EQ(status, 413);
   EXPECT_EQ(e["field"], "/planner/samples");
 
@@ -142,14 +162,14 @@ TEST(ServerTools, EnergyRejectsBadInputNamingTheField) {
     wide["features"].push_back(f);
   }
   wide["planner"]["samples"] = 100000;
-  std::tie(status, e) = error_of("/v1/energy", wide.dump());
+  std::tie(status, e) = error_of(cli, "/v1/energy", wide.dump());
   EXPECT_EQ(status, 413);
   EXPECT_EQ(e["field"], "/planner/samples");
 
-  std::tie(status, e) = error_of("/v1/energy?vehicle=asv-9", small_mission().dump());
+  std::tie(status, e) = error_of(cli, "/v1/energy?vehicle=asv-9", small_mission().dump());
   EXPECT_EQ(status, 404);
   EXPECT_EQ(e["field"], "?vehicle");
-  std::tie(status, e) = error_of("/v1/energy?scenarios=maybe", small_mission().dump());
+  std::tie(status, e) = error_of(cli, "/v1/energy?scenarios=maybe", small_mission().dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "?scenarios");
 
@@ -166,10 +186,9 @@ TEST(ServerTools, SolveGivesTheCliDocument) {
   TempDb db;
   TestServer server(db.path());
   const json instance = small_instance();
-  auto r = server.client().Post("/v1/solve?seed=3", instance.dump(), "application/json");
-  ASSERT_TRUE(r);
-  ASSERT_EQ(r->status, 200) << r->body;
-  const json got = body_json(r);
+  auto op = server.client();
+  const auto [status, got] = post_for_json(op, "/v1/solve?seed=3", instance.dump());
+  ASSERT_EQ(status, 200) << got;
   EXPECT_EQ(got["status"], "optimal");
   EXPECT_EQ(got["routes"].size(), 2u);
 
@@ -181,53 +200,45 @@ TEST(ServerTools, SolveGivesTheCliDocument) {
                       .dump());
   EXPECT_EQ(without(got, "seconds"), without(expected, "seconds"));
 
-  const std::string file = write_temp("waverley-tools-test-instance.json", instance.dump());
-  if (auto cli = run_cli("solve " + file + " --seed 3")) {
-    EXPECT_EQ(without(got, "seconds"), without(*cli, "seconds"));
-  }
-  std::filesystem::remove(file);
+  expect_cli_prints(got, "seconds", "solve FILE --seed 3", "waverley-tools-test-instance.json",
+                    instance.dump());
 }
 
 TEST(ServerTools, SolveRejectsBadInputAndLimits) {
   TempDb db;
   TestServer server(db.path());
   auto cli = server.client();
-  const auto error_of = [&](const std::string& target, const std::string& body) {
-    auto r = cli.Post(target, body, "application/json");
-    EXPECT_TRUE(r);
-    return std::make_pair(r->status, body_json(r)["error"]);
-  };
   json ragged = small_instance();
   ragged["cost"][1].erase(0);
-  auto [status, e] = error_of("/v1/solve", ragged.dump());
+  auto [status, e] = error_of(cli, "/v1/solve", ragged.dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "/cost/1");
 
-  std::tie(status, e) = error_of("/v1/solve", R"({"start": 0, "start": 1})");
+  std::tie(status, e) = error_of(cli, "/v1/solve", R"({"start": 0, "start": 1})");
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["code"], "parse_error");
   EXPECT_EQ(e["field"], "/start");  // the repeated key
 
   json unknown = small_instance();
   unknown["colour"] = "red";
-  std::tie(status, e) = error_of("/v1/solve", unknown.dump());
+  std::tie(status, e) = error_of(cli, "/v1/solve", unknown.dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "/colour");
 
-  std::tie(status, e) = error_of("/v1/solve?time_limit=1000", small_instance().dump());
+  std::tie(status, e) = error_of(cli, "/v1/solve?time_limit=1000", small_instance().dump());
   EXPECT_EQ(status, 413);
   EXPECT_EQ(e["field"], "?time_limit");
-  std::tie(status, e) = error_of("/v1/solve?time_limit=-1", small_instance().dump());
+  std::tie(status, e) = error_of(cli, "/v1/solve?time_limit=-1", small_instance().dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "?time_limit");
-  std::tie(status, e) = error_of("/v1/solve?seed=x", small_instance().dump());
+  std::tie(status, e) = error_of(cli, "/v1/solve?seed=x", small_instance().dump());
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["field"], "?seed");
 
   json many = small_instance();
   many["budgets"] = json::array();
   for (int v = 0; v < 17; ++v) many["budgets"].push_back(10);
-  std::tie(status, e) = error_of("/v1/solve", many.dump());
+  std::tie(status, e) = error_of(cli, "/v1/solve", many.dump());
   EXPECT_EQ(status, 413);
   EXPECT_EQ(e["field"], "/budgets");
 }

@@ -154,6 +154,7 @@ TEST(Vessels, TheProfileCountIsLimitedBeforeAnythingIsStored) {
   Server server(std::move(c));
   server.start();
   httplib::Client cli("127.0.0.1", server.port());
+  validate_answers(cli, server.port());
   cli.set_bearer_token_auth(kOperatorToken.c_str());
   ASSERT_EQ(cli.Post("/v1/vessels?name=one", identified_asv().dump(), "application/json")->status,
             201);

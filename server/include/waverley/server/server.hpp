@@ -36,11 +36,19 @@ struct ServerConfig {
   std::string tls_cert, tls_key;
   // Static files served at / (the operator page); empty: none.
   std::string web_dir;
+  // CORS, opt-in: empty sends no CORS headers at all; "*" or an origin
+  // (https://ops.example.org) is sent as Access-Control-Allow-Origin on every answer and
+  // preflight, so that a page served from elsewhere may call the API.
+  std::string cors_origin;
   // Nothing means no authentication at all; only main.cpp's explicit --insecure-no-auth sets it.
   std::optional<TokenTable> tokens;
   // Receives each log line (one per request, with its newline), from HTTP threads
   // concurrently; empty: std::cerr.
   std::function<void(const std::string&)> log;
+
+  // Throws Error(kInvalidField) naming the first bad field by its waverley-server option
+  // (e.g. "--threads"). Server's constructor calls it, and main.cpp after parsing the flags.
+  void validate() const;
 };
 
 class Server {

@@ -1,0 +1,52 @@
+// ServerConfig::validate: every field checked in one place, naming the field by its
+// waverley-server option, so that main.cpp's flags, a config file and tests that build a
+// ServerConfig by hand all get the same refusal, before anything is opened or bound.
+#include "waverley/protocol/error.hpp"
+#include "waverley/server/server.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace waverley::server {
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw Error(ErrorCode::kInvalidField, what, field);
+}
+
+// "*" or scheme://host[:port] as browsers send it in Origin: no path, no whitespace, nothing
+// that could end the header line.
+bool is_origin(const std::string& o) {
+  if (o == "*") return true;
+  const std::size_t scheme = o.find("://");
+  if (scheme == std::string::npos || scheme == 0 || scheme + 3 >= o.size()) return false;
+  for (char c : o) {
+    if (static_cast<unsigned char>(c) <= ' ' || c == 0x7f || c == ',') return false;
+  }
+  return o.find('/', scheme + 3) == std::string::npos;
+}
+
+}  // namespace
+
+void ServerConfig::validate() const {
+  require(!host.empty(), "--host", "must not be empty");
+  require(port >= 0 && port <= 65535, "--port", "must be in [0, 65535] (0: any free port)");
+  require(!db.empty(), "--db", "must not be empty");
+  require(http_threads >= 1, "--threads", "must be at least 1");
+  require(job_workers >= 1, "--job-workers", "must be at least 1");
+  // queue_capacity 0 is allowed: a queue that holds nothing (every POST /v1/missions 503s).
+  require(max_body_bytes >= 1, "--max-body-mb", "must be more than 0");
+  require(limits.max_tasks >= 1, "--max-tasks", "must be at least 1");
+  require(limits.max_vehicles >= 1, "--max-vehicles", "must be at least 1");
+  require(limits.max_samples >= 1, "--max-samples", "must be at least 1");
+  require(limits.max_scenarios >= 0, "--max-scenarios", "must not be negative");
+  require(std::isfinite(limits.max_time_limit_s) && limits.max_time_limit_s > 0.0,
+          "--max-time-limit", "must be a positive number of seconds");
+  require(tls_cert.empty() == tls_key.empty(), tls_cert.empty() ? "--tls-cert" : "--tls-key",
+          "TLS needs both a certificate and a key");
+  require(cors_origin.empty() || is_origin(cors_origin), "--cors-origin",
+          "must be * or an origin such as https://ops.example.org (scheme://host[:port], no "
+          "path)");
+}
+
+}  // namespace waverley::server
