@@ -32,12 +32,12 @@ J with_errors(J responses, std::initializer_list<const char*> names) {
 }
 
 J operation(const std::string& id, const std::string& tag, const std::string& summary,
-            const std::string& description, J security, J responses, J parameters, J body) {
+            const std::string& description, J responses, J parameters, J body) {
   J op = {{"operationId", id},
           {"tags", J::array({tag})},
           {"summary", summary},
           {"description", description},
-          {"security", std::move(security)}};
+          {"security", operator_security()}};
   if (!parameters.empty()) op["parameters"] = std::move(parameters);
   if (!body.is_null()) op["requestBody"] = std::move(body);
   op["responses"] = std::move(responses);

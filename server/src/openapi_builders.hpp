@@ -95,15 +95,21 @@ inline J flag_query(const std::string& name, const std::string& description) {
 }
 
 inline J operator_security() { return J::array({{{"bearerAuth", J::array()}}}); }
-inline J no_auth() { return J::array(); }
+inline J vehicle_params() { return J::array({mission_id(), vehicle_id()}); }
 
 // The standard error responses an operation may give, by name (components/responses). Every
 // operation also gets 503 `draining`: while the server shuts down every request gets it.
 J with_errors(J responses, std::initializer_list<const char*> names);
 
+// An operation behind a bearer token (every one but two; see without_token).
 J operation(const std::string& id, const std::string& tag, const std::string& summary,
-            const std::string& description, J security, J responses, J parameters = J::array(),
+            const std::string& description, J responses, J parameters = J::array(),
             J body = nullptr);
+// The health check and this document: no token (an empty security requirement).
+inline J without_token(J op) {
+  op["security"] = J::array();
+  return op;
+}
 
 inline void add(J& paths, const char* path, const char* method, J spec) {
   paths[path][method] = std::move(spec);

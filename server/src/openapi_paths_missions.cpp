@@ -6,11 +6,11 @@ namespace waverley::server::openapi {
 
 void add_ops_paths(J& paths) {
   add(paths, "/healthz", "get",
-      operation("getHealth", "operations", "Health check",
-                "Cheap liveness check for load balancers: no store access, no computation. "
-                "No token. 503 `draining` while the server shuts down.",
-                no_auth(),
-                with_errors({{"200", json_response("Serving.", ref("Health"))}}, {"Draining"})));
+      without_token(operation(
+          "getHealth", "operations", "Health check",
+          "Cheap liveness check for load balancers: no store access, no computation. "
+          "No token. 503 `draining` while the server shuts down.",
+          with_errors({{"200", json_response("Serving.", ref("Health"))}}, {"Draining"}))));
   add(paths, "/metrics", "get",
       operation(
           "getMetrics", "operations", "Prometheus metrics",
@@ -20,16 +20,16 @@ void add_ops_paths(J& paths) {
           "(histogram), `waverley_process_uptime_seconds`, `process_start_time_seconds`. Routes "
           "are the patterns of this document, never raw ids. Operator token (Prometheus: "
           "`authorization: {type: Bearer, credentials_file: ...}`).",
-          operator_security(),
           with_errors({{"200", json_response("Metrics.", {{"type", "string"}},
                                              "text/plain; version=0.0.4")}},
                       {"Unauthorized", "Forbidden"})));
   add(paths, "/openapi.json", "get",
-      operation("getOpenApi", "operations", "This document",
-                "The OpenAPI 3.1 description of every endpoint. No token: it describes the API "
-                "and reveals no data.",
-                no_auth(),
-                {{"200", json_response("OpenAPI 3.1 document.", ref("OpenApiDocument"))}}));
+      without_token(operation(
+          "getOpenApi", "operations", "This document",
+          "The OpenAPI 3.1 description of every endpoint. No token: it describes the API "
+          "and reveals no data.",
+          with_errors({{"200", json_response("OpenAPI 3.1 document.", ref("OpenApiDocument"))}},
+                      {}))));
 }
 
 void add_mission_paths(J& paths) {
@@ -39,7 +39,6 @@ void add_mission_paths(J& paths) {
           "Validates the mission (native JSON or GeoJSON) and the server limits before anything "
           "is stored, then queues a planning job. Vessels must be built-in presets, stored "
           "vessel profiles (POST /v1/vessels; copied into the stored mission) or inline objects.",
-          operator_security(),
           with_errors(
               {{"201", json_response("Stored and queued; Location: /v1/missions/{id}.",
                                      ref("MissionCreated"))}},
@@ -50,7 +49,6 @@ void add_mission_paths(J& paths) {
           "getMission", "missions", "Mission status",
           "Status, progress 0-1, the error of a failed mission and the current plan "
           "version. `?wait=S` (at most 60) blocks until ready or failed.",
-          operator_security(),
           with_errors({{"200", json_response("The status.", ref("MissionStatus"))}},
                       {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
           J::array({mission_id(), query_param("wait", "Seconds to wait for ready/failed (<= 60).",
@@ -58,7 +56,6 @@ void add_mission_paths(J& paths) {
   add(paths, "/v1/missions/{id}/plan", "get",
       operation("getPlan", "missions", "The latest plan",
                 "The latest plan version of the mission; 404 until it is planned.",
-                operator_security(),
                 with_errors({{"200", json_response("The plan.", ref("Plan"))}},
                             {"Unauthorized", "Forbidden", "NotFound"}),
                 J::array({mission_id()})));
@@ -67,10 +64,9 @@ void add_mission_paths(J& paths) {
           "getVehiclePlan", "missions", "One vehicle's plan",
           "The vehicle's part of the latest plan. Operators, and the vehicle token of "
           "`vehicle` (403 for any other vehicle).",
-          operator_security(),
           with_errors({{"200", json_response("The vehicle's plan.", ref("VehiclePlanResponse"))}},
                       {"Unauthorized", "Forbidden", "NotFound"}),
-          J::array({mission_id(), vehicle_id()})));
+          vehicle_params()));
 
   add(paths, "/v1/missions/{id}/events", "get",
       operation("getMissionEvents", "missions", "Mission events (server-sent events)",
@@ -79,15 +75,13 @@ void add_mission_paths(J& paths) {
                 "records, with heartbeats. Resumes after Last-Event-ID (or ?since=N); ?once=1 "
                 "answers the events so far and closes. Open streams are capped (503 "
                 "queue_full). Operator token.",
-                operator_security(),
                 with_errors({{"200", json_response("An event stream.", {{"type", "string"}},
                                                    "text/event-stream")}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "QueueFull"}),
                 J::array({mission_id(),
                           query_param("since", "Resume after this event id.",
                                       {{"type", "integer"}, {"minimum", 0}}),
-                          query_param("once", "1: the events so far, then close.",
-                                      {{"type", "string"}, {"enum", {"0", "1", "true", "false"}}}),
+                          flag_query("once", "1: the events so far, then close."),
                           {{"name", "Last-Event-ID"},
                            {"in", "header"},
                            {"required", false},
@@ -105,7 +99,6 @@ void add_export_paths(J& paths) {
                 "(properties vehicle, tasks, reward, energy_mean_j, energy_std_j, budget_j, "
                 "p_exceed_gaussian, p_exceed_scenarios). Foreign members mission and "
                 "plan_version.",
-                operator_security(),
                 with_errors({{"200", json_response("GeoJSON.", ref("GeoJsonFeatureCollection"),
                                                    "application/geo+json")}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
@@ -117,7 +110,6 @@ void add_export_paths(J& paths) {
                 "MAV_CMD_NAV_WAYPOINT (16) per task in order, frame 3, params [hold s, "
                 "acceptance radius m, 0, null, lat, lon, 0], then a waypoint at the mission home. "
                 "Operators and the vehicle token of `vehicle`.",
-                operator_security(),
                 with_errors({{"200", json_response("QGC plan.", ref("QgcPlan"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
                 J::array({mission_id(), vehicle_id(), version_query()})));

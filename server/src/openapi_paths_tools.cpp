@@ -15,7 +15,6 @@ void add_vessel_paths(J& paths) {
           "mission is created. A profile never changes: the same name with the same vessel "
           "again is 200 `unchanged`, with another vessel 409, a preset's name 409. At most the "
           "server's max_vessel_profiles (413). Operator token.",
-          operator_security(),
           with_errors(
               {{"201", json_response("Stored; Location: /v1/vessels/{name}.", ref("VesselStored"))},
                {"200", json_response("Already stored, identical.", ref("VesselStored"))}},
@@ -28,13 +27,11 @@ void add_vessel_paths(J& paths) {
   add(paths, "/v1/vessels", "get",
       operation("listVessels", "vessels", "The vessels missions may name",
                 "The built-in presets and the stored profiles, by name. Operator token.",
-                operator_security(),
                 with_errors({{"200", json_response("Vessels.", ref("VesselList"))}},
                             {"Unauthorized", "Forbidden"})));
   add(paths, "/v1/vessels/{name}", "get",
       operation("getVessel", "vessels", "One vessel document",
                 "A preset or a stored profile, as a vessel file. Operator token.",
-                operator_security(),
                 with_errors({{"200", json_response("The vessel.", ref("Vessel"))}},
                             {"Unauthorized", "Forbidden", "NotFound"}),
                 J::array({path_param("name", "Preset or profile name.")})));
@@ -48,15 +45,13 @@ void add_solver_paths(J& paths) {
                 "cruise speeds. Nothing is stored. Same limits as POST /v1/missions, and at most "
                 "5e8 legs x samples (413 /planner/samples); one computation at a time per "
                 "server (503 queue_full, Retry-After, when busy).",
-                operator_security(),
                 with_errors({{"200", json_response("The matrix.", ref("EnergyMatrix"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge",
                              "QueueFull"}),
                 J::array({query_param("vehicle", "Vehicle id or 0-based index (default 0).",
                                       {{"type", "string"}}),
-                          query_param(
-                              "scenarios", "1: include the scenario vectors scenarios_j[i][j][s].",
-                              {{"type", "string"}, {"enum", {"0", "1", "true", "false"}}})}),
+                          flag_query("scenarios",
+                                     "1: include the scenario vectors scenarios_j[i][j][s].")}),
                 json_body(ref("Mission"), "The mission (native JSON or GeoJSON).", true)));
   add(paths, "/v1/solve", "post",
       operation("solveInstance", "tools", "Team orienteering on a cost matrix",
@@ -64,7 +59,6 @@ void add_solver_paths(J& paths) {
                 "Nothing is stored. At most max_tasks + 1 nodes and max_vehicles budgets; "
                 "time_limit at most the server's solver cap (413 above); one computation at a "
                 "time per server (503 queue_full when busy).",
-                operator_security(),
                 with_errors({{"200", json_response("The routes.", ref("SolveResult"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "TooLarge", "Infeasible",
                              "QueueFull"}),

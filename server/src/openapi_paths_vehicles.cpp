@@ -16,28 +16,23 @@ void add_replan_and_telemetry_paths(J& paths) {
           "replans do not make it stale. energy_consumed_j, completed and skipped count "
           "from the mission start. "
           "Operators and the vehicle token of `vehicle`.",
-          operator_security(),
           with_errors({{"200", json_response("The new plan version.", ref("ReplanResponse"))}},
                       {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "Conflict",
                        "TooLarge", "Infeasible", "QueueFull"}),
-          J::array({mission_id(), vehicle_id()}),
-          json_body(ref("ReplanRequest"), "The replan request ℛ.")));
+          vehicle_params(), json_body(ref("ReplanRequest"), "The replan request ℛ.")));
 
   add(paths, "/v1/missions/{id}/vehicles/{vehicle}/telemetry", "post",
       operation("postTelemetry", "vehicles", "Post a batch of telemetry samples",
                 "Stored before the acknowledgement. Operators (as a ground-station relay) and the "
                 "vehicle token of `vehicle`.",
-                operator_security(),
                 with_errors({{"200", json_response("Acknowledged.", ref("TelemetryAck"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge"}),
-                J::array({mission_id(), vehicle_id()}),
-                json_body(ref("TelemetryBatch"), "The samples.")));
+                vehicle_params(), json_body(ref("TelemetryBatch"), "The samples.")));
   add(paths, "/v1/missions/{id}/vehicles/{vehicle}/telemetry", "get",
       operation(
           "getTelemetry", "vehicles", "Read telemetry samples",
           "The vehicle's acknowledged samples, oldest first; `?since=T` only those after "
           "time T. Operators and the vehicle token of `vehicle`.",
-          operator_security(),
           with_errors({{"200", json_response("Samples.", ref("TelemetryPage"))}},
                       {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
           J::array({mission_id(), vehicle_id(),
@@ -53,17 +48,14 @@ void add_command_paths(J& paths) {
                 "return_home; the command takes precedence over the plan. Stored under the "
                 "next seq of the vehicle (from 1) before the answer, and announced as a "
                 "`command` event. Operator token only: a vehicle cannot command itself.",
-                operator_security(),
                 with_errors({{"201", json_response("Stored.", ref("Command"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound", "TooLarge"}),
-                J::array({mission_id(), vehicle_id()}),
-                json_body(ref("CommandRequest"), "The command.")));
+                vehicle_params(), json_body(ref("CommandRequest"), "The command.")));
   add(paths, "/v1/missions/{id}/vehicles/{vehicle}/commands", "get",
       operation("getCommands", "vehicles", "Read a vehicle's operator commands",
                 "The commands with seq > `after`, in seq order, at most 100 (`more` says there "
                 "are further ones). The vehicle polls with `after` = the last seq it has seen. "
                 "Operators and the vehicle token of `vehicle`.",
-                operator_security(),
                 with_errors({{"200", json_response("Commands.", ref("CommandList"))}},
                             {"BadRequest", "Unauthorized", "Forbidden", "NotFound"}),
                 J::array({mission_id(), vehicle_id(),

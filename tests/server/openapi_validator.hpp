@@ -65,12 +65,12 @@ class OpenApiValidator {
     // Paths no route serves and OPTIONS (answered for every path, not an operation of its own)
     // can only give the one error shape, or no body at all.
     std::string lower_method = method;
-    for (char& c : lower_method) c = static_cast<char>(std::tolower(c));
+    for (char& c : lower_method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (!pattern || lower_method == "options" ||
         !(*doc_)["paths"][*pattern].contains(lower_method)) {
-      if (body.empty() && (status == 204 || status < 300)) return {};
-      if (status < 400)
-        return pattern ? where + ": not an operation of the document" : std::string{};
+      if (body.empty() && status < 300) return {};  // OPTIONS' 204
+      // A 2xx elsewhere: a file of the operator page (--web), not part of the API.
+      if (status < 400) return pattern ? where + ": not an operation of the document" : "";
       return validate("#/components/schemas/Error", body, media, where);
     }
     const nlohmann::json& responses = (*doc_)["paths"][*pattern][lower_method]["responses"];
