@@ -15,5 +15,5 @@ add_custom_command(
 
 add_library(waverley_protocol STATIC ${PROTOCOL_SOURCES} ${PRESETS_CPP})
 target_include_directories(waverley_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(waverley_protocol PUBLIC nlohmann_json::nlohmann_json
+target_link_libraries(waverley_protocol PUBLIC waverley_core nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::GEOGRAPHICLIB waverley_flags)

@@ -1,7 +1,7 @@
 #include "route_description.hpp"
 
+#include "waverley/core/normal.hpp"
 #include "waverley/solver/replan.hpp"
-#include "waverley/solver/risk.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -84,7 +84,7 @@ VehiclePlan describe_route(const protocol::Mission& mission, const protocol::Veh
   if (route.empty()) return plan;
   plan.p_exceed_gaussian =
       plan.energy_std_j > 0.0
-          ? solver::NormalSurvival((budget_j - plan.energy_mean_j) / plan.energy_std_j)
+          ? core::normal_survival((budget_j - plan.energy_mean_j) / plan.energy_std_j)
           : (plan.energy_mean_j > budget_j ? 1.0 : 0.0);
   if (ns > 0) {
     const auto over =

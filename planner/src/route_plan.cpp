@@ -1,5 +1,6 @@
 #include "route_plan.hpp"
 
+#include "waverley/core/normal.hpp"
 #include "waverley/flight_model/flight_matrix.hpp"
 #include "waverley/solver/replan.hpp"
 #include "waverley/solver/risk.hpp"
@@ -45,7 +46,7 @@ FlownRisk flown_risk(const flight::RouteEvaluation& e, double budget) {
   r.incomplete = e.incomplete / n;
   const double gaussian = r.route.count == 0 ? 1.0
                           : r.route.std > 0.0
-                              ? solver::NormalSurvival((budget - r.route.mean) / r.route.std)
+                              ? core::normal_survival((budget - r.route.mean) / r.route.std)
                               : (r.route.mean > budget ? 1.0 : 0.0);
   r.p_exceed_gaussian = gaussian * (1.0 - r.incomplete) + r.incomplete;
   r.p_exceed_scenarios =

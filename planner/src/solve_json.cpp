@@ -120,7 +120,7 @@ nlohmann::ordered_json to_json(const solver::SolveResult& result) {
   out["routes"] = nlohmann::ordered_json::array();
   for (const auto& route : result.routes) out["routes"].push_back(route.nodes);
   out["seconds"] = std::round(result.seconds * 1e4) / 1e4;
-  out["status"] = solver::StatusName(result.status);
+  out["status"] = std::string(core::name_of(result.status));
   return out;
 }
 

@@ -59,10 +59,7 @@ nlohmann::json parse_command(const nlohmann::json& body, const LatLon& home) {
   const JsonReader root(body, "");
   ObjectReader o = root.object();
   const JsonReader command = o.required("command");
-  const CommandKind kind = command.choice<CommandKind>({{"pause", CommandKind::kPause},
-                                                        {"resume", CommandKind::kResume},
-                                                        {"goto", CommandKind::kGoto},
-                                                        {"return_home", CommandKind::kReturnHome}});
+  const CommandKind kind = command.named<CommandKind>();
   nlohmann::json out = {{"command", command.json()}};
   if (kind == CommandKind::kGoto) {
     parse_target(o, out, home);
@@ -78,28 +75,11 @@ nlohmann::json parse_command(const nlohmann::json& body, const LatLon& home) {
   return out;
 }
 
-std::string_view command_name(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kPause:
-      return "pause";
-    case CommandKind::kResume:
-      return "resume";
-    case CommandKind::kGoto:
-      return "goto";
-    case CommandKind::kReturnHome:
-      return "return_home";
-  }
-  return "unknown";
-}
-
 ReceivedCommand read_command(const nlohmann::json& stored) {
   ReceivedCommand r;
   r.seq = stored.value("seq", std::int64_t{0});
   r.name = stored.value("command", "");
-  for (const CommandKind kind :
-       {CommandKind::kPause, CommandKind::kResume, CommandKind::kGoto, CommandKind::kReturnHome}) {
-    if (r.name == command_name(kind)) r.command = Command{kind, {}, {}, 0.0};
-  }
+  if (const auto kind = core::parse<CommandKind>(r.name)) r.command = Command{*kind, {}, {}, 0.0};
   if (r.command && r.command->kind == CommandKind::kGoto) {
     r.command->target_geo = {stored.value("lat", 0.0), stored.value("lon", 0.0)};
     r.command->target_local = {stored.value("x", 0.0), stored.value("y", 0.0)};

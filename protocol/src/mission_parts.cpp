@@ -138,8 +138,7 @@ Position parse_position(const JsonReader& r, const LocalFrame& frame) {
 void parse_task_details(ObjectReader& o, Task& task) {
   task.reward = o.number("reward", Bound::non_negative());
   if (const auto kind = o.optional("kind")) {
-    task.kind =
-        kind->choice<TaskKind>({{"waypoint", TaskKind::kWaypoint}, {"hold", TaskKind::kHold}});
+    task.kind = kind->named<TaskKind>();
   }
   const auto hold = o.optional("hold_s");
   if (task.kind == TaskKind::kHold) {
@@ -232,9 +231,7 @@ PlannerOptions parse_planner(const JsonReader& r) {
   PlannerOptions p;
   ObjectReader o = r.object();
   if (const auto mode = o.optional("mode")) {
-    p.mode = mode->choice<TrajectoryMode>({{"flight", TrajectoryMode::kFlight},
-                                           {"paper", TrajectoryMode::kPaper},
-                                           {"realistic", TrajectoryMode::kRealistic}});
+    p.mode = mode->named<TrajectoryMode>();
   }
   if (const auto samples = o.optional("samples")) {
     p.samples = static_cast<int>(samples->integer(1, 10'000'000));
@@ -258,9 +255,7 @@ PlannerOptions parse_planner(const JsonReader& r) {
   if (const auto risk = o.optional("risk")) {
     ObjectReader k = risk->object();
     if (const auto mode = k.optional("mode")) {
-      p.risk.mode = mode->choice<RiskMode>({{"expected", RiskMode::kExpected},
-                                            {"gaussian", RiskMode::kGaussian},
-                                            {"scenarios", RiskMode::kScenarios}});
+      p.risk.mode = mode->named<RiskMode>();
     }
     p.risk.alpha = k.number_or("alpha", p.risk.alpha, Bound::open(0.0, 1.0));
     k.finish();

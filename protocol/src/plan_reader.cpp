@@ -34,20 +34,13 @@ std::vector<std::string> strings(ObjectReader& o, std::string_view key) {
   return out;
 }
 
-SolveStatus solve_status(const JsonReader& r) {
-  const auto status = parse_solve_status(r.string());
-  if (!status) r.fail("expected one of \"optimal\", \"feasible\", \"time_limit\", \"infeasible\"");
-  return *status;
-}
-
 PlannedTask planned_task(const JsonReader& r) {
   ObjectReader o = r.object();
   PlannedTask t;
   t.id = o.string("id");
   t.position = position(r);
   t.reward = o.number("reward", Bound::non_negative());
-  t.kind = o.required("kind").choice<TaskKind>(
-      {{"waypoint", TaskKind::kWaypoint}, {"hold", TaskKind::kHold}});
+  t.kind = o.required("kind").named<TaskKind>();
   t.hold_s = o.number_or("hold_s", 0.0, Bound::non_negative());
   return t;
 }
@@ -91,7 +84,7 @@ void read_replan(ObjectReader& v, VehiclePlan& p) {
   if (auto r = v.optional("return_home")) p.return_home = r->boolean();
   p.replanned = v.has("replan_status");
   if (!p.replanned) return;
-  p.replan_status = solve_status(v.required("replan_status"));
+  p.replan_status = v.required("replan_status").named<SolveStatus>();
   p.completed = strings(v, "completed");
   p.skipped = strings(v, "skipped");
   if (auto energies = v.optional("task_energies_j")) {
@@ -150,7 +143,7 @@ Plan parse_plan(const nlohmann::json& plan) {
   ObjectReader o = root.object();
   Plan p;
   p.mission = o.string("mission");
-  p.status = solve_status(o.required("status"));
+  p.status = o.required("status").named<SolveStatus>();
   p.method = o.string("method");
   p.reward = o.number("reward", Bound::non_negative());
   p.reward_available = o.number_or("reward_available", 0.0, Bound::non_negative());

@@ -2,37 +2,14 @@
 
 #include "waverley/protocol/mission_io.hpp"
 
-#include <array>
 #include <cmath>
-#include <utility>
 
 namespace waverley::protocol {
 namespace {
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
 
-constexpr std::array<std::pair<SolveStatus, std::string_view>, 4> kStatusNames{{
-    {SolveStatus::kOptimal, "optimal"},
-    {SolveStatus::kFeasible, "feasible"},
-    {SolveStatus::kTimeLimit, "time_limit"},
-    {SolveStatus::kInfeasible, "infeasible"},
-}};
-
 }  // namespace
-
-std::string_view status_name(SolveStatus status) {
-  for (const auto& [s, name] : kStatusNames) {
-    if (s == status) return name;
-  }
-  return "unknown";
-}
-
-std::optional<SolveStatus> parse_solve_status(std::string_view name) {
-  for (const auto& [s, n] : kStatusNames) {
-    if (n == name) return s;
-  }
-  return std::nullopt;
-}
 
 nlohmann::json to_json(const Position& p) {
   return {{"lat", p.geo.lat_deg},
@@ -98,7 +75,7 @@ nlohmann::json to_json(const VehiclePlan& v) {
     j["task_energies_j"] = v.task_energies_j;
     j["route_version"] = v.route_version;
     j["return_home"] = v.return_home;
-    j["replan_status"] = std::string(status_name(v.replan_status));
+    j["replan_status"] = std::string(core::name_of(v.replan_status));
   }
   return j;
 }
@@ -107,7 +84,7 @@ nlohmann::json to_json(const Plan& plan) {
   nlohmann::json vehicles = nlohmann::json::array();
   for (const VehiclePlan& v : plan.vehicles) vehicles.push_back(to_json(v));
   return {{"mission", plan.mission},
-          {"status", std::string(status_name(plan.status))},
+          {"status", std::string(core::name_of(plan.status))},
           {"method", plan.method},
           {"reward", plan.reward},
           {"reward_available", plan.reward_available},
@@ -127,7 +104,7 @@ nlohmann::json vehicle_plan_document(const std::string& mission, int plan_versio
                                      const VehiclePlan& vehicle) {
   return {{"mission", mission},
           {"plan_version", plan_version},
-          {"status", std::string(status_name(plan.status))},
+          {"status", std::string(core::name_of(plan.status))},
           {"method", plan.method},
           {"vehicle", to_json(vehicle)}};
 }

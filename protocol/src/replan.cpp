@@ -105,7 +105,7 @@ nlohmann::json to_json(const ReplanSummary& s) {
           {"budget_j", s.budget_j},
           {"energy_consumed_j", s.energy_consumed_j},
           {"replan_basis_j", s.replan_basis_j},
-          {"status", std::string(status_name(s.status))},
+          {"status", std::string(core::name_of(s.status))},
           {"return_home", s.return_home},
           {"at_node", s.at_node.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.at_node)},
           {"row_samples", s.row_samples},

@@ -61,8 +61,7 @@ PowerCurve parse_power(ObjectReader o) {
 
 CommandMap parse_command(ObjectReader o) {
   CommandMap c;
-  c.law = o.required("law").choice<CommandLaw>(
-      {{"linear", CommandLaw::kLinear}, {"square_root", CommandLaw::kSquareRoot}});
+  c.law = o.required("law").named<CommandLaw>();
   c.k1 = o.number("k1", Bound::positive());
   if (c.law == CommandLaw::kLinear) {
     c.k0 = o.number_or("k0", 0.0, Bound::non_negative());
@@ -341,7 +340,7 @@ json to_json(const Vessel& v) {
                {"length_m", v.hull.length_m}};
   json thrusters = json::array();
   for (const auto& t : v.thrusters) {
-    json command = {{"law", t.command.law == CommandLaw::kLinear ? "linear" : "square_root"},
+    json command = {{"law", std::string(core::name_of(t.command.law))},
                     {"k1", t.command.k1},
                     {"k0", t.command.k0},
                     {"k1_reverse", t.command.k1_reverse},

@@ -2,6 +2,8 @@
 // replan request and answer, telemetry batches and pages, operator commands.
 #include "openapi_builders.hpp"
 
+#include "waverley/protocol/telemetry.hpp"
+
 namespace waverley::server::openapi {
 namespace {
 
@@ -79,13 +81,15 @@ void add_telemetry(J& s) {
               {"task", nullable(string("The task being worked on."))},
               {"events",
                {{"type", "array"},
-                {"maxItems", 100},
+                {"maxItems", protocol::kMaxEventsPerSample},
                 {"items", with_description(object({{"kind", string()}}, {"kind"}),
                                            "A vehicle event: kind and free fields.")}}}},
              {"t"}, true);
-  s["TelemetryBatch"] = object(
-      {{"samples", {{"type", "array"}, {"maxItems", 3600}, {"items", ref("TelemetrySample")}}}},
-      {"samples"}, true);
+  s["TelemetryBatch"] = object({{"samples",
+                                 {{"type", "array"},
+                                  {"maxItems", protocol::kMaxTelemetryBatch},
+                                  {"items", ref("TelemetrySample")}}}},
+                               {"samples"}, true);
   s["TelemetryPage"] =
       object({{"samples", array_of(ref("TelemetrySample"))},
               {"more", boolean("More samples after these: ask again with ?since= the last t.")}},

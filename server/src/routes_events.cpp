@@ -2,6 +2,7 @@
 // for the operator page. Each open stream holds one HTTP thread, so streams are capped.
 #include "context.hpp"
 #include "telemetry.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -20,7 +21,7 @@ std::string format_events(const std::vector<Event>& events) {
   std::string out;
   for (const Event& e : events) {
     out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: ";
-    out += e.data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    out += json_text(e.data);
     out += "\n\n";
   }
   return out;

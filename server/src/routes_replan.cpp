@@ -6,6 +6,7 @@
 #include "replan_store.hpp"
 
 #include "waverley/planner/replan.hpp"
+#include "waverley/protocol/json_text.hpp"
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/protocol/plan.hpp"
 #include "waverley/protocol/replan.hpp"
@@ -17,6 +18,8 @@
 
 namespace waverley::server {
 namespace {
+
+using protocol::json_text;
 
 class ReplanService {
  public:
@@ -77,7 +80,7 @@ class ReplanService {
           nlohmann::json answer =
               protocol::vehicle_plan_document(id, version, next, next.vehicles[replan.vehicle]);
           answer["replan"] = summary;
-          return std::make_pair(protocol::to_json(next).dump(), answer.dump());
+          return std::make_pair(json_text(protocol::to_json(next)), json_text(answer));
         });
     ctx_.events.publish(id, "replan",
                         {{"vehicle", vehicle},

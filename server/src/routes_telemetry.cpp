@@ -4,6 +4,7 @@
 #include "mission_vehicles.hpp"
 #include "telemetry.hpp"
 #include "telemetry_store.hpp"
+#include "waverley/server/json_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -86,8 +87,7 @@ void add_telemetry_routes(ServerContext& ctx) {
         std::vector<TelemetryRow> rows;
         rows.reserve(samples.size());
         for (const auto& s : samples) {
-          rows.push_back(
-              {s.t, s.json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)});
+          rows.push_back({s.t, json_text(s.json)});
         }
         // Returns after COMMIT: the answer below is the acknowledgement of durability.
         const TelemetryInsert result = store->insert(id, vehicle, rows);

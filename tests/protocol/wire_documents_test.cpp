@@ -32,10 +32,10 @@ TEST(EventKinds, EveryNameReadsBackAndUnknownNamesAreNotKinds) {
   for (int k = 0; k <= static_cast<int>(EventKind::kStopped); ++k, ++kinds) {
     const auto kind = static_cast<EventKind>(k);
     EXPECT_NE(event_name(kind), "unknown");
-    EXPECT_EQ(parse_event_kind(event_name(kind)), kind) << event_name(kind);
+    EXPECT_EQ(core::parse<EventKind>(event_name(kind)), kind) << event_name(kind);
   }
   EXPECT_EQ(kinds, 16);
-  EXPECT_FALSE(parse_event_kind("task_exploded").has_value());
+  EXPECT_FALSE(core::parse<EventKind>("task_exploded").has_value());
   const json e = event_json(EventKind::kTaskDone, {{"task", "a"}, {"kind", "spoof"}});
   EXPECT_EQ(e["kind"], "task_done");
   EXPECT_EQ(e["task"], "a");

@@ -12,6 +12,7 @@
 // per vehicle) and "created_at".
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
 #include "waverley/protocol/geo.hpp"
 
 #include <nlohmann/json.hpp>
@@ -26,7 +27,12 @@ namespace waverley::protocol {
 inline constexpr double kMaxHoldSeconds = 86400.0;
 
 enum class CommandKind { kPause, kResume, kGoto, kReturnHome };
-std::string_view command_name(CommandKind kind);
+inline constexpr core::EnumName<CommandKind> kCommandKindNames[] = {
+    {CommandKind::kPause, "pause"},
+    {CommandKind::kResume, "resume"},
+    {CommandKind::kGoto, "goto"},
+    {CommandKind::kReturnHome, "return_home"}};
+constexpr const auto& enum_names(CommandKind) { return kCommandKindNames; }
 
 struct Command {
   CommandKind kind = CommandKind::kPause;

@@ -3,6 +3,8 @@
 // the server stores and forwards any kind (an older server must not reject a newer vehicle).
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <optional>
@@ -29,9 +31,27 @@ enum class EventKind {
   kStopped,           // reason: the run ended before home (time limit, shutdown)
 };
 
-// The wire name ("plan_started", ...).
-std::string_view event_name(EventKind kind);
-std::optional<EventKind> parse_event_kind(std::string_view name);
+// The wire names (core::name_of, core::parse).
+inline constexpr core::EnumName<EventKind> kEventKindNames[] = {
+    {EventKind::kPlanStarted, "plan_started"},
+    {EventKind::kTaskDone, "task_done"},
+    {EventKind::kTaskSkipped, "task_skipped"},
+    {EventKind::kHoldStarted, "hold_started"},
+    {EventKind::kReplanRequested, "replan_requested"},
+    {EventKind::kReplanRetry, "replan_retry"},
+    {EventKind::kReplanUnanswered, "replan_unanswered"},
+    {EventKind::kReplanFailed, "replan_failed"},
+    {EventKind::kReplanReceived, "replan_received"},
+    {EventKind::kReturnHome, "return_home"},
+    {EventKind::kCommand, "command"},
+    {EventKind::kGotoReached, "goto_reached"},
+    {EventKind::kResumed, "resumed"},
+    {EventKind::kEmergency, "emergency"},
+    {EventKind::kHome, "home"},
+    {EventKind::kStopped, "stopped"},
+};
+constexpr const auto& enum_names(EventKind) { return kEventKindNames; }
+inline std::string_view event_name(EventKind kind) { return core::name_of(kind); }
 
 // {"kind": event_name(kind), ...fields}; `fields` must be an object (or null) without "kind".
 nlohmann::json event_json(EventKind kind, nlohmann::json fields = nlohmann::json::object());

@@ -4,6 +4,8 @@
 // as "rewrad" must not pass silently).
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
@@ -73,6 +75,9 @@ class JsonReader {
   // One of the given names; "expected one of "a", "b"" otherwise.
   template <typename E>
   E choice(std::initializer_list<std::pair<std::string_view, E>> options) const;
+  // A value named in E's table (core/enum_names.hpp), in the table's order in the error.
+  template <typename E>
+  E named() const;
 
   // Arrays: size() throws unless the value is an array.
   std::size_t array_size() const;
@@ -133,6 +138,20 @@ E JsonReader::choice(std::initializer_list<std::pair<std::string_view, E>> optio
   std::string message = "expected one of ";
   for (std::size_t i = 0; i < names.size(); ++i) {
     message += (i ? ", \"" : "\"") + std::string(names[i]) + "\"";
+  }
+  fail(message);
+}
+
+template <typename E>
+E JsonReader::named() const {
+  if (j_->is_string()) {
+    if (const auto value = core::parse<E>(j_->get_ref<const std::string&>())) return *value;
+  }
+  std::string message = "expected one of ";
+  const char* separator = "\"";
+  for (const auto& entry : enum_names(E{})) {
+    message += separator + std::string(entry.name) + "\"";
+    separator = ", \"";
   }
   fail(message);
 }

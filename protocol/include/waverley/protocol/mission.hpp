@@ -2,6 +2,7 @@
 // options. After parsing, every position is known both in WGS-84 and in local metres about home.
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
 #include "waverley/protocol/geo.hpp"
 #include "waverley/protocol/vessel.hpp"
 
@@ -107,10 +108,26 @@ struct Mission {
   PlannerOptions planner;
 };
 
-std::string_view to_string(TaskKind k);
-std::string_view to_string(TrajectoryMode m);
+// The enums' names on the wire (core/enum_names.hpp: core::name_of, core::parse).
+inline constexpr core::EnumName<TaskKind> kTaskKindNames[] = {{TaskKind::kWaypoint, "waypoint"},
+                                                              {TaskKind::kHold, "hold"}};
+constexpr const auto& enum_names(TaskKind) { return kTaskKindNames; }
+inline constexpr core::EnumName<TrajectoryMode> kTrajectoryModeNames[] = {
+    {TrajectoryMode::kFlight, "flight"},
+    {TrajectoryMode::kPaper, "paper"},
+    {TrajectoryMode::kRealistic, "realistic"}};
+constexpr const auto& enum_names(TrajectoryMode) { return kTrajectoryModeNames; }
+inline constexpr core::EnumName<RiskMode> kRiskModeNames[] = {{RiskMode::kExpected, "expected"},
+                                                              {RiskMode::kGaussian, "gaussian"},
+                                                              {RiskMode::kScenarios, "scenarios"}};
+constexpr const auto& enum_names(RiskMode) { return kRiskModeNames; }
+
+inline std::string_view to_string(TaskKind k) { return core::name_of(k); }
+inline std::string_view to_string(TrajectoryMode m) { return core::name_of(m); }
+inline std::string_view to_string(RiskMode m) { return core::name_of(m); }
 // The mode named `name` on the wire ("paper", "realistic", "flight"), if any.
-std::optional<TrajectoryMode> trajectory_mode(std::string_view name);
-std::string_view to_string(RiskMode m);
+inline std::optional<TrajectoryMode> trajectory_mode(std::string_view name) {
+  return core::parse<TrajectoryMode>(name);
+}
 
 }  // namespace waverley::protocol

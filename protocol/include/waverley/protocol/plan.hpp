@@ -14,6 +14,7 @@
 // One vehicle's plan as served to it: {"mission", "plan_version", "status", "method", "vehicle"}.
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
 #include "waverley/protocol/mission.hpp"
 
 #include <nlohmann/json.hpp>
@@ -36,8 +37,12 @@ enum class SolveStatus {
   kTimeLimit,   // the search stopped at its time limit
   kInfeasible,  // nothing fits (a replan then sends the vehicle home)
 };
-std::string_view status_name(SolveStatus status);  // "optimal", "feasible", "time_limit", ...
-std::optional<SolveStatus> parse_solve_status(std::string_view name);
+inline constexpr core::EnumName<SolveStatus> kSolveStatusNames[] = {
+    {SolveStatus::kOptimal, "optimal"},
+    {SolveStatus::kFeasible, "feasible"},
+    {SolveStatus::kTimeLimit, "time_limit"},
+    {SolveStatus::kInfeasible, "infeasible"}};
+constexpr const auto& enum_names(SolveStatus) { return kSolveStatusNames; }
 
 struct PlannedLeg {
   std::string from, to;

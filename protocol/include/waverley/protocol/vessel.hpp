@@ -5,6 +5,8 @@
 // SNAME sign convention (added-mass and damping derivatives are negative numbers).
 #pragma once
 
+#include "waverley/core/enum_names.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -46,6 +48,9 @@ struct PowerCurve {
 //   square_root: c = sqrt(|f| / k), k = k1 forward, k1_reverse reverse  (propeller T = k n|n|)
 // duty = sign(f) c / full_scale, clamped to [-1, 1]; 0 when f = 0 or c < dead_band.
 enum class CommandLaw { kLinear, kSquareRoot };
+inline constexpr core::EnumName<CommandLaw> kCommandLawNames[] = {
+    {CommandLaw::kLinear, "linear"}, {CommandLaw::kSquareRoot, "square_root"}};
+constexpr const auto& enum_names(CommandLaw) { return kCommandLawNames; }
 struct CommandMap {
   CommandLaw law = CommandLaw::kLinear;
   double k1 = 0.0;

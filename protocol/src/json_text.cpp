@@ -1,9 +1,9 @@
-#include "waverley/server/json_text.hpp"
+#include "waverley/protocol/json_text.hpp"
 
 #include <charconv>
 #include <cmath>
 
-namespace waverley::server {
+namespace waverley::protocol {
 namespace {
 
 void write_double(std::string& out, double x) {
@@ -65,4 +65,4 @@ std::string text(const Json& j, int indent) {
 std::string json_text(const nlohmann::json& j, int indent) { return text(j, indent); }
 std::string json_text(const nlohmann::ordered_json& j, int indent) { return text(j, indent); }
 
-}  // namespace waverley::server
+}  // namespace waverley::protocol
