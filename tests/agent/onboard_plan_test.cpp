@@ -106,6 +106,8 @@ TEST(OnboardPlan, OptionalFieldsTakeTheirDefaults) {
   d["vehicle"].erase("replan_basis_j");
   d["vehicle"]["battery"].erase("limit_voltage_v");
   d["vehicle"]["ordered_tasks"][1].erase("hold_s");
+  // return_home is a replan answer's field: read only in a replanned part (replan_status).
+  d["vehicle"]["replan_status"] = "infeasible";
   d["vehicle"]["return_home"] = true;
   const OnboardPlan p = parse_onboard_plan(d);
   EXPECT_DOUBLE_EQ(p.replan_basis_j, 4700.0);  // the plan's mean
@@ -119,6 +121,8 @@ TEST(OnboardPlan, HomeOnlyPlanHasOneLeg) {
   d["vehicle"]["ordered_tasks"] = nlohmann::json::array();
   d["vehicle"]["tasks"] = nlohmann::json::array();
   d["vehicle"]["legs"] = {{{"from", "start"}, {"to", "home"}, {"mean_j", 300.0}, {"std_j", 20.0}}};
+  // return_home is a replan answer's field: read only in a replanned part (replan_status).
+  d["vehicle"]["replan_status"] = "infeasible";
   d["vehicle"]["return_home"] = true;
   const OnboardPlan p = parse_onboard_plan(d);
   EXPECT_TRUE(p.tasks.empty());
