@@ -1,19 +1,19 @@
 #include "waverley/agent/shore_link.hpp"
 
-namespace waverley::agent {
+#include "enum_table.hpp"
 
-const char* to_string(LinkStatus status) {
-  switch (status) {
-    case LinkStatus::kOk:
-      return "ok";
-    case LinkStatus::kUnreachable:
-      return "unreachable";
-    case LinkStatus::kRejected:
-      return "rejected";
-    case LinkStatus::kServerError:
-      return "server_error";
-  }
-  return "unknown";
-}
+namespace waverley::agent {
+namespace {
+
+constexpr std::array<EnumName<LinkStatus>, 4> kLinkStatusNames{{
+    {LinkStatus::kOk, "ok"},
+    {LinkStatus::kUnreachable, "unreachable"},
+    {LinkStatus::kRejected, "rejected"},
+    {LinkStatus::kServerError, "server_error"},
+}};
+
+}  // namespace
+
+const char* to_string(LinkStatus status) { return enum_name(kLinkStatusNames, status); }
 
 }  // namespace waverley::agent

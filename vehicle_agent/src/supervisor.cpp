@@ -2,6 +2,8 @@
 
 #include "waverley/protocol/invalid.hpp"
 
+#include "enum_table.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -18,6 +20,22 @@ bool valid_leg(const LegBelief& leg) {
 }
 
 bool below(double survival, double threshold) { return threshold >= 0.0 && survival < threshold; }
+
+constexpr std::array<EnumName<SupervisorMode>, 5> kSupervisorModeNames{{
+    {SupervisorMode::kFollowingPlan, "following_plan"},
+    {SupervisorMode::kHoldingForReplan, "holding_for_replan"},
+    {SupervisorMode::kReturningHome, "returning_home"},
+    {SupervisorMode::kEmergency, "emergency"},
+    {SupervisorMode::kDone, "done"},
+}};
+
+constexpr std::array<EnumName<Recourse>, 5> kRecourseNames{{
+    {Recourse::kContinue, "continue"},
+    {Recourse::kTaskSkip, "task_skip"},
+    {Recourse::kReplan, "replan"},
+    {Recourse::kReturnHome, "return_home"},
+    {Recourse::kEmergency, "emergency"},
+}};
 
 }  // namespace
 
@@ -48,37 +66,9 @@ bool SupervisorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-const char* to_string(SupervisorMode mode) {
-  switch (mode) {
-    case SupervisorMode::kFollowingPlan:
-      return "following_plan";
-    case SupervisorMode::kHoldingForReplan:
-      return "holding_for_replan";
-    case SupervisorMode::kReturningHome:
-      return "returning_home";
-    case SupervisorMode::kEmergency:
-      return "emergency";
-    case SupervisorMode::kDone:
-      return "done";
-  }
-  return "unknown";
-}
+const char* to_string(SupervisorMode mode) { return enum_name(kSupervisorModeNames, mode); }
 
-const char* to_string(Recourse recourse) {
-  switch (recourse) {
-    case Recourse::kContinue:
-      return "continue";
-    case Recourse::kTaskSkip:
-      return "task_skip";
-    case Recourse::kReplan:
-      return "replan";
-    case Recourse::kReturnHome:
-      return "return_home";
-    case Recourse::kEmergency:
-      return "emergency";
-  }
-  return "unknown";
-}
+const char* to_string(Recourse recourse) { return enum_name(kRecourseNames, recourse); }
 
 Supervisor::Supervisor(SupervisorPlan plan, SupervisorOptions options) : options_(options) {
   std::string error;
