@@ -129,10 +129,12 @@ void HttpShoreLink::start_plan_fetch() {
   wake_.notify_all();
 }
 
-std::optional<LinkReply> HttpShoreLink::poll_plan() {
+std::optional<LinkReply> HttpShoreLink::take(std::optional<LinkReply>& reply) {
   std::lock_guard lock(mutex_);
-  return std::exchange(plan_reply_, std::nullopt);
+  return std::exchange(reply, std::nullopt);
 }
+
+std::optional<LinkReply> HttpShoreLink::poll_plan() { return take(plan_reply_); }
 
 void HttpShoreLink::start_replan(const nlohmann::json& request) {
   std::lock_guard lock(mutex_);
@@ -143,10 +145,7 @@ void HttpShoreLink::start_replan(const nlohmann::json& request) {
   wake_.notify_all();
 }
 
-std::optional<LinkReply> HttpShoreLink::poll_replan() {
-  std::lock_guard lock(mutex_);
-  return std::exchange(replan_reply_, std::nullopt);
-}
+std::optional<LinkReply> HttpShoreLink::poll_replan() { return take(replan_reply_); }
 
 void HttpShoreLink::queue_telemetry(nlohmann::json sample) {
   std::lock_guard lock(mutex_);
@@ -181,82 +180,14 @@ bool HttpShoreLink::flush(double timeout_s) {
 }
 
 void HttpShoreLink::run() {
-  auto next_telemetry = Clock::now();
-  auto next_poll = Clock::now();
+  Clock::time_point next_telemetry = Clock::now();
+  Clock::time_point next_poll = Clock::now();
   std::unique_lock lock(mutex_);
   while (!stop_) {
-    if (plan_requested_) {
-      plan_requested_ = false;
-      lock.unlock();
-      LinkReply reply = to_reply(worker_->client.Get(worker_->base + "/plan"));
-      lock.lock();
-      if (!plan_requested_) plan_reply_ = std::move(reply);  // else superseded by a new fetch
-      continue;
-    }
-    if (replan_request_) {
-      const std::string body = replan_request_->dump();
-      replan_request_.reset();
-      lock.unlock();
-      LinkReply reply =
-          to_reply(worker_->client.Post(worker_->base + "/replan", body, "application/json"));
-      lock.lock();
-      if (!replan_request_) replan_reply_ = std::move(reply);
-      continue;
-    }
+    // One request per round, most urgent first; each helper unlocks around its request.
+    if (fetch_plan(lock) || send_replan(lock)) continue;
     const auto now = Clock::now();
-    if (!telemetry_.empty() && (now >= next_telemetry || flush_requested_)) {
-      const std::size_t n = std::min(telemetry_.size(), options_.max_batch);
-      nlohmann::json body = {{"samples", nlohmann::json::array()}};
-      // Only this thread removes samples, so the first n stay the same while unlocked.
-      for (std::size_t i = 0; i < n; ++i) body["samples"].push_back(telemetry_[i]);
-      lock.unlock();
-      const LinkReply reply = to_reply(worker_->client.Post(
-          worker_->base + "/telemetry",
-          body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json"));
-      lock.lock();
-      if (reply.status == LinkStatus::kOk || reply.status == LinkStatus::kRejected) {
-        if (reply.status == LinkStatus::kRejected) {
-          // The server validates a batch as a whole and will refuse it again: keeping it would
-          // block every later sample for ever, so one bad sample costs its batch, not the
-          // mission's telemetry.
-          rejected_samples_ += n;
-          lock.unlock();
-          log("telemetry batch of " + std::to_string(n) +
-              " samples refused, dropped: " + reply.error);
-          lock.lock();
-        }
-        telemetry_.erase(telemetry_.begin(), telemetry_.begin() + static_cast<std::ptrdiff_t>(n));
-        drained_.notify_all();
-        // A backlog (after a dropout) drains back to back; otherwise wait for the period.
-        next_telemetry =
-            telemetry_.empty() ? Clock::now() + seconds(options_.telemetry_period_s) : Clock::now();
-      } else {
-        // Unreachable or 5xx: keep the samples, try again at the next period.
-        next_telemetry = Clock::now() + seconds(options_.telemetry_period_s);
-        flush_requested_ = false;
-      }
-      if (telemetry_.empty()) flush_requested_ = false;
-      continue;
-    }
-    if (now >= next_poll) {
-      const std::string path = worker_->base + "/commands?after=" + std::to_string(last_seq_);
-      lock.unlock();
-      const LinkReply reply = to_reply(worker_->client.Get(path));
-      lock.lock();
-      bool more = false;
-      if (reply.status == LinkStatus::kOk && reply.body.is_object() &&
-          reply.body.contains("commands") && reply.body["commands"].is_array()) {
-        for (const auto& c : reply.body["commands"]) {
-          const std::int64_t seq = c.value("seq", std::int64_t{0});
-          if (seq <= last_seq_) continue;  // each command once
-          last_seq_ = seq;
-          commands_.push_back(c);
-        }
-        more = reply.body.value("more", false);
-      }
-      next_poll = more ? Clock::now() : Clock::now() + seconds(options_.command_poll_period_s);
-      continue;
-    }
+    if (post_telemetry(lock, now, next_telemetry) || poll_commands(lock, now, next_poll)) continue;
     const bool had_telemetry = !telemetry_.empty();
     const auto until = had_telemetry ? std::min(next_poll, next_telemetry) : next_poll;
     wake_.wait_until(lock, until, [&] {
@@ -267,6 +198,86 @@ void HttpShoreLink::run() {
   }
   worker_done_ = true;
   drained_.notify_all();
+}
+
+bool HttpShoreLink::fetch_plan(std::unique_lock<std::mutex>& lock) {
+  if (!plan_requested_) return false;
+  plan_requested_ = false;
+  lock.unlock();
+  LinkReply reply = to_reply(worker_->client.Get(worker_->base + "/plan"));
+  lock.lock();
+  if (!plan_requested_) plan_reply_ = std::move(reply);  // else superseded by a new fetch
+  return true;
+}
+
+bool HttpShoreLink::send_replan(std::unique_lock<std::mutex>& lock) {
+  if (!replan_request_) return false;
+  const std::string body = replan_request_->dump();
+  replan_request_.reset();
+  lock.unlock();
+  LinkReply reply =
+      to_reply(worker_->client.Post(worker_->base + "/replan", body, "application/json"));
+  lock.lock();
+  if (!replan_request_) replan_reply_ = std::move(reply);  // else superseded by a retry
+  return true;
+}
+
+bool HttpShoreLink::post_telemetry(std::unique_lock<std::mutex>& lock, Clock::time_point now,
+                                   Clock::time_point& next_telemetry) {
+  if (telemetry_.empty() || (now < next_telemetry && !flush_requested_)) return false;
+  const std::size_t n = std::min(telemetry_.size(), options_.max_batch);
+  nlohmann::json body = {{"samples", nlohmann::json::array()}};
+  // Only this thread removes samples, so the first n stay the same while unlocked.
+  for (std::size_t i = 0; i < n; ++i) body["samples"].push_back(telemetry_[i]);
+  lock.unlock();
+  const LinkReply reply = to_reply(worker_->client.Post(
+      worker_->base + "/telemetry",
+      body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "application/json"));
+  lock.lock();
+  if (reply.status == LinkStatus::kOk || reply.status == LinkStatus::kRejected) {
+    if (reply.status == LinkStatus::kRejected) {
+      // The server validates a batch as a whole and will refuse it again: keeping it would
+      // block every later sample for ever, so one bad sample costs its batch, not the
+      // mission's telemetry.
+      rejected_samples_ += n;
+      lock.unlock();
+      log("telemetry batch of " + std::to_string(n) + " samples refused, dropped: " + reply.error);
+      lock.lock();
+    }
+    telemetry_.erase(telemetry_.begin(), telemetry_.begin() + static_cast<std::ptrdiff_t>(n));
+    drained_.notify_all();
+    // A backlog (after a dropout) drains back to back; otherwise wait for the period.
+    next_telemetry =
+        telemetry_.empty() ? Clock::now() + seconds(options_.telemetry_period_s) : Clock::now();
+  } else {
+    // Unreachable or 5xx: keep the samples, try again at the next period.
+    next_telemetry = Clock::now() + seconds(options_.telemetry_period_s);
+    flush_requested_ = false;
+  }
+  if (telemetry_.empty()) flush_requested_ = false;
+  return true;
+}
+
+bool HttpShoreLink::poll_commands(std::unique_lock<std::mutex>& lock, Clock::time_point now,
+                                  Clock::time_point& next_poll) {
+  if (now < next_poll) return false;
+  const std::string path = worker_->base + "/commands?after=" + std::to_string(last_seq_);
+  lock.unlock();
+  const LinkReply reply = to_reply(worker_->client.Get(path));
+  lock.lock();
+  bool more = false;
+  if (reply.status == LinkStatus::kOk && reply.body.is_object() &&
+      reply.body.contains("commands") && reply.body["commands"].is_array()) {
+    for (const auto& c : reply.body["commands"]) {
+      const std::int64_t seq = c.value("seq", std::int64_t{0});
+      if (seq <= last_seq_) continue;  // each command once
+      last_seq_ = seq;
+      commands_.push_back(c);
+    }
+    more = reply.body.value("more", false);
+  }
+  next_poll = more ? Clock::now() : Clock::now() + seconds(options_.command_poll_period_s);
+  return true;
 }
 
 }  // namespace waverley::agent

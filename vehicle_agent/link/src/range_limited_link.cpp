@@ -33,36 +33,37 @@ bool RangeLimitedLink::in_range() const {
   return in_range_;
 }
 
-void RangeLimitedLink::start_plan_fetch() {
+void RangeLimitedLink::start(std::optional<LinkReply>& local, const std::function<void()>& inner) {
   std::lock_guard lock(mutex_);
   if (in_range_) {
-    plan_reply_.reset();
-    inner_.start_plan_fetch();
+    local.reset();
+    inner();
   } else {
-    plan_reply_ = out_of_range();
+    local = out_of_range();
   }
+}
+
+std::optional<LinkReply> RangeLimitedLink::take(std::optional<LinkReply>& local,
+                                                std::optional<LinkReply> (ShoreLink::*poll)()) {
+  std::lock_guard lock(mutex_);
+  if (local) return std::exchange(local, std::nullopt);
+  return (inner_.*poll)();
+}
+
+void RangeLimitedLink::start_plan_fetch() {
+  start(plan_reply_, [this] { inner_.start_plan_fetch(); });
 }
 
 std::optional<LinkReply> RangeLimitedLink::poll_plan() {
-  std::lock_guard lock(mutex_);
-  if (plan_reply_) return std::exchange(plan_reply_, std::nullopt);
-  return inner_.poll_plan();
+  return take(plan_reply_, &ShoreLink::poll_plan);
 }
 
 void RangeLimitedLink::start_replan(const nlohmann::json& request) {
-  std::lock_guard lock(mutex_);
-  if (in_range_) {
-    replan_reply_.reset();
-    inner_.start_replan(request);
-  } else {
-    replan_reply_ = out_of_range();
-  }
+  start(replan_reply_, [this, &request] { inner_.start_replan(request); });
 }
 
 std::optional<LinkReply> RangeLimitedLink::poll_replan() {
-  std::lock_guard lock(mutex_);
-  if (replan_reply_) return std::exchange(replan_reply_, std::nullopt);
-  return inner_.poll_replan();
+  return take(replan_reply_, &ShoreLink::poll_replan);
 }
 
 void RangeLimitedLink::queue_telemetry(nlohmann::json sample) {

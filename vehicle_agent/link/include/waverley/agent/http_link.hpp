@@ -14,6 +14,7 @@
 #include "waverley/agent/shore_link.hpp"
 #include "waverley/protocol/telemetry.hpp"
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -69,8 +70,18 @@ class HttpShoreLink : public ShoreLink {
   std::size_t rejected_samples() const;
 
  private:
+  using Clock = std::chrono::steady_clock;
   struct Worker;  // the HTTP client and what only the worker thread touches
   void run();
+  // The worker's requests, each with the lock held on entry and exit (released around the
+  // request); false when there is nothing to do.
+  bool fetch_plan(std::unique_lock<std::mutex>& lock);
+  bool send_replan(std::unique_lock<std::mutex>& lock);
+  bool post_telemetry(std::unique_lock<std::mutex>& lock, Clock::time_point now,
+                      Clock::time_point& next_telemetry);
+  bool poll_commands(std::unique_lock<std::mutex>& lock, Clock::time_point now,
+                     Clock::time_point& next_poll);
+  std::optional<LinkReply> take(std::optional<LinkReply>& reply);  // a reply, once
   void log(const std::string& line) const;
 
   const HttpLinkOptions options_;

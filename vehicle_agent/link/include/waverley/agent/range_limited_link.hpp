@@ -13,6 +13,7 @@
 #include "waverley/agent/shore_link.hpp"
 
 #include <deque>
+#include <functional>
 #include <mutex>
 
 namespace waverley::agent {
@@ -22,20 +23,29 @@ class RangeLimitedLink : public ShoreLink {
   // station_m: the shore antenna in local metres about home; range_m <= 0: unlimited.
   RangeLimitedLink(ShoreLink& inner, const Eigen::Vector2d& station_m, double range_m);
 
+  // Also hands the held telemetry to the inner link when back in range.
   void set_position(const Eigen::Vector2d& position_m) override;
   bool in_range() const;
 
+  // Out of range: answered kUnreachable ("out of range") at once, the inner link untouched.
   void start_plan_fetch() override;
   std::optional<LinkReply> poll_plan() override;
   void start_replan(const nlohmann::json& request) override;
   std::optional<LinkReply> poll_replan() override;
+  // Out of range (or while older samples wait here): held here, in order.
   void queue_telemetry(nlohmann::json sample) override;
-  std::size_t telemetry_backlog() const override;
+  std::size_t telemetry_backlog() const override;  // both queues
+  // Out of range: none (the inner link keeps them).
   std::vector<nlohmann::json> take_commands() override;
   bool flush(double timeout_s) override;
 
  private:
   static LinkReply out_of_range();
+  // A request in range goes to the inner link; out of range, `local` answers it.
+  void start(std::optional<LinkReply>& local, const std::function<void()>& inner);
+  // The local answer first, else the inner link's.
+  std::optional<LinkReply> take(std::optional<LinkReply>& local,
+                                std::optional<LinkReply> (ShoreLink::*poll)());
 
   ShoreLink& inner_;
   const Eigen::Vector2d station_m_;
