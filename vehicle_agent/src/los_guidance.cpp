@@ -44,13 +44,13 @@ void LosGuidance::set_target(const Eigen::Vector2d& from, const Eigen::Vector2d&
   set_path(from, {to});
 }
 
-LosOutput LosGuidance::update(const Eigen::Vector2d& position, double psi, double u) {
-  LosOutput out;
+int LosGuidance::active_after(const Eigen::Vector2d& position) const {
   const int n = static_cast<int>(waypoints_.size());
+  int active = active_;
   // Switch past every waypoint already inside its circle (or passed, for look-ahead).
-  while (active_ < n) {
-    const Eigen::Vector2d& target = waypoints_[active_];
-    const Eigen::Vector2d& from = active_ == 0 ? start_ : waypoints_[active_ - 1];
+  while (active < n) {
+    const Eigen::Vector2d& target = waypoints_[active];
+    const Eigen::Vector2d& from = active == 0 ? start_ : waypoints_[active - 1];
     bool reached = (target - position).norm() <= options_.acceptance_radius_m;
     if (!reached && options_.law == LosLaw::kLookAhead && options_.switch_when_passed) {
       const Eigen::Vector2d segment = target - from;
@@ -58,10 +58,25 @@ LosOutput LosGuidance::update(const Eigen::Vector2d& position, double psi, doubl
       if (length > 0.0) reached = (position - from).dot(segment) / length >= length;
     }
     if (!reached) break;
-    out.reached = true;
-    out.reached_waypoint = active_;
-    ++active_;
+    ++active;
   }
+  return active;
+}
+
+bool LosGuidance::reaches_at(const Eigen::Vector2d& position) const {
+  const int next = active_after(position);
+  return next > active_ || next >= static_cast<int>(waypoints_.size());
+}
+
+LosOutput LosGuidance::update(const Eigen::Vector2d& position, double psi, double u) {
+  LosOutput out;
+  const int n = static_cast<int>(waypoints_.size());
+  const int next = active_after(position);
+  if (next > active_) {
+    out.reached = true;
+    out.reached_waypoint = next - 1;
+  }
+  active_ = next;
   if (active_ >= n) {
     out.finished = true;
     out.psi_d = wrap_angle(psi);

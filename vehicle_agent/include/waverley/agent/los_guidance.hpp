@@ -59,12 +59,18 @@ class LosGuidance {
 
   // One guidance step at position (x, y), heading psi, surge speed u.
   LosOutput update(const Eigen::Vector2d& position, double psi, double u);
+  // Whether update() at this position would report a waypoint reached or the path finished
+  // (changes nothing).
+  bool reaches_at(const Eigen::Vector2d& position) const;
 
   int active_waypoint() const { return finished() ? -1 : active_; }
   bool finished() const { return active_ >= static_cast<int>(waypoints_.size()); }
   const LosOptions& options() const { return options_; }
 
  private:
+  // The active waypoint once every waypoint reached from `position` is switched past.
+  int active_after(const Eigen::Vector2d& position) const;
+
   LosOptions options_;
   Eigen::Vector2d start_ = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> waypoints_;

@@ -38,6 +38,11 @@ class Pilot {
 
   // One control step of length dt from the estimate eta = [x, y, psi], nu = [u, v, r].
   PilotStep step(const Eigen::Vector3d& eta, const Eigen::Vector3d& nu, double dt);
+  // Whether step() at this estimate would report arriving (changes nothing): the owner can pick
+  // the next manoeuvre before the step that flies it.
+  bool arriving(const Eigen::Vector3d& eta) const {
+    return manoeuvre_ == Manoeuvre::kTransit && los_.reaches_at(eta.head<2>());
+  }
   // Zero thrust on the autopilot azimuths.
   ThrustCommand idle() const;
 
