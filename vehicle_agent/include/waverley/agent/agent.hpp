@@ -5,8 +5,12 @@
 // paced in real time, and in simulation as fast as the CPU allows.
 //
 // Each tick: read the sensors -> EKF (IMU predict + heading, yaw rate; GPS position) -> energy
-// monitor (trapezoid on V I) -> operator commands -> supervisor (V_lim, delta_b, delta_p,
-// delta_t in that order) -> guidance and control for the activity -> allocation -> duty cycles.
+// monitor (trapezoid on V I) -> operator commands (operator_commands.hpp) -> supervisor (V_lim,
+// delta_b, delta_p, delta_t in that order) -> the replan client while holding for a replan
+// (replan_client.hpp) -> advance (arrivals, the end of a hold or of a go-to's hold) -> the command
+// for the activity (guidance, control, allocation -> duty cycles) -> log row and telemetry
+// (agent_telemetry.hpp). What the vehicle does is one state machine (activity.hpp): the
+// supervisor's mode and the agent's phase.
 // Activities: transit (LOS + autopilot, AP azimuths) to the current task or home; holding at a
 // station-keeping task, for a replan, or for the operator (DP, DP azimuths); done; emergency.
 //
@@ -15,7 +19,9 @@
 // time; beyond the shore range, on a refusal or past the timeout return home instead.
 #pragma once
 
+#include "waverley/agent/activity.hpp"
 #include "waverley/agent/agent_log.hpp"
+#include "waverley/agent/agent_telemetry.hpp"
 #include "waverley/agent/allocation.hpp"
 #include "waverley/agent/ekf.hpp"
 #include "waverley/agent/energy_monitor.hpp"
@@ -23,9 +29,12 @@
 #include "waverley/agent/navigator.hpp"
 #include "waverley/agent/onboard_plan.hpp"
 #include "waverley/agent/pilot.hpp"
+#include "waverley/agent/replan_client.hpp"
 #include "waverley/agent/shore_link.hpp"
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/agent/vehicle_io.hpp"
+#include "waverley/protocol/command.hpp"
+#include "waverley/protocol/events.hpp"
 #include "waverley/protocol/geo.hpp"
 #include "waverley/protocol/vessel.hpp"
 
@@ -63,19 +72,6 @@ struct AgentOptions {
   bool IsValid(std::string* error) const;
 };
 
-enum class Activity {
-  kStarting,          // navigation not initialised yet (no GPS fix or heading)
-  kTransit,           // LOS to the current task, following the plan
-  kHoldingTask,       // station keeping at a hold task
-  kHoldingForReplan,  // DP while the replan is out
-  kReturningHome,
-  kPaused,  // operator: hold here
-  kGoto,    // operator: go to a waypoint, then hold there
-  kDone,    // home: motors off
-  kEmergency,
-};
-const char* to_string(Activity activity);
-
 struct AgentSummary {
   std::vector<std::string> tasks_completed, tasks_skipped;
   double reward = 0.0;            // of the completed tasks
@@ -94,7 +90,7 @@ struct AgentSummary {
 
 class Agent {
  public:
-  using EventSink = std::function<void(const nlohmann::json& event)>;
+  using EventSink = AgentReporter::EventSink;
 
   // `plan_document` is the server's plan for this vehicle. Throws waverley::Error for a plan
   // that is not one, std::invalid_argument for invalid options.
@@ -110,31 +106,50 @@ class Agent {
 
   AgentSummary summary() const;
   double rate_hz() const { return rate_hz_; }
-  Activity activity() const { return activity_; }
+  // Derived from the supervisor's mode and the agent's phase (activity.hpp).
+  Activity activity() const { return activity_of(supervisor_.mode(), phase_); }
   const OnboardPlan& plan() const { return plan_; }
   const Supervisor& supervisor() const { return supervisor_; }
   const EnergyMonitor& energy() const { return monitor_; }
   const Ekf& navigation() const { return navigator_.ekf(); }
   // Every event is also handed to this sink as it happens (e.g. printed by the binary).
-  void set_event_sink(EventSink sink) { sink_ = std::move(sink); }
+  void set_event_sink(EventSink sink) { reporter_.set_sink(std::move(sink)); }
 
  private:
+  // The tick's steps, in order.
+  void start(double t_s);
   void apply_commands(double t_s);
   void supervise(double t_s);
-  void request_replan(double t_s);
   void poll_replan(double t_s);
+  // Arrivals, the end of a hold and the end of a go-to's hold: what the vehicle does next. True
+  // when it starts a new leg this tick, which is flown from the next tick.
+  bool advance(double t_s);
+  // The controllers' command for what the vehicle does now: no events, no change of activity.
+  ThrustCommand command(bool new_leg);
+  void report(double t_s, const ThrustCommand& command);
+
+  void request_replan(double t_s);
   void plan_received(const nlohmann::json& document, double t_s);
-  void start_leg();
+  // The supervisor could not get a plan: report why and go home.
+  void fail_replan(double t_s, nlohmann::json fields, const std::string& home_reason);
+  // Pause and go-to: the plan checks wait, and what the vehicle did is resumed after.
+  void operator_takes_over();
+  void pause();
+  void go_to(const protocol::Command& command);
   void resume_plan();  // after an operator pause or go-to
   void arrived(double t_s);
   void complete_leg(double t_s);
   void go_home(double t_s, const std::string& reason);
+  // The supervisor's current leg (a task, or home) from where the vehicle is.
+  void start_leg() { start_transit(Phase::kOnLeg); }
+  void start_transit(Phase phase);
   // DP where the vehicle is (at its heading), or at `at` when given.
-  void hold_here(Activity activity, const std::optional<Eigen::Vector2d>& at = std::nullopt);
-  ThrustCommand control(double dt);
-  void telemetry(double t_s);
-  void log_row(double t_s, const ThrustCommand& command);
-  void emit(double t_s, nlohmann::json event);
+  void hold_here(Phase phase, const std::optional<Eigen::Vector2d>& at = std::nullopt);
+  void emit(double t_s, protocol::EventKind kind,
+            nlohmann::json fields = nlohmann::json::object()) {
+    reporter_.emit(t_s, kind, std::move(fields));
+  }
+  AgentStatus status(double t_s) const;
   Eigen::Vector2d position() const { return navigator_.eta().head<2>(); }
   Eigen::Vector2d target() const;
   std::string current_task_id() const;
@@ -143,44 +158,29 @@ class Agent {
   AgentOptions options_;
   VehicleIo& io_;
   ShoreLink& link_;
-  AgentLog* log_;
-  EventSink sink_;
   double rate_hz_;
   double dt_;
 
   OnboardPlan plan_;
-  protocol::LocalFrame frame_;  // local metres <-> lat/lon for telemetry
   double energy_planned_j_ = 0.0;
   double completed_reward_ = 0.0;
   Supervisor supervisor_;
   EnergyMonitor monitor_;
   Navigator navigator_;
   Pilot pilot_;
+  ReplanClient replan_;
+  AgentReporter reporter_;
 
-  Activity activity_ = Activity::kStarting;
-  Activity resume_activity_ = Activity::kTransit;  // after an operator pause or go-to
+  Phase phase_ = Phase::kStarting;
+  Phase resume_phase_ = Phase::kOnLeg;  // after an operator pause or go-to
   Eigen::Vector2d leg_from_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d goto_m_ = Eigen::Vector2d::Zero();
   double hold_until_s_ = 0.0;  // end of a hold task's station keeping
   double goto_hold_s_ = 0.0;
   double goto_until_s_ = std::numeric_limits<double>::infinity();  // a go-to's hold ends
 
-  // The replan in flight.
-  nlohmann::json replan_request_;
-  double replan_asked_s_ = 0.0;
-  double replan_next_try_s_ = 0.0;
-  double replan_backoff_s_ = 0.0;
-  bool replan_in_flight_ = false;
-  int replan_count_ = 0;
-  std::string request_prefix_;
-
   SupervisorDecision last_decision_;
-  double next_telemetry_s_ = 0.0;
-  double next_log_s_ = 0.0;
-  std::vector<nlohmann::json> pending_events_;  // for the next telemetry sample
-  std::map<std::string, int> event_counts_;
   int replans_received_ = 0;
-  std::size_t telemetry_samples_ = 0;
   bool stopped_ = false;
   double t_ = 0.0;
 };

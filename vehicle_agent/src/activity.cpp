@@ -1,0 +1,44 @@
+#include "waverley/agent/activity.hpp"
+
+#include "enum_table.hpp"
+
+namespace waverley::agent {
+namespace {
+
+constexpr std::array<EnumName<Activity>, 9> kActivityNames{{
+    {Activity::kStarting, "starting"},
+    {Activity::kTransit, "transit"},
+    {Activity::kHoldingTask, "holding_task"},
+    {Activity::kHoldingForReplan, "holding_for_replan"},
+    {Activity::kReturningHome, "returning_home"},
+    {Activity::kPaused, "paused"},
+    {Activity::kGoto, "goto"},
+    {Activity::kDone, "done"},
+    {Activity::kEmergency, "emergency"},
+}};
+
+}  // namespace
+
+const char* to_string(Activity activity) { return enum_name(kActivityNames, activity); }
+
+Activity activity_of(SupervisorMode mode, Phase phase) {
+  if (mode == SupervisorMode::kEmergency) return Activity::kEmergency;
+  if (mode == SupervisorMode::kDone) return Activity::kDone;
+  if (mode == SupervisorMode::kHoldingForReplan) return Activity::kHoldingForReplan;
+  if (phase == Phase::kStarting) return Activity::kStarting;
+  if (phase == Phase::kPaused) return Activity::kPaused;
+  if (phase == Phase::kGoto) return Activity::kGoto;
+  // Going home ends a task's hold too (the agent starts the leg home at once).
+  if (mode == SupervisorMode::kReturningHome) return Activity::kReturningHome;
+  return phase == Phase::kAtHoldTask ? Activity::kHoldingTask : Activity::kTransit;
+}
+
+bool is_moving(Activity a) {
+  return a == Activity::kTransit || a == Activity::kReturningHome || a == Activity::kGoto;
+}
+
+bool is_station_keeping(Activity a) {
+  return a == Activity::kHoldingTask || a == Activity::kHoldingForReplan || a == Activity::kPaused;
+}
+
+}  // namespace waverley::agent
