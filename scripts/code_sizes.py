@@ -88,7 +88,8 @@ def functions(path):
 def production_files(root):
     listed = subprocess.run(["git", "ls-files", "*.cpp", "*.hpp"], cwd=root, check=True,
                             capture_output=True, text=True).stdout.split()
-    return [root / f for f in listed if not f.startswith(("tests/", "bench/"))]
+    return [root / f for f in listed
+            if not f.startswith(("tests/", "bench/")) and (root / f).exists()]
 
 
 def main():

@@ -1,11 +1,11 @@
 #include "waverley/agent/activity.hpp"
 
-#include "enum_table.hpp"
+#include "waverley/core/enum_names.hpp"
 
 namespace waverley::agent {
 namespace {
 
-constexpr std::array<EnumName<Activity>, 9> kActivityNames{{
+constexpr core::EnumName<Activity> kActivityNames[] = {
     {Activity::kStarting, "starting"},
     {Activity::kTransit, "transit"},
     {Activity::kHoldingTask, "holding_task"},
@@ -15,11 +15,12 @@ constexpr std::array<EnumName<Activity>, 9> kActivityNames{{
     {Activity::kGoto, "goto"},
     {Activity::kDone, "done"},
     {Activity::kEmergency, "emergency"},
-}};
+};
 
 }  // namespace
 
-const char* to_string(Activity activity) { return enum_name(kActivityNames, activity); }
+constexpr const auto& enum_names(Activity) { return kActivityNames; }
+const char* to_string(Activity activity) { return core::name_of(activity).data(); }
 
 Activity activity_of(SupervisorMode mode, Phase phase) {
   if (mode == SupervisorMode::kEmergency) return Activity::kEmergency;

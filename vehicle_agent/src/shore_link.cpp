@@ -1,19 +1,20 @@
 #include "waverley/agent/shore_link.hpp"
 
-#include "enum_table.hpp"
+#include "waverley/core/enum_names.hpp"
 
 namespace waverley::agent {
 namespace {
 
-constexpr std::array<EnumName<LinkStatus>, 4> kLinkStatusNames{{
+constexpr core::EnumName<LinkStatus> kLinkStatusNames[] = {
     {LinkStatus::kOk, "ok"},
     {LinkStatus::kUnreachable, "unreachable"},
     {LinkStatus::kRejected, "rejected"},
     {LinkStatus::kServerError, "server_error"},
-}};
+};
 
 }  // namespace
 
-const char* to_string(LinkStatus status) { return enum_name(kLinkStatusNames, status); }
+constexpr const auto& enum_names(LinkStatus) { return kLinkStatusNames; }
+const char* to_string(LinkStatus status) { return core::name_of(status).data(); }
 
 }  // namespace waverley::agent

@@ -2,7 +2,7 @@
 
 #include "waverley/protocol/invalid.hpp"
 
-#include "enum_table.hpp"
+#include "waverley/core/enum_names.hpp"
 
 #include <cmath>
 #include <limits>
@@ -21,21 +21,19 @@ bool valid_leg(const LegBelief& leg) {
 
 bool below(double survival, double threshold) { return threshold >= 0.0 && survival < threshold; }
 
-constexpr std::array<EnumName<SupervisorMode>, 5> kSupervisorModeNames{{
+constexpr core::EnumName<SupervisorMode> kSupervisorModeNames[] = {
     {SupervisorMode::kFollowingPlan, "following_plan"},
     {SupervisorMode::kHoldingForReplan, "holding_for_replan"},
     {SupervisorMode::kReturningHome, "returning_home"},
     {SupervisorMode::kEmergency, "emergency"},
     {SupervisorMode::kDone, "done"},
-}};
+};
 
-constexpr std::array<EnumName<Recourse>, 5> kRecourseNames{{
-    {Recourse::kContinue, "continue"},
-    {Recourse::kTaskSkip, "task_skip"},
-    {Recourse::kReplan, "replan"},
-    {Recourse::kReturnHome, "return_home"},
+constexpr core::EnumName<Recourse> kRecourseNames[] = {
+    {Recourse::kContinue, "continue"},   {Recourse::kTaskSkip, "task_skip"},
+    {Recourse::kReplan, "replan"},       {Recourse::kReturnHome, "return_home"},
     {Recourse::kEmergency, "emergency"},
-}};
+};
 
 }  // namespace
 
@@ -66,9 +64,11 @@ bool SupervisorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-const char* to_string(SupervisorMode mode) { return enum_name(kSupervisorModeNames, mode); }
+constexpr const auto& enum_names(SupervisorMode) { return kSupervisorModeNames; }
+const char* to_string(SupervisorMode mode) { return core::name_of(mode).data(); }
 
-const char* to_string(Recourse recourse) { return enum_name(kRecourseNames, recourse); }
+constexpr const auto& enum_names(Recourse) { return kRecourseNames; }
+const char* to_string(Recourse recourse) { return core::name_of(recourse).data(); }
 
 Supervisor::Supervisor(SupervisorPlan plan, SupervisorOptions options) : options_(options) {
   std::string error;

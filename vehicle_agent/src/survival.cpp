@@ -6,8 +6,6 @@
 
 namespace waverley::agent {
 
-double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
-
 double gaussian_survival(const Gaussian& h, double e) {
   if (!(h.std > 0.0)) return e < h.mean ? 1.0 : 0.0;
   // 1 - Phi(z) = Phi(-z) = erfc(z / sqrt 2) / 2, accurate in the upper tail too.

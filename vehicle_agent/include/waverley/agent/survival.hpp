@@ -4,12 +4,13 @@
 //    legs, SPEC §8): the fraction of samples strictly greater than E.
 #pragma once
 
+#include "waverley/core/normal.hpp"
+
 #include <vector>
 
 namespace waverley::agent {
 
-// The standard normal CDF Phi(z).
-double normal_cdf(double z);
+using core::normal_cdf;  // Phi(z)
 
 struct Gaussian {
   double mean = 0.0;
