@@ -8,7 +8,9 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace waverley::cli {
@@ -25,6 +27,17 @@ struct CommandRegistrar {
     command_registry().push_back({std::move(name), std::move(add)});
   }
 };
+
+// A subcommand whose callback runs `run` on the arguments its options are parsed into: the
+// subcommand (to add those options to) and the arguments, which live as long as the program.
+template <typename Args>
+std::pair<CLI::App*, Args*> add_command(CLI::App& app, const std::string& name,
+                                        const std::string& description, void (*run)(const Args&)) {
+  auto args = std::make_shared<Args>();
+  CLI::App* command = app.add_subcommand(name, description);
+  command->callback([args, run] { run(*args); });
+  return {command, args.get()};
+}
 
 #define WAVERLEY_REGISTER_COMMAND(name, fn) \
   static const ::waverley::cli::CommandRegistrar waverley_registrar_##fn { name, fn }

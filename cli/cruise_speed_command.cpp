@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <string>
 
@@ -75,11 +74,11 @@ void run_cruise_speed(const CruiseSpeedArguments& a) {
 }
 
 void add_cruise_speed_command(CLI::App& app) {
-  auto args = std::make_shared<CruiseSpeedArguments>();
-  CLI::App* c = app.add_subcommand(
-      "cruise-speed",
+  const auto [c, args] = add_command<CruiseSpeedArguments>(
+      app, "cruise-speed",
       "Energy-optimal cruise speed of a vessel in calm water: minimises (propulsion + hotel "
-      "power) / speed over the vessel's allowed speeds; prints JSON with a J/m table");
+      "power) / speed over the vessel's allowed speeds; prints JSON with a J/m table",
+      run_cruise_speed);
   c->add_option("--vessel", args->vessel, "Vessel preset (waverley-asv, otter) or JSON file")
       ->required();
   c->add_option("--min-speed", args->min_speed,
@@ -89,7 +88,6 @@ void add_cruise_speed_command(CLI::App& app) {
   c->add_option("--points", args->points, "Rows of the J/m table over the speed range")
       ->check(CLI::Range(1, 200))
       ->capture_default_str();
-  c->callback([args] { run_cruise_speed(*args); });
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include "waverley/flight_model/mode_matrix.hpp"
 
 #include <iostream>
-#include <memory>
 
 namespace waverley::cli {
 namespace {
@@ -38,17 +37,16 @@ void run_energy(const EnergyArguments& a) {
 }
 
 void add_energy_command(CLI::App& app) {
-  auto args = std::make_shared<EnergyArguments>();
-  CLI::App* c = app.add_subcommand(
-      "energy",
+  const auto [c, args] = add_command<EnergyArguments>(
+      app, "energy",
       "Monte Carlo energy matrix of a mission: mean, std, skewness and scenario vectors of "
-      "every leg between home and the tasks");
+      "every leg between home and the tasks",
+      run_energy);
   args->mission.add_to(*c);
   c->add_option("--vehicle", args->vehicle, "Vehicle id (default: the mission's first)");
   c->add_option("--out", args->out, "Write the JSON here instead of stdout");
   c->add_flag("--include-scenarios", args->include_scenarios,
               "Also write the scenario vectors (scenarios_j[i][j][s])");
-  c->callback([args] { run_energy(*args); });
 }
 
 }  // namespace

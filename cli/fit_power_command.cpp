@@ -12,7 +12,6 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -130,11 +129,11 @@ void run_fit_power(const FitPowerArguments& a) {
 }
 
 void add_fit_power_command(CLI::App& app) {
-  auto args = std::make_shared<FitPowerArguments>();
-  CLI::App* c = app.add_subcommand(
-      "fit-power",
+  const auto [c, args] = add_command<FitPowerArguments>(
+      app, "fit-power",
       "Fit a thruster's power curve P = k_forward T^a (T > 0), k_reverse |T|^a (T < 0) to a "
-      "bollard table with Ceres; prints the vessel file's `power` block and the fit errors");
+      "bollard table with Ceres; prints the vessel file's `power` block and the fit errors",
+      run_fit_power);
   c->add_option("--table", args->table,
                 "t200-12v, t200-16v (Blue Robotics T200 bollard data) or a CSV file of "
                 "thrust_n,power_w rows (negative thrust = reverse)")
@@ -146,7 +145,6 @@ void add_fit_power_command(CLI::App& app) {
                 "Thrust dead band (N) copied into the curve: no power below it; table rows must "
                 "lie outside it")
       ->capture_default_str();
-  c->callback([args] { run_fit_power(*args); });
 }
 
 }  // namespace

@@ -15,7 +15,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -105,14 +104,14 @@ void run_identify(const IdentifyArguments& a) {
 }
 
 void add_identify_command(CLI::App& app) {
-  auto args = std::make_shared<IdentifyArguments>();
-  CLI::App* c = app.add_subcommand(
-      "identify",
+  const auto [c, args] = add_command<IdentifyArguments>(
+      app, "identify",
       "Identify a vessel's coefficients from logged missions (Ceres): power-curve scale, hotel "
       "load, surge/sway/yaw damping and added mass where the logs excite them. Writes the "
       "vessel file with their covariance as its uncertainty; prints a JSON report of each "
       "coefficient's prior, estimate and sigma, and of what was not identified and why. "
-      "Assumes calm water.");
+      "Assumes calm water.",
+      run_identify);
   c->add_option("--logs", args->logs,
                 "Log directories (the agent's --log / waverley sim --out: timeseries.csv), pooled")
       ->required()
@@ -132,7 +131,6 @@ void add_identify_command(CLI::App& app) {
   c->add_option("--threads", args->threads, "Ceres evaluation threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  c->callback([args] { run_identify(*args); });
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #include "waverley/planner/plan.hpp"
 #include "waverley/protocol/error.hpp"
 
-#include <memory>
 
 namespace waverley::cli {
 namespace {
@@ -38,11 +37,11 @@ void run_plan(const PlanArguments& a) {
 }
 
 void add_plan_command(CLI::App& app) {
-  auto args = std::make_shared<PlanArguments>();
-  CLI::App* c = app.add_subcommand(
-      "plan",
+  const auto [c, args] = add_command<PlanArguments>(
+      app, "plan",
       "Plan a mission: Monte Carlo energy matrix, then team orienteering within each "
-      "vehicle's budget; prints the routes as JSON");
+      "vehicle's budget; prints the routes as JSON",
+      run_plan);
   args->mission.add_to(*c);
   c->add_option("--time-limit", args->time_limit_s, "Solver time limit (s)")
       ->check(CLI::PositiveNumber);
@@ -53,7 +52,6 @@ void add_plan_command(CLI::App& app) {
   c->add_option("--alpha", args->alpha, "Largest allowed P(route energy > budget)")
       ->check(CLI::Range(0.0, 1.0));
   c->add_option("--out", args->out, "Write the JSON here instead of stdout");
-  c->callback([args] { run_plan(*args); });
 }
 
 }  // namespace

@@ -10,7 +10,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
 namespace waverley::cli {
 namespace {
@@ -73,12 +72,12 @@ void run_sim(const SimArguments& a) {
 }
 
 void add_sim_command(CLI::App& app) {
-  auto args = std::make_shared<SimArguments>();
-  CLI::App* c = app.add_subcommand(
-      "sim",
+  const auto [c, args] = add_command<SimArguments>(
+      app, "sim",
       "Plan a mission, then fly one vehicle's plan in simulation: the onboard agent (GNC, energy "
       "monitor, supervisor) against the simulated vessel, replans answered in process; events on "
-      "stderr, the summary JSON on stdout");
+      "stderr, the summary JSON on stdout",
+      run_sim);
   args->mission.add_to(*c);
   c->add_option("--vehicle", args->vehicle, "The vehicle to fly (default: the first)");
   c->add_option("--delta-b", args->delta_b, "Battery survival threshold (< 0 disables)")
@@ -110,7 +109,6 @@ void add_sim_command(CLI::App& app) {
   c->add_flag("--noiseless", args->noiseless, "Sensors without noise");
   c->add_flag("--quiet", args->quiet, "No events on stderr");
   c->add_option("--out", args->out, "Directory for timeseries.csv, events.jsonl, summary.json");
-  c->callback([args] { run_sim(*args); });
 }
 
 }  // namespace

@@ -32,9 +32,9 @@ void run_solve(const SolveArgs& args) {
 }
 
 void add_solve_command(CLI::App& app) {
-  auto args = std::make_shared<SolveArgs>();
-  auto* cmd = app.add_subcommand(
-      "solve", "Solve a team orienteering instance (Chao .txt or matrix .json); prints JSON");
+  const auto [cmd, args] = add_command<SolveArgs>(
+      app, "solve", "Solve a team orienteering instance (Chao .txt or matrix .json); prints JSON",
+      run_solve);
   cmd->add_option("instance", args->instance, "instance file (.txt Chao/OP format or .json)")
       ->required();
   cmd->add_option("--time-limit", args->time_limit, "wall-clock limit in seconds (default 2)")
@@ -42,7 +42,6 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
   cmd->add_option("--threads", args->threads, "worker threads, 0 = all cores (default 0)")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([args]() { run_solve(*args); });
 }
 
 }  // namespace

@@ -2,10 +2,12 @@
 
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/invalid.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace waverley::energy {
 namespace {
@@ -21,6 +23,15 @@ int automatic_samples(const ScenarioMatrixOptions& matrix, const LegRowOptions& 
 
 }  // namespace
 
+bool LegRowOptions::IsValid(std::string* error) const {
+  if (samples < 0) return invalid(error, "samples must be >= 0 (0: automatic)");
+  if (threads < 1) return invalid(error, "threads must be >= 1");
+  if (!(std::isfinite(time_step_s) && time_step_s >= 0.0)) {
+    return invalid(error, "time_step_s must be >= 0 (0: automatic)");
+  }
+  return true;
+}
+
 LegRowBuilder::LegRowBuilder(std::vector<MatrixNode> nodes, const protocol::Vessel& vessel,
                              const protocol::Environment& environment,
                              const TrajectoryOptions& trajectory,
@@ -29,8 +40,9 @@ LegRowBuilder::LegRowBuilder(std::vector<MatrixNode> nodes, const protocol::Vess
       model_(vessel),
       trajectory_(trajectory),
       scenarios_(matrix.scenarios),
-      threads_(std::max(1, options.threads)) {
+      threads_(options.threads) {
   std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("leg row options: " + error);
   if (!matrix.IsValid(&error)) throw Error(ErrorCode::kInvalidField, error, "/planner");
   if (!trajectory.IsValid(&error)) throw Error(ErrorCode::kInvalidField, error, "/trajectory");
   if (trajectory_.mode == protocol::TrajectoryMode::kRealistic) {

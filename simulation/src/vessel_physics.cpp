@@ -12,13 +12,20 @@
 namespace waverley::simulation {
 namespace {
 
+// The fields WeatherOptions shares with protocol::Environment, listed once for both directions:
+// `pair(weather field, environment field)` for each.
+template <typename Weather, typename Environment, typename Pair>
+void weather_fields(Weather& w, Environment& e, Pair pair) {
+  pair(w.wind_speed_mps, e.wind_speed_mps);
+  pair(w.wind_from_deg, e.wind_from_deg);
+  pair(w.gust_std_mps, e.gust_mps);
+  pair(w.current_speed_mps, e.current_speed_mps);
+  pair(w.current_to_deg, e.current_to_deg);
+}
+
 protocol::Environment as_environment(const WeatherOptions& w) {
   protocol::Environment env;
-  env.wind_speed_mps = w.wind_speed_mps;
-  env.wind_from_deg = w.wind_from_deg;
-  env.gust_mps = w.gust_std_mps;
-  env.current_speed_mps = w.current_speed_mps;
-  env.current_to_deg = w.current_to_deg;
+  weather_fields(w, env, [](const double& from, double& to) { to = from; });
   return env;
 }
 
@@ -35,11 +42,7 @@ const WorldSpec& validated(const WorldSpec& world, double step_s) {
 
 WeatherOptions WeatherOptions::from(const protocol::Environment& env) {
   WeatherOptions w;
-  w.wind_speed_mps = env.wind_speed_mps;
-  w.wind_from_deg = env.wind_from_deg;
-  w.gust_std_mps = env.gust_mps;
-  w.current_speed_mps = env.current_speed_mps;
-  w.current_to_deg = env.current_to_deg;
+  weather_fields(w, env, [](double& to, const double& from) { to = from; });
   return w;
 }
 

@@ -175,3 +175,26 @@ TEST(LegRow, InvalidOptionsNameTheField) {
 
 }  // namespace
 }  // namespace waverley::energy
+
+namespace waverley::energy {
+namespace {
+
+TEST(LegRowOptions, IsValidNamesTheBadField) {
+  std::string why;
+  EXPECT_TRUE(LegRowOptions{}.IsValid(&why)) << why;
+  LegRowOptions o;
+  o.threads = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos) << why;
+  o = {};
+  o.samples = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("samples"), std::string::npos) << why;
+  o = {};
+  o.time_step_s = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("time_step_s"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace waverley::energy

@@ -320,3 +320,27 @@ TEST(ApplyReplan, ReplacesThePartAndRefreshesThePlan) {
 
 }  // namespace
 }  // namespace waverley::planner
+
+namespace waverley::planner {
+namespace {
+
+TEST(ReplanOptions, InvalidOptionsAreRefusedNamingTheField) {
+  std::string why;
+  EXPECT_TRUE(ReplanOptions{}.IsValid(&why)) << why;
+  ReplanOptions o;
+  o.solver_threads = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("solver_threads"), std::string::npos) << why;
+  o = {};
+  o.at_node_radius_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("at_node_radius_m"), std::string::npos) << why;
+  const protocol::Mission m = replan_test_mission(6, 20000.0);
+  ReplanRequest r;
+  r.vehicle = m.vehicles[0].id;
+  // Refused before anything is built or simulated.
+  EXPECT_THROW(replan_vehicle(m, *plan_state_layout(m), r, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace waverley::planner

@@ -1,6 +1,8 @@
 // GET /openapi.json: served without a token, OpenAPI 3.1, and its operations are exactly the
 // routes the server serves (Server::routes()), in both directions.
 #include "test_server.hpp"
+#include "waverley/protocol/events.hpp"
+#include "waverley/protocol/telemetry.hpp"
 
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
@@ -61,7 +63,7 @@ TEST(ServerOpenApi, DocumentsExactlyTheServedRoutes) {
     if (!served.count(d)) not_served.insert(d);
   }
   EXPECT_TRUE(undocumented.empty())
-      << "served by the server but missing from /openapi.json (server/src/openapi.cpp):"
+      << "served by the server but missing from /openapi.json (server/openapi.json):"
       << join(undocumented);
   EXPECT_TRUE(not_served.empty()) << "in /openapi.json but not served (Server::routes()):"
                                   << join(not_served);
@@ -193,6 +195,22 @@ TEST(ServerOpenApi, DocumentsTheAcceptedMediaTypesAndTheFieldsAnswersCarry) {
   EXPECT_TRUE(schemas["EnergyMatrix"]["properties"].contains("scenario_bytes"));
   EXPECT_EQ(schemas["EnergyMatrix"]["properties"]["nodes"]["items"]["type"], "string");
   EXPECT_TRUE(schemas["GeoJsonFeatureCollection"]["properties"].contains("name"));
+}
+
+// The document is data (server/openapi.json): the limits and names it states are protocol's.
+TEST(ServerOpenApi, StatesProtocolsLimitsAndEventKinds) {
+  TempDb db;
+  TestServer server(db.path());
+  const json doc = fetch_document(server);
+  const json& schemas = doc["components"]["schemas"];
+  EXPECT_EQ(schemas["TelemetryBatch"]["properties"]["samples"]["maxItems"],
+            protocol::kMaxTelemetryBatch);
+  const json& events = schemas["TelemetrySample"]["properties"]["events"];
+  EXPECT_EQ(events["maxItems"], protocol::kMaxEventsPerSample);
+  const std::string kinds = events["items"]["properties"]["kind"]["description"];
+  for (const auto& entry : protocol::kEventKindNames) {
+    EXPECT_NE(kinds.find(std::string(entry.name)), std::string::npos) << entry.name;
+  }
 }
 
 // The validator every test's answers go through (openapi_validator.hpp) does reject what does

@@ -16,6 +16,7 @@
 #include "waverley/energy_model/trajectory.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace waverley::energy {
@@ -34,6 +35,7 @@ struct LegRowOptions {
   // difference of about 1e-3 of a leg's mean (4e-3 at 1 s) (tests/energy_model/leg_row_test.cpp).
   // Set it to the matrix's step to reproduce the matrix's legs exactly.
   double time_step_s = 0.0;
+  bool IsValid(std::string* error) const;  // samples >= 0, threads >= 1, time_step_s >= 0
 };
 
 struct LegRow {

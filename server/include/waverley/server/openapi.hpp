@@ -1,6 +1,6 @@
 // The OpenAPI 3.1 description of every endpoint the server serves (GET /openapi.json). One
-// place: server/src/openapi.cpp. A test checks that its operations are exactly
-// Server::routes(), in both directions.
+// place: the document server/openapi.json, compiled in. A test checks that its operations are
+// exactly Server::routes(), in both directions.
 #pragma once
 
 #include <nlohmann/json.hpp>
