@@ -6,7 +6,6 @@
 #include "waverley/planner/plan.hpp"
 #include "waverley/protocol/error.hpp"
 
-
 namespace waverley::cli {
 namespace {
 
