@@ -55,14 +55,21 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
   # The server tests (and the link and acceptance tests, through tests/server/test_server.hpp)
   # validate every answer against /openapi.json with valijson, header-only
-  # (scripts/install-deps.sh installs libvalijson-dev).
+  # (scripts/install-deps.sh installs libvalijson-dev). Its templates are slow to compile, so the
+  # validator is built once, here, not in every test file that starts a server.
   find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
-  waverley_test_suite(server_tests server waverley_server
+  add_library(waverley_openapi_validator STATIC support/openapi_validator.cpp)
+  target_include_directories(waverley_openapi_validator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/server
+                             PRIVATE ${VALIJSON_INCLUDE_DIR})
+  target_link_libraries(waverley_openapi_validator PUBLIC waverley_server GTest::gtest
+                        PRIVATE waverley_flags)
+  waverley_test_suite(server_tests server waverley_server waverley_openapi_validator
                       ONE_PROCESS ServerReplan Commands Telemetry)
   # The HTTP link against a real in-process server (the link itself links no server code).
-  waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server)
+  waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server
+                      waverley_openapi_validator)
   waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
-                      waverley_server)
+                      waverley_server waverley_openapi_validator)
   waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
   # Identification from logs flown by the agent against the simulated plant.
   waverley_test_suite(identification_tests identification waverley_identification
