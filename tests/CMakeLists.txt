@@ -63,6 +63,7 @@ if(WAVERLEY_BUILD_SHORESIDE)
                              PRIVATE ${VALIJSON_INCLUDE_DIR})
   target_link_libraries(waverley_openapi_validator PUBLIC waverley_server GTest::gtest
                         PRIVATE waverley_flags)
+  waverley_regex_sanitizer_workaround(waverley_openapi_validator)
   waverley_test_suite(server_tests server waverley_server waverley_openapi_validator
                       ONE_PROCESS ServerReplan Commands Telemetry)
   # The HTTP link against a real in-process server (the link itself links no server code).
