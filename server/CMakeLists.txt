@@ -4,7 +4,20 @@ find_package(SQLite3 REQUIRED)
 # Debian ships cpp-httplib as a compiled library with a pkg-config file but no CMake package.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+# The HTTP/1.1 connection layer (epoll loop, request parser, limits): a library of its own, with
+# no Eigen and no planner, so that its tests and fuzz harness link only it. Its system headers
+# (netdb.h defines a _res macro) must not share a unity batch with Eigen either.
+# The bounded worker pool (job_pool.cpp) serves both the HTTP workers and the planning jobs.
+file(GLOB HTTP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/http/*.cpp)
+add_library(waverley_http STATIC ${HTTP_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/job_pool.cpp)
+target_include_directories(waverley_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           ${CMAKE_CURRENT_SOURCE_DIR}/src)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(waverley_http PUBLIC waverley_protocol PkgConfig::HTTPLIB Threads::Threads
+                      PRIVATE OpenSSL::SSL waverley_flags)
+
 file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/job_pool.cpp)
 # The OpenAPI document is data (server/openapi.json), compiled in.
 set(OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_text.cpp)
 add_custom_command(
@@ -19,7 +32,8 @@ add_library(waverley_server STATIC ${SERVER_SOURCES} ${OPENAPI_CPP})
 target_include_directories(waverley_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # waverley_optimisation: POST /v1/energy reports the energy-optimal cruise speed as the CLI does.
 target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisation
-                      waverley_protocol PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
+                      waverley_protocol waverley_http PkgConfig::HTTPLIB SQLite::SQLite3
+                      Threads::Threads
                       PRIVATE waverley_flags)
 
 waverley_regex_sanitizer_workaround(waverley_server)

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <optional>
@@ -16,12 +17,23 @@ namespace {
 
 using waverley::server::ServerConfig;
 
+double seconds(std::chrono::milliseconds t) { return static_cast<double>(t.count()) / 1000.0; }
+std::chrono::milliseconds milliseconds(double s) {
+  return std::chrono::milliseconds(static_cast<long>(s * 1000.0));
+}
+
 // What the flags give beyond ServerConfig's own fields.
 struct Options {
   ServerConfig config;
   std::string tokens_file;
   bool insecure_no_auth = false;
-  double max_body_mb = static_cast<double>(ServerConfig{}.max_body_bytes) / (1u << 20);
+  double max_body_mb = static_cast<double>(ServerConfig{}.http.max_body_bytes) / (1u << 20);
+  double body_budget_mb = static_cast<double>(ServerConfig{}.http.body_budget_bytes) / (1u << 20);
+  // HttpLimits' deadlines, in seconds on the command line.
+  double idle_timeout_s = seconds(ServerConfig{}.http.idle_timeout);
+  double head_timeout_s = seconds(ServerConfig{}.http.head_timeout);
+  double body_timeout_s = seconds(ServerConfig{}.http.body_timeout);
+  double write_timeout_s = seconds(ServerConfig{}.http.write_timeout);
   double drain_s = 10.0;
 };
 
@@ -62,8 +74,6 @@ void add_listener_options(CLI::App& app, Options& o) {
 
 void add_limit_options(CLI::App& app, Options& o) {
   waverley::server::MissionLimits& l = o.config.limits;
-  add_ranged(app, "--max-body-mb", o.max_body_mb, "Largest request body, MiB (413 beyond)", 0.001,
-             1024.0);
   add_ranged(app, "--max-tasks", l.max_tasks, "Most tasks in one mission (413 beyond)", 1, 1000000);
   add_ranged(app, "--max-vehicles", l.max_vehicles, "Most vehicles in one mission", 1, 10000);
   add_ranged(app, "--max-samples", l.max_samples, "Most Monte Carlo samples", 1, 100000000);
@@ -73,6 +83,42 @@ void add_limit_options(CLI::App& app, Options& o) {
   add_ranged(app, "--drain", o.drain_s,
              "On SIGTERM/SIGINT: seconds requests in flight get to finish while new ones get 503",
              0.0, 600.0);
+}
+
+// HttpLimits: what one connection, request and client may hold (server/README.md, "Limits").
+void add_http_options(CLI::App& app, Options& o) {
+  waverley::server::HttpLimits& h = o.config.http;
+  add_ranged(app, "--max-body-mb", o.max_body_mb,
+             "Largest request body, MiB (413 beyond; chunked bodies too)", 0.001, 1024.0);
+  add_ranged(app, "--body-budget-mb", o.body_budget_mb,
+             "Request bodies held at once, MiB, received or being handled (503 beyond)", 0.001,
+             65536.0);
+  add_ranged(app, "--idle-timeout", o.idle_timeout_s,
+             "Seconds a connection with no request in progress may stay silent", 0.001, 3600.0);
+  add_ranged(app, "--head-timeout", o.head_timeout_s,
+             "Seconds from a request's first byte to the end of its headers (408 after)", 0.001,
+             3600.0);
+  add_ranged(app, "--body-timeout", o.body_timeout_s,
+             "Seconds from the end of the headers to the end of the body (408 after)", 0.001,
+             3600.0);
+  add_ranged(app, "--write-timeout", o.write_timeout_s,
+             "Seconds a client may take to read an answer before it is dropped", 0.001, 3600.0);
+  add_ranged(app, "--keepalive-max-requests", h.keepalive_max_requests,
+             "Requests on one keep-alive connection", 1, 1000000);
+  add_ranged(app, "--max-url-bytes", h.max_url_bytes, "Longest request target (414 beyond)", 64,
+             1048576);
+  add_ranged(app, "--max-head-bytes", h.max_head_bytes,
+             "Largest request head, request line included (431 beyond)", 128, 16777216);
+  add_ranged(app, "--max-headers", h.max_header_count, "Most header lines (431 beyond)", 8, 100000);
+  add_ranged(app, "--max-connections", h.max_connections, "Open connections at most (503 beyond)",
+             1, 1000000);
+  add_ranged(app, "--max-connections-per-client", h.max_connections_per_client,
+             "Open connections from one client address at most (429 beyond)", 1, 1000000);
+  add_ranged(app, "--max-event-streams", h.max_event_streams,
+             "Open event streams (SSE) at most, each on a thread of its own (503 beyond)", 1,
+             100000);
+  add_ranged(app, "--max-queued-requests", h.max_queued_requests,
+             "Complete requests waiting for an HTTP worker (503 beyond)", 1, 1000000);
 }
 
 // The flags (and --config file) into `o`; the exit code when parsing ended the program.
@@ -85,9 +131,16 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
                  "below, e.g. port = 8080 (command-line options take precedence)");
   add_listener_options(app, o);
   add_limit_options(app, o);
+  add_http_options(app, o);
   waverley::add_version_flag(app, "waverley-server");
   if (const auto code = waverley::parse_command_line(app, argc, argv)) return code;
-  o.config.max_body_bytes = static_cast<std::size_t>(o.max_body_mb * (1u << 20));
+  waverley::server::HttpLimits& h = o.config.http;
+  h.max_body_bytes = static_cast<std::size_t>(o.max_body_mb * (1u << 20));
+  h.body_budget_bytes = static_cast<std::size_t>(o.body_budget_mb * (1u << 20));
+  h.idle_timeout = milliseconds(o.idle_timeout_s);
+  h.head_timeout = milliseconds(o.head_timeout_s);
+  h.body_timeout = milliseconds(o.body_timeout_s);
+  h.write_timeout = milliseconds(o.write_timeout_s);
   return std::nullopt;
 }
 

@@ -7,7 +7,7 @@
 namespace waverley {
 namespace {
 
-constexpr std::array<ErrorCodeInfo, 14> kTable = {{
+constexpr std::array<ErrorCodeInfo, 19> kTable = {{
     {ErrorCode::kInvalidField, "invalid_field", 400,
      "a value has the wrong type or is out of range"},
     {ErrorCode::kMissingField, "missing_field", 400, "a required field is absent"},
@@ -23,6 +23,12 @@ constexpr std::array<ErrorCodeInfo, 14> kTable = {{
      "HTTP method not served on this route"},
     {ErrorCode::kQueueFull, "queue_full", 503, "the job queue is full"},
     {ErrorCode::kDraining, "draining", 503, "the server is shutting down"},
+    {ErrorCode::kRateLimited, "rate_limited", 429, "too many requests or connections"},
+    {ErrorCode::kTimeout, "timeout", 408, "the request did not arrive in time"},
+    {ErrorCode::kUriTooLong, "uri_too_long", 414, "the request target is too long"},
+    {ErrorCode::kHeadersTooLarge, "headers_too_large", 431, "the request head is too large"},
+    {ErrorCode::kUnsupportedMediaType, "unsupported_media_type", 415,
+     "the body's content type is not one the endpoint reads"},
     {ErrorCode::kInternal, "internal", 500, "internal error"},
 }};
 

@@ -20,6 +20,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,6 @@ struct ServerContext {
   EventBus events;
   Metrics metrics;
   MissionService missions;
-
- private:
-  std::unique_ptr<httplib::Server> http_owner_;  // an SSLServer when a certificate is given
-
- public:
-  httplib::Server& http;
   std::atomic<bool> draining{false};
 
   void log(const std::string& line);
@@ -72,12 +67,29 @@ struct ServerContext {
 
   // Every registered route, in registration order (for /openapi.json and its test).
   const std::vector<RouteInfo>& routes() const { return routes_; }
-  // Hands the registered routes to httplib (once, after every add_*_routes).
+  // Compiles the registered routes (once, after every add_*_routes).
   void install_routes();
+  // Answers one request (on an HTTP worker): the draining check, the route (405 with Allow for
+  // a method it does not serve, OPTIONS on every path), the operator page's files, 404; then
+  // CORS, the log line and metrics.
+  void dispatch(httplib::Request& req, httplib::Response& res);
+  // The answer the HTTP layer gives by itself (a limit or a deadline), logged and counted.
+  void reject(const std::string& method, ErrorCode code, const std::string& message,
+              httplib::Response& res);
 
  private:
+  struct CompiledRoute {
+    std::regex pattern;
+    std::string path;
+    std::map<std::string, Handler> methods;
+    Handler options;
+    std::string allow;
+  };
+  void finish(const httplib::Request& req, httplib::Response& res);
+
   std::vector<RouteInfo> routes_;
   std::map<std::string, std::map<std::string, Handler>> handlers_;  // path -> method -> handler
+  std::vector<CompiledRoute> compiled_;
 };
 
 // OPTIONS on a registered path: 204 with `Allow` (its methods and OPTIONS); with CORS on, the

@@ -1,5 +1,6 @@
 // GET /v1/missions/{id}/events: the mission's event bus as server-sent events (text/event-stream)
-// for the operator page. Each open stream holds one HTTP thread, so streams are capped.
+// for the operator page. Each open stream holds a thread of its own (not an HTTP worker), so
+// streams are capped (--max-event-streams).
 #include "context.hpp"
 #include "telemetry.hpp"
 #include "waverley/server/json_text.hpp"
@@ -14,6 +15,8 @@ namespace {
 // A comment line at least this often, so that proxies keep the connection and a client that
 // went away is noticed (its socket write fails) within this time.
 constexpr std::chrono::milliseconds kHeartbeat{15000};
+// How soon a stream notices that its client has gone.
+constexpr std::chrono::milliseconds kLeftCheck{500};
 // Reconnection delay suggested to EventSource clients.
 constexpr int kRetryMs = 3000;
 
@@ -67,7 +70,7 @@ struct StreamState {
 
 void add_event_routes(ServerContext& ctx) {
   auto open_streams = std::make_shared<std::atomic<std::size_t>>(0);
-  const std::size_t cap = std::max<std::size_t>(1, ctx.config.http_threads / 2);
+  const std::size_t cap = ctx.config.http.max_event_streams;
 
   ctx.route(
       "/v1/missions/{id}/events", "GET",
@@ -104,7 +107,11 @@ void add_event_routes(ServerContext& ctx) {
               }
               const auto quiet =
                   std::chrono::duration_cast<std::chrono::milliseconds>(now - state->last_write);
-              const auto wait = std::max(std::chrono::milliseconds(0), kHeartbeat - quiet);
+              // Waits in short slices, so that a client that left frees its stream (and its
+              // thread) within kLeftCheck rather than at the next heartbeat.
+              if (!sink.is_writable()) return false;
+              const auto wait =
+                  std::clamp(kHeartbeat - quiet, std::chrono::milliseconds(0), kLeftCheck);
               const std::vector<Event> events = ctx.events.since(id, state->last_id, wait);
               if (events.empty()) {
                 if (ctx.events.closed()) {  // server stopping or draining: end the stream
@@ -121,7 +128,7 @@ void add_event_routes(ServerContext& ctx) {
               const std::string text = format_events(events);
               return sink.write(text.data(), text.size());
             },
-            // Runs when httplib is done with the response (ended, failed or the client left).
+            // Runs when the stream is done with the response (ended, failed or the client left).
             [open_streams](bool) { open_streams->fetch_sub(1); });
       });
 }

@@ -35,7 +35,7 @@ void ServerConfig::validate() const {
   require(http_threads >= 1, "--threads", "must be at least 1");
   require(job_workers >= 1, "--job-workers", "must be at least 1");
   // queue_capacity 0 is allowed: a queue that holds nothing (every POST /v1/missions 503s).
-  require(max_body_bytes >= 1, "--max-body-mb", "must be more than 0");
+  http.validate();
   require(limits.max_tasks >= 1, "--max-tasks", "must be at least 1");
   require(limits.max_vehicles >= 1, "--max-vehicles", "must be at least 1");
   require(limits.max_samples >= 1, "--max-samples", "must be at least 1");
@@ -47,6 +47,28 @@ void ServerConfig::validate() const {
   require(cors_origin.empty() || is_origin(cors_origin), "--cors-origin",
           "must be * or an origin such as https://ops.example.org (scheme://host[:port], no "
           "path)");
+}
+
+void HttpLimits::validate() const {
+  using std::chrono::milliseconds;
+  const auto positive = [](milliseconds t) { return t.count() > 0; };
+  require(positive(idle_timeout), "--idle-timeout", "must be a positive number of seconds");
+  require(positive(head_timeout), "--head-timeout", "must be a positive number of seconds");
+  require(positive(body_timeout), "--body-timeout", "must be a positive number of seconds");
+  require(positive(write_timeout), "--write-timeout", "must be a positive number of seconds");
+  require(keepalive_max_requests >= 1, "--keepalive-max-requests", "must be at least 1");
+  require(max_url_bytes >= 64, "--max-url-bytes", "must be at least 64");
+  require(max_head_bytes >= max_url_bytes + 64, "--max-head-bytes",
+          "must be at least --max-url-bytes + 64 (the head holds the request line)");
+  require(max_header_count >= 8, "--max-headers", "must be at least 8");
+  require(max_body_bytes >= 1, "--max-body-mb", "must be more than 0");
+  require(body_budget_bytes >= max_body_bytes, "--body-budget-mb",
+          "must be at least --max-body-mb (one largest body must fit)");
+  require(max_connections >= 1, "--max-connections", "must be at least 1");
+  require(max_connections_per_client >= 1 && max_connections_per_client <= max_connections,
+          "--max-connections-per-client", "must be in [1, --max-connections]");
+  require(max_event_streams >= 1, "--max-event-streams", "must be at least 1");
+  require(max_queued_requests >= 1, "--max-queued-requests", "must be at least 1");
 }
 
 }  // namespace waverley::server

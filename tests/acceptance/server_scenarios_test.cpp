@@ -31,7 +31,7 @@ class ServerScenario : public ::testing::Test {
  protected:
   void start_server(int port = 0) {
     server_ = std::make_unique<TestServer>(db_.path(), true, 64,
-                                           server::ServerConfig{}.max_body_bytes, port);
+                                           server::ServerConfig{}.http.max_body_bytes, port);
     port_ = server_->port();
   }
 

@@ -83,7 +83,7 @@ class LinkFixture : public ::testing::Test {
   // The same database on the same port: the link keeps its address across the restart.
   void restart_server() {
     server_ = std::make_unique<TestServer>(db_.path(), true, 64,
-                                           server::ServerConfig{}.max_body_bytes, port_);
+                                           server::ServerConfig{}.http.max_body_bytes, port_);
   }
 
   // Every stored telemetry sample of asv-1, ascending t (the operator's view).

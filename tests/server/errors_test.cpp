@@ -1,4 +1,5 @@
 // The one error shape for bad input, unknown ids and wrong methods; the server keeps serving.
+#include "raw_http.hpp"
 #include "test_server.hpp"
 
 #include <gtest/gtest.h>
@@ -75,6 +76,12 @@ std::string replaced(std::string text, const std::string& what, const std::strin
   return text.replace(text.find(what), what.size(), by);
 }
 
+std::string chunk_of(const std::string& data) {
+  char size[20];
+  std::snprintf(size, sizeof size, "%zx\r\n", data.size());
+  return size + data + "\r\n";
+}
+
 std::string many_tasks(std::size_t count) {
   // Native form, compact: 100,000 tasks are about 4 MB.
   std::string body =
@@ -144,6 +151,83 @@ TEST(ServerBadInput, EachRowIsAClear4xxAndTheServerKeepsServing) {
   EXPECT_EQ(good->status, 201);
 }
 
+// The same table for what the HTTP layer refuses before any handler runs (issue 11): raw bytes,
+// because httplib's client would not send most of them.
+struct RawBadInput {
+  std::string name;
+  std::string bytes;
+  bool half_close;  // the client shuts its sending side down after the bytes
+  int status;
+  std::string code;
+};
+
+std::string mission_head(const std::string& extra_headers) {
+  return "POST /v1/missions HTTP/1.1\r\nHost: test\r\nAuthorization: Bearer " + kOperatorToken +
+         "\r\n" + extra_headers + "\r\n";
+}
+
+std::string chunked_spaces(std::size_t mib) {
+  std::string out;
+  const std::string chunk(1u << 20, ' ');
+  for (std::size_t i = 0; i < mib; ++i) out += "100000\r\n" + chunk + "\r\n";
+  return out;
+}
+
+TEST(ServerBadInput, EachHttpLevelRowIsTheErrorShapeAndTheServerKeepsServing) {
+  TempDb db;
+  TestServer server(db.path());
+  const std::string mission = medium_mission().dump();
+  const std::string json = "Content-Type: application/json\r\n";
+  const std::string length = "Content-Length: " + std::to_string(mission.size()) + "\r\n";
+  std::string many_headers;
+  for (int i = 0; i < 200; ++i) many_headers += "X-H" + std::to_string(i) + ": v\r\n";
+  const std::vector<RawBadInput> table = {
+      {"chunked body over the size limit",
+       mission_head(json + "Transfer-Encoding: chunked\r\n") + chunked_spaces(5), false, 413,
+       "too_large"},
+      {"Content-Length over the size limit", mission_head(json + "Content-Length: 5000000\r\n"),
+       false, 413, "too_large"},
+      {"200 header lines", mission_head(many_headers), false, 431, "headers_too_large"},
+      {"a 40 kB header", mission_head("X-Big: " + std::string(40000, 'x') + "\r\n"), false, 431,
+       "headers_too_large"},
+      {"a 9 kB path", "GET /v1/missions/" + std::string(9000, 'a') + " HTTP/1.1\r\n\r\n", false,
+       414, "uri_too_long"},
+      {"text/plain", mission_head("Content-Type: text/plain\r\n" + length) + mission, false, 415,
+       "unsupported_media_type"},
+      {"application/xml", mission_head("Content-Type: application/xml\r\n" + length) + mission,
+       false, 415, "unsupported_media_type"},
+      {"no Content-Type", mission_head(length) + mission, false, 415, "unsupported_media_type"},
+      {"half-close mid-body", mission_head(json + length) + mission.substr(0, 100), true, 400,
+       "parse_error"},
+      {"both framings",
+       mission_head(json + length + "Transfer-Encoding: chunked\r\n") + "0\r\n\r\n", false, 400,
+       "parse_error"},
+      {"a malformed chunk", mission_head(json + "Transfer-Encoding: chunked\r\n") + "zz\r\n", false,
+       400, "parse_error"},
+      {"HTTP/2 preface", "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n", false, 400, "parse_error"},
+  };
+  for (const RawBadInput& row : table) {
+    SCOPED_TRACE(row.name);
+    RawConnection c(server.port());
+    ASSERT_TRUE(c.connected());
+    c.send(row.bytes);
+    if (row.half_close) c.shutdown_write();
+    const std::string answer = c.read_answer();
+    EXPECT_EQ(status_of(answer), row.status) << answer.substr(0, 300);
+    const auto body = nlohmann::json::parse(body_of(answer), nullptr, false);
+    ASSERT_TRUE(body.is_object()) << answer.substr(0, 300);
+    EXPECT_EQ(body["error"]["code"], row.code);
+    EXPECT_TRUE(body["error"]["message"].is_string());
+    auto next = server.client().Get("/healthz");
+    ASSERT_TRUE(next);
+    EXPECT_EQ(next->status, 200);
+  }
+  // A good mission still goes through, chunked too.
+  RawConnection c(server.port());
+  c.send(mission_head(json + "Transfer-Encoding: chunked\r\n") + chunk_of(mission) + "0\r\n\r\n");
+  EXPECT_EQ(status_of(c.read_answer()), 201);
+}
+
 TEST_F(ServerErrors, OverLimitMissionIsTooLarge) {
   auto m = medium_mission();
   m["planner"]["samples"] = 1000000;  // valid for the protocol, over the server limit
@@ -154,8 +238,9 @@ TEST_F(ServerErrors, OverLimitMissionIsTooLarge) {
 TEST(ServerQueue, FullQueueIsServiceUnavailable) {
   TempDb db;
   TestServer server(db.path(), true, 0);  // a queue that holds nothing is always full
-  expect_error(server.client().Post("/v1/missions", medium_mission().dump(), "application/json"),
-               503, "queue_full");
+  auto full = server.client().Post("/v1/missions", medium_mission().dump(), "application/json");
+  expect_error(full, 503, "queue_full");
+  EXPECT_FALSE(full->get_header_value("Retry-After").empty());
   auto r = server.client().Get("/healthz");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);

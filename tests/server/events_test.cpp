@@ -236,7 +236,7 @@ TEST(ServerEvents, ResumeFromLastEventIdOrSince) {
 
 TEST(ServerEvents, AuthLookupAndStreamCap) {
   TempDb db;
-  TestServer server(db.path());  // 4 HTTP threads: at most 2 streams
+  TestServer server(db.path(), [](ServerConfig& c) { c.http.max_event_streams = 2; });
   const std::string id = create_mission(server);
   auto vehicle = server.client(kVehicleToken).Get("/v1/missions/" + id + "/events?once=1");
   ASSERT_TRUE(vehicle);
@@ -260,7 +260,8 @@ TEST(ServerEvents, AuthLookupAndStreamCap) {
   ASSERT_TRUE(third);
   EXPECT_EQ(third->status, 503);
   EXPECT_EQ(body_json(third)["error"]["code"], "queue_full");
-  // ?once does not hold a thread, so it still answers.
+  EXPECT_FALSE(third->get_header_value("Retry-After").empty());
+  // ?once does not hold a stream, so it still answers.
   auto snapshot = server.client().Get("/v1/missions/" + id + "/events?once=1");
   ASSERT_TRUE(snapshot);
   EXPECT_EQ(snapshot->status, 200);

@@ -44,7 +44,7 @@ TEST(ServerConfigCheck, EachBadFieldIsNamedByItsOption) {
       {[](ServerConfig& c) { c.db.clear(); }, "--db"},
       {[](ServerConfig& c) { c.http_threads = 0; }, "--threads"},
       {[](ServerConfig& c) { c.job_workers = 0; }, "--job-workers"},
-      {[](ServerConfig& c) { c.max_body_bytes = 0; }, "--max-body-mb"},
+      {[](ServerConfig& c) { c.http.max_body_bytes = 0; }, "--max-body-mb"},
       {[](ServerConfig& c) { c.limits.max_tasks = 0; }, "--max-tasks"},
       {[](ServerConfig& c) { c.limits.max_vehicles = 0; }, "--max-vehicles"},
       {[](ServerConfig& c) { c.limits.max_samples = 0; }, "--max-samples"},

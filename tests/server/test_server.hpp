@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 #include <tuple>
+#include <type_traits>
 
 namespace waverley::server::testing {
 
@@ -71,14 +72,22 @@ class TestServer {
   // port 0: an ephemeral one. A fixed port lets a test restart "the same" server for a client
   // that keeps its address (httplib binds with SO_REUSEADDR).
   explicit TestServer(const std::string& db, bool auth = true, std::size_t queue_capacity = 64,
-                      std::size_t max_body_bytes = ServerConfig{}.max_body_bytes, int port = 0) {
+                      std::size_t max_body_bytes = ServerConfig{}.http.max_body_bytes, int port = 0)
+      : TestServer(db, [&](ServerConfig& c) {
+          c.queue_capacity = queue_capacity;
+          c.http.max_body_bytes = max_body_bytes;
+          c.port = port;
+          if (!auth) c.tokens.reset();
+        }) {}
+  // With the test tokens and 4 HTTP threads, after `tweak` has adjusted the configuration.
+  template <typename Tweak, typename = std::enable_if_t<std::is_invocable_v<Tweak, ServerConfig&>>>
+  TestServer(const std::string& db, Tweak&& tweak) {
     ServerConfig c;
-    c.queue_capacity = queue_capacity;
-    c.max_body_bytes = max_body_bytes;
-    c.port = port;
+    c.port = 0;
     c.db = db;
     c.http_threads = 4;
-    if (auth) c.tokens = test_tokens();
+    c.tokens = test_tokens();
+    tweak(c);
     c.log = [this](const std::string& line) {
       std::lock_guard lock(log_mutex_);
       log_ += line;

@@ -10,20 +10,25 @@
 namespace waverley {
 
 enum class ErrorCode {
-  kInvalidField,      // a value has the wrong type or is out of range
-  kMissingField,      // a required field is absent
-  kParseError,        // the document is not valid JSON / not a valid instance file
-  kUnsupported,       // well-formed but asks for something this version does not do
-  kNotFound,          // a referenced mission, vehicle, vessel or file does not exist
-  kConflict,          // stale plan version and similar state conflicts
-  kTooLarge,          // body, mission or sample count over a configured limit
-  kInfeasible,        // the problem has no feasible answer (e.g. budget below any route)
-  kUnauthorized,      // no or unknown credentials
-  kForbidden,         // credentials valid but not for this resource
-  kMethodNotAllowed,  // HTTP method not served on this route
-  kQueueFull,         // job queue saturated
-  kDraining,          // server shutting down
-  kInternal,          // a bug: never the caller's fault
+  kInvalidField,          // a value has the wrong type or is out of range
+  kMissingField,          // a required field is absent
+  kParseError,            // the document is not valid JSON / not a valid instance file
+  kUnsupported,           // well-formed but asks for something this version does not do
+  kNotFound,              // a referenced mission, vehicle, vessel or file does not exist
+  kConflict,              // stale plan version and similar state conflicts
+  kTooLarge,              // body, mission or sample count over a configured limit
+  kInfeasible,            // the problem has no feasible answer (e.g. budget below any route)
+  kUnauthorized,          // no or unknown credentials
+  kForbidden,             // credentials valid but not for this resource
+  kMethodNotAllowed,      // HTTP method not served on this route
+  kQueueFull,             // job queue saturated
+  kDraining,              // server shutting down
+  kRateLimited,           // a client over its request rate or connection cap
+  kTimeout,               // a request that did not arrive within its deadline
+  kUriTooLong,            // request target over the URL limit
+  kHeadersTooLarge,       // request head over its size or header-count limit
+  kUnsupportedMediaType,  // a body in a content type the endpoint does not read
+  kInternal,              // a bug: never the caller's fault
 };
 
 struct ErrorCodeInfo {

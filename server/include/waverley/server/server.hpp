@@ -3,6 +3,7 @@
 #pragma once
 
 #include "waverley/server/auth.hpp"
+#include "waverley/server/http_limits.hpp"
 #include "waverley/server/missions.hpp"
 
 #include <chrono>
@@ -28,7 +29,8 @@ struct ServerConfig {
   std::size_t http_threads = 8;
   std::size_t job_workers = 1;  // planning jobs at a time; each already uses every core
   std::size_t queue_capacity = 64;
-  std::size_t max_body_bytes = 4u << 20;
+  // Deadlines and limits of the HTTP layer (request size, connections, event streams).
+  HttpLimits http;
   MissionLimits limits;
   // Stored vessel profiles (POST /v1/vessels) at most: each is a few kB, kept for good.
   std::size_t max_vessel_profiles = 1000;
