@@ -66,9 +66,14 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_regex_sanitizer_workaround(waverley_openapi_validator)
   waverley_test_suite(server_tests server waverley_server waverley_openapi_validator
                       ONE_PROCESS ServerReplan Commands Telemetry)
-  # The HTTP link against a real in-process server (the link itself links no server code).
+  # A fault-injecting TCP proxy (latency, loss, blackouts) for the link tests: this machine's
+  # kernel has no netem (issue 11).
+  add_library(waverley_fault_proxy STATIC support/fault_proxy.cpp)
+  target_link_libraries(waverley_fault_proxy PUBLIC Threads::Threads PRIVATE waverley_flags)
+  # The HTTP link against a real in-process server (the link itself links no server code), and
+  # the agent flying the simulated plant through the proxy.
   waverley_test_suite(agent_link_tests agent_link waverley_agent_link waverley_server
-                      waverley_openapi_validator)
+                      waverley_openapi_validator waverley_fault_proxy waverley_sim)
   waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
                       waverley_server waverley_openapi_validator)
   waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
