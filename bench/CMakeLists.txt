@@ -10,7 +10,7 @@ endif()
 
 # waverley-loadtest: a simulated fleet against a running waverley-server (issue 4's benchmark).
 pkg_check_modules(LOADTEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_executable(waverley-loadtest loadtest/loadtest.cpp)
+add_executable(waverley-loadtest loadtest/loadtest.cpp loadtest/abuse.cpp)
 target_link_libraries(waverley-loadtest PRIVATE waverley_protocol PkgConfig::LOADTEST_HTTPLIB
                       CLI11::CLI11 Threads::Threads waverley_flags)
 target_compile_definitions(waverley-loadtest PRIVATE

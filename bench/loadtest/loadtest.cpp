@@ -6,6 +6,10 @@
 // energy so far; at the end of the route start over from home). Prints latency percentiles per
 // endpoint, errors by endpoint and status, requests/s, the initial planning time and the ratio
 // replan p50 / initial planning. Progress goes to stderr; the summary to stdout.
+// Issue 11: meanwhile, optionally, idle sockets, slowloris connections and SSE subscribers hold
+// server connections (abuse.hpp), and /healthz is probed periodically throughout (the
+// availability figure): the summary gets their counters and the probes' latencies.
+#include "abuse.hpp"
 #include "waverley/protocol/command_line.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission.hpp"
@@ -27,6 +31,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -52,7 +57,40 @@ struct Options {
   bool json_out = false;
   double replan_interval_s = 0.0;
   double plan_wait_s = 600.0;
+  int idle_sockets = 0;
+  int slowloris = 0;
+  double slowloris_interval_s = 1.0;
+  int sse = 0;
+  double sse_timeout_s = 5.0;
+  double healthz_interval_s = 0.5;  // 0: no probes
+  double healthz_timeout_s = 5.0;
 };
+
+// host and port of an http:// or https:// URL ("http://h" is port 80); nullopt if not one.
+std::optional<std::pair<std::string, int>> host_port(const std::string& url, bool* https) {
+  const auto scheme = url.find("://");
+  if (scheme == std::string::npos) return std::nullopt;
+  const std::string proto = url.substr(0, scheme);
+  if (proto != "http" && proto != "https") return std::nullopt;
+  if (https) *https = proto == "https";
+  std::string rest = url.substr(scheme + 3);
+  rest = rest.substr(0, rest.find('/'));
+  int port = proto == "https" ? 443 : 80;
+  if (const auto colon = rest.rfind(':'); colon != std::string::npos && rest.back() != ']') {
+    try {
+      std::size_t used = 0;
+      port = std::stoi(rest.substr(colon + 1), &used);
+      if (used != rest.size() - colon - 1 || port < 1 || port > 65535) return std::nullopt;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    rest = rest.substr(0, colon);
+  }
+  if (rest.size() > 2 && rest.front() == '[' && rest.back() == ']')
+    rest = rest.substr(1, rest.size() - 2);
+  if (rest.empty()) return std::nullopt;
+  return std::make_pair(rest, port);
+}
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -381,6 +419,82 @@ class Simulation {
   std::string run_id_ = std::to_string(std::random_device{}());
 };
 
+// GET /healthz every interval on a fresh connection (as a load balancer's check would), for the
+// whole run: whether the server still answers while the fleet and the abusive clients load it.
+class HealthProbe {
+ public:
+  explicit HealthProbe(const Options& o) : o_(o) {}
+  ~HealthProbe() { stop(); }
+  void start() {
+    if (o_.healthz_interval_s <= 0) return;
+    thread_ = std::thread([this] { run(); });
+  }
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  json report() const {
+    std::lock_guard lock(mutex_);
+    std::vector<double> sorted = latencies_ms_;
+    std::sort(sorted.begin(), sorted.end());
+    json failures = json::object();
+    for (const auto& [what, n] : failures_) failures[what] = n;
+    return {{"interval_s", o_.healthz_interval_s},
+            {"timeout_s", o_.healthz_timeout_s},
+            {"probes", probes_},
+            {"ok", sorted.size()},
+            {"failed", probes_ - sorted.size()},
+            {"failures", failures},
+            {"p50_ms", number_or_null(percentile(sorted, 50))},
+            {"p99_ms", number_or_null(percentile(sorted, 99))},
+            {"max_ms", number_or_null(sorted.empty() ? std::nan("") : sorted.back())}};
+  }
+
+ private:
+  void run() {
+    httplib::Client cli(o_.server);
+    const auto whole = static_cast<time_t>(o_.healthz_timeout_s);
+    const auto usec =
+        static_cast<time_t>((o_.healthz_timeout_s - static_cast<double>(whole)) * 1e6);
+    cli.set_connection_timeout(whole, usec);
+    cli.set_read_timeout(whole, usec);
+    cli.set_write_timeout(whole, usec);
+    auto next = Clock::now();
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      lock.unlock();
+      const auto t0 = Clock::now();
+      auto r = cli.Get("/healthz");
+      const double ms = seconds_since(t0) * 1000.0;
+      lock.lock();
+      ++probes_;
+      if (r && r->status == 200) {
+        latencies_ms_.push_back(ms);
+      } else {
+        ++failures_[r ? "HTTP " + std::to_string(r->status)
+                      : "transport: " + httplib::to_string(r.error())];
+      }
+      next += std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(o_.healthz_interval_s));
+      if (next < Clock::now()) next = Clock::now();  // a slow probe: no burst to catch up
+      cv_.wait_until(lock, next, [this] { return stop_; });
+    }
+  }
+
+  const Options& o_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::size_t probes_ = 0;
+  std::vector<double> latencies_ms_;
+  std::map<std::string, std::size_t> failures_;
+  std::thread thread_;
+};
+
 struct InitialPlan {
   std::string mission_id;
   double wall_s = 0.0;    // POST /v1/missions until GET says ready
@@ -419,7 +533,7 @@ InitialPlan create_and_plan(const Options& o, const json& mission) {
 }
 
 json summary(const Options& o, const InitialPlan& ip, const Recorder& rec, double elapsed_s,
-             std::size_t tasks) {
+             std::size_t tasks, const json& healthz, const json& abuse) {
   json endpoints = json::object();
   double replan_p50 = std::nan("");
   for (auto [name, e] : rec.endpoints()) {
@@ -456,7 +570,9 @@ json summary(const Options& o, const InitialPlan& ip, const Recorder& rec, doubl
           {"failures", failures},
           {"requests_per_s", static_cast<double>(rec.total_requests()) / elapsed_s},
           {"replan_p50_over_initial",
-           number_or_null(replan_p50 / 1000.0 / (initial_s > 0 ? initial_s : std::nan("")))}};
+           number_or_null(replan_p50 / 1000.0 / (initial_s > 0 ? initial_s : std::nan("")))},
+          {"healthz", healthz},
+          {"abuse", abuse}};
 }
 
 std::string fixed(const json& x, int digits = 1) {
@@ -491,6 +607,33 @@ void print_text(const json& s) {
                     ? fixed(100.0 * s["replan_p50_over_initial"].get<double>(), 2) + " %"
                     : std::string("-"))
             << "\n";
+  const auto& h = s["healthz"];
+  if (h["probes"].get<std::size_t>() > 0) {
+    std::cout << "\n/healthz every " << fixed(h["interval_s"], 2) << " s: " << h["probes"]
+              << " probes, " << h["failed"] << " failed; p50 " << fixed(h["p50_ms"]) << " ms, p99 "
+              << fixed(h["p99_ms"]) << " ms, max " << fixed(h["max_ms"]) << " ms\n";
+    for (const auto& [what, n] : h["failures"].items()) {
+      std::cout << "  " << what << ": " << n << "\n";
+    }
+  }
+  const auto& a = s["abuse"];
+  for (const char* kind : {"idle_sockets", "slowloris"}) {
+    const auto& c = a[kind];
+    if (c["requested"].get<std::size_t>() == 0) continue;
+    std::cout << (std::string(kind) == "slowloris" ? "slowloris: " : "idle sockets: ")
+              << c["requested"] << " requested, " << c["opened"] << " opened, "
+              << c["closed_by_server"] << " closed by the server, " << c["connect_failures"]
+              << " connect failures, " << c["answered"] << " answered, " << c["open_at_end"]
+              << " open at the end\n";
+  }
+  if (const auto& e = a["sse"]; e["requested"].get<std::size_t>() > 0) {
+    std::cout << "SSE subscribers: " << e["requested"] << " requested, " << e["streams"]
+              << " streams (200), " << e["refused"] << " refused (503/429), " << e["other_status"]
+              << " other status, " << e["no_answer"] << " no answer within "
+              << fixed(e["timeout_s"]) << " s (" << e["late_answers"] << " answered later), "
+              << e["failed"] << " failed; " << e["ended"] << " streams ended, " << e["open_at_end"]
+              << " open at the end\n";
+  }
   if (!s["failures"].empty()) {
     std::cout << "\nerrors by endpoint and status:\n";
     for (const auto& f : s["failures"]) {
@@ -517,6 +660,21 @@ int run(const Options& o) {
 
   Recorder rec;
   Simulation sim(o, ip.mission_id, m, rec);
+  waverley::loadtest::AbuseOptions ao;
+  const auto hp = host_port(o.server, nullptr);
+  ao.host = hp->first;
+  ao.port = hp->second;
+  ao.token = o.token;
+  ao.mission_id = ip.mission_id;
+  ao.idle_sockets = o.idle_sockets;
+  ao.slowloris = o.slowloris;
+  ao.slowloris_interval_s = o.slowloris_interval_s;
+  ao.sse = o.sse;
+  ao.sse_timeout_s = o.sse_timeout_s;
+  waverley::loadtest::Abuse abuse(ao);
+  HealthProbe probe(o);
+  abuse.start();
+  probe.start();
   std::atomic<bool> done{false};
   std::mutex progress_mutex;
   std::condition_variable progress_cv;
@@ -531,6 +689,8 @@ int run(const Options& o) {
   });
   sim.run(ip.plan, o.duration_s);
   const double elapsed = seconds_since(start);
+  probe.stop();
+  abuse.stop();
   {
     std::lock_guard lock(progress_mutex);
     done = true;
@@ -538,13 +698,15 @@ int run(const Options& o) {
   progress_cv.notify_all();
   progress.join();
 
-  const json s = summary(o, ip, rec, elapsed, m.tasks.size());
+  const json s = summary(o, ip, rec, elapsed, m.tasks.size(), probe.report(), abuse.report());
   if (o.json_out) {
     std::cout << s.dump(2) << "\n";
   } else {
     print_text(s);
   }
-  return s["errors"].get<std::size_t>() == 0 ? 0 : 3;
+  const bool failed =
+      s["errors"].get<std::size_t>() > 0 || s["healthz"]["failed"].get<std::size_t>() > 0;
+  return failed ? 3 : 0;
 }
 
 }  // namespace
@@ -552,10 +714,18 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{
       "waverley-loadtest: a simulated fleet against a running waverley-server (issue 4's "
-      "benchmark). Exit status 0 without errors, 3 when any request failed, 1 when the run "
-      "could not start."};
+      "benchmark; issue 11's: with idle, slowloris and SSE connections attached and /healthz "
+      "probed). Exit status 0 without errors, 3 when any request or /healthz probe failed, 1 "
+      "when the run could not start."};
   Options o;
-  app.add_option("--server", o.server, "server URL")->capture_default_str();
+  app.add_option("--server", o.server, "server URL (http://host:port or https://host:port)")
+      ->check(CLI::Validator(
+          [](std::string& url) {
+            return host_port(url, nullptr) ? std::string()
+                                           : "not an http:// or https:// URL with a valid port";
+          },
+          "URL"))
+      ->capture_default_str();
   app.add_option("--token", o.token, "operator token (acts for every vehicle)")->required();
   app.add_option("--vehicles", o.vehicles, "simulated vehicles (copies of the mission's first)")
       ->check(CLI::Range(1, 1000))
@@ -573,9 +743,45 @@ int main(int argc, char** argv) {
   app.add_option("--plan-wait", o.plan_wait_s, "give up on the initial plan after this many s")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--idle-sockets", o.idle_sockets,
+                 "TCP connections that send nothing, held for the run (reopened when closed)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  app.add_option("--slowloris", o.slowloris,
+                 "connections sending a request head 1 byte per --slowloris-interval, never "
+                 "finished (reopened when closed)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  app.add_option("--slowloris-interval", o.slowloris_interval_s,
+                 "seconds between two bytes of a slowloris head")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
+  app.add_option("--sse", o.sse,
+                 "subscribers to GET /v1/missions/{id}/events (operator token), one attempt each")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  app.add_option("--sse-timeout", o.sse_timeout_s,
+                 "seconds an SSE subscriber waits for a status line before it counts as no answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--healthz-interval", o.healthz_interval_s,
+                 "seconds between /healthz probes during the run (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--healthz-timeout", o.healthz_timeout_s,
+                 "seconds a /healthz probe waits (connect, send, answer each)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--json", o.json_out, "machine-readable summary on stdout");
   waverley::add_version_flag(app, "waverley-loadtest");
   if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;
+  bool https = false;
+  host_port(o.server, &https);
+  if (https && o.idle_sockets + o.slowloris + o.sse > 0) {
+    std::cerr << "loadtest: --server " << o.server
+              << ": --idle-sockets, --slowloris and --sse speak plain http only\n";
+    return waverley::kUsageExitCode;
+  }
   try {
     return run(o);
   } catch (const waverley::Error& e) {
