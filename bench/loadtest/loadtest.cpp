@@ -319,7 +319,9 @@ class Simulation {
     auto cli = make_client(o_);
     std::mt19937_64 gen(std::hash<std::string>{}(v.state.id));
     auto next = Clock::now();
-    while (next < end) {
+    // Both bounds: a stalled server (a request waiting out its timeout) puts `next` behind the
+    // clock, and the run must still end on time rather than after every period was posted.
+    while (next < end && Clock::now() < end) {
       json body;
       std::string p;
       {

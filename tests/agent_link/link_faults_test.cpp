@@ -113,8 +113,7 @@ class LinkFaults : public ::testing::Test {
     o.token = kVehicleToken;
     o.mission = mission_;
     o.vehicle = "asv-1";
-    // Longer than a 500 ms-each-way round trip, and than a few retransmission timeouts.
-    o.request_timeout_s = 3.0;
+    o.request_timeout_s = request_timeout_s_;
     o.telemetry_period_s = 1.0 / kSpeedup;
     o.command_poll_period_s = 0.05;
     o.log = [](const std::string& line) { std::cerr << "link: " << line << "\n"; };
@@ -264,10 +263,16 @@ class LinkFaults : public ::testing::Test {
   std::unique_ptr<TestServer> server_;
   std::unique_ptr<FaultProxy> proxy_;
   std::string mission_;
+  // Longer than a 500 ms-each-way round trip, and than a few retransmission timeouts.
+  double request_timeout_s_ = 3.0;
 };
 
 TEST_F(LinkFaults, ThirtyPercentLoss) {
   proxy_->set_loss({0.3, 0.01});
+  // Shorter than a run of retransmission timeouts (0.2 + 0.4 + 0.8 s): some requests time out
+  // at the link while the server still gets them, and are sent again (replans and telemetry
+  // batches alike), which is what the once-only checks are about.
+  request_timeout_s_ = 1.0;
   const Flight f = fly();
   const auto c = proxy_->counters();
   record(f);
