@@ -15,11 +15,15 @@
 #include "waverley/protocol/mission_io.hpp"
 #include "waverley/simulation/plant.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <functional>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 
 namespace waverley::agent::testing {
 namespace {
