@@ -143,8 +143,10 @@ class LinkFaults : public ::testing::Test {
   };
 
   // Flies the vehicle's plan to the end through the proxy. `during(tap, done)` runs on this
-  // thread while the agent flies on another; `done` turns true when the run is over.
-  Flight fly(const std::function<void(TapLink&, const std::atomic<bool>&)>& during = {}) {
+  // thread while the agent flies on another; `done` turns true when the run is over. `on_replan`
+  // runs on the agent's thread as each replan attempt goes out.
+  Flight fly(const std::function<void(TapLink&, const std::atomic<bool>&)>& during = {},
+             std::function<void()> on_replan = {}) {
     const protocol::Vessel vessel =
         protocol::parse_vessel(protocol::default_vessel_resolver()("waverley-asv"));
     auto fetched =
@@ -153,6 +155,7 @@ class LinkFaults : public ::testing::Test {
     const nlohmann::json document = body_json(fetched);
     HttpShoreLink http(link_options());
     TapLink tap(http);
+    tap.on_replan = std::move(on_replan);  // before the agent's thread reads it
     const OnboardPlan plan = parse_onboard_plan(document);
     const Eigen::Vector3d pose = launch_pose(plan);
     simulation::PlantOptions po;
@@ -309,19 +312,24 @@ TEST_F(LinkFaults, TenSecondBlackoutWhenTheReplanGoesOut) {
   std::atomic<bool> dark{false};
   std::uint64_t ticks_before = 0, ticks_after = 0;
   bool ended_in_blackout = false;
-  const Flight f = fly([&](TapLink& tap, const std::atomic<bool>& done) {
-    // The link goes dead as the first replan request leaves: the request and its retries are
-    // held, then delivered together when the link comes back.
-    tap.on_replan = [&] {
-      if (!dark.exchange(true)) proxy_->blackout(10.0);
-    };
-    ASSERT_TRUE(eventually([&] { return dark.load() || done.load(); }, 60.0));
-    if (!dark) return;
-    ticks_before = tap.ticks;
-    eventually([&] { return !proxy_->in_blackout(); }, 15.0);
-    ticks_after = tap.ticks;
-    ended_in_blackout = done;
-  });
+  // The link goes dead as the first replan request leaves: the request and its retries are
+  // held, then delivered together when the link comes back.
+  std::atomic<bool> asked{false};
+  const auto go_dark = [&] {
+    if (asked.exchange(true)) return;
+    proxy_->blackout(10.0);
+    dark = true;  // after: the test thread sees the blackout on once it sees this
+  };
+  const Flight f = fly(
+      [&](TapLink& tap, const std::atomic<bool>& done) {
+        ASSERT_TRUE(eventually([&] { return dark.load() || done.load(); }, 60.0));
+        if (!dark) return;
+        ticks_before = tap.ticks;
+        eventually([&] { return !proxy_->in_blackout(); }, 15.0);
+        ticks_after = tap.ticks;
+        ended_in_blackout = done;
+      },
+      go_dark);
   const auto c = proxy_->counters();
   record(f);
   RecordProperty("ticks_in_blackout", std::to_string(ticks_after - ticks_before));
