@@ -223,7 +223,7 @@ void Abuse::run() {
       if (s.state == State::kOpen && s.kind == Kind::kSlow && now >= s.due) {
         const char c = slow_byte(s.head_sent++);
         send_some(s, &c, 1);
-        s.due += seconds(o_.slowloris_interval_s);
+        if (s.state == State::kOpen) s.due += seconds(o_.slowloris_interval_s);  // else: reopen
       }
       if (s.state == State::kOpen && s.kind == Kind::kSse && !s.classified &&
           now - s.connected > seconds(o_.sse_timeout_s)) {
