@@ -781,7 +781,8 @@ int main(int argc, char** argv) {
   host_port(o.server, &https);
   if (https && o.idle_sockets + o.slowloris + o.sse > 0) {
     std::cerr << "loadtest: --server " << o.server
-              << ": --idle-sockets, --slowloris and --sse speak plain http only\n";
+              << ": --idle-sockets, --slowloris and --sse speak plain http only\n"
+              << "Run with --help for more information.\n";
     return waverley::kUsageExitCode;
   }
   try {
