@@ -64,10 +64,10 @@ struct Server::Impl {
         [this](httplib::Request& req, httplib::Response& res) { ctx.dispatch(req, res); },
         [this](const std::string& method, ErrorCode code, const std::string& message,
                httplib::Response& res) { ctx.reject(method, code, message, res); }};
-    const ServerConfig& c = ctx.config;
+    const ServerConfig& cfg = ctx.config;
     loop = std::make_unique<http::ConnectionLoop>(
-        c.http, c.http_threads, std::move(hooks),
-        http::ListenOptions{c.host, c.port, c.tls_cert, c.tls_key});
+        cfg.http, cfg.http_threads, std::move(hooks),
+        http::ListenOptions{cfg.host, cfg.port, cfg.tls_cert, cfg.tls_key});
   }
 
   ServerContext ctx;
