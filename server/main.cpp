@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <cstdlib>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -75,6 +77,27 @@ void add_limit_options(CLI::App& app, Options& o) {
              0.0, 600.0);
 }
 
+// Retention and rate limits (issue 11; ServerConfig::retention and ::rate_limits).
+void add_retention_options(CLI::App& app, Options& o) {
+  waverley::server::RetentionPolicy& r = o.config.retention;
+  waverley::server::RateLimits& l = o.config.rate_limits;
+  add_ranged(app, "--keep-plan-versions", r.plan_versions,
+             "Plan versions kept per mission besides the initial plan (0: all)", 0, 100000000);
+  add_ranged(app, "--keep-replans", r.replans,
+             "Replan answers kept per vehicle for idempotent replay (0: all)", 0, 100000000);
+  add_ranged(app, "--keep-telemetry", r.telemetry_samples,
+             "Telemetry samples kept per vehicle and mission, the latest by t (0: all)", 0,
+             1000000000);
+  add_ranged(app, "--replan-rate", l.replan.per_second,
+             "Replans per second per vehicle, sustained (429 beyond; 0: no limit)", 0.0, 1e6);
+  add_ranged(app, "--replan-burst", l.replan.burst, "Replans per vehicle at once", 1.0, 1e6);
+  add_ranged(app, "--telemetry-rate", l.telemetry.per_second,
+             "Telemetry posts per second per vehicle, sustained (429 beyond; 0: no limit)", 0.0,
+             1e6);
+  add_ranged(app, "--telemetry-burst", l.telemetry.burst, "Telemetry posts per vehicle at once",
+             1.0, 1e6);
+}
+
 // The flags (and --config file) into `o`; the exit code when parsing ended the program.
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
   CLI::App app(
@@ -85,6 +108,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
                  "below, e.g. port = 8080 (command-line options take precedence)");
   add_listener_options(app, o);
   add_limit_options(app, o);
+  add_retention_options(app, o);  // Retention and rate limits
   waverley::add_version_flag(app, "waverley-server");
   if (const auto code = waverley::parse_command_line(app, argc, argv)) return code;
   o.config.max_body_bytes = static_cast<std::size_t>(o.max_body_mb * (1u << 20));
@@ -133,7 +157,20 @@ void serve_until_signal(Options o, const sigset_t& signals) {
   sigwait(&signals, &received);
   std::cerr << "waverley-server: signal " << received << ", draining for up to " << o.drain_s
             << " s\n";
-  server.drain(std::chrono::milliseconds(static_cast<long>(o.drain_s * 1000.0)));
+  // The whole drain (requests in flight, then stopping) gets --drain seconds. A planning job
+  // still running then is abandoned: the process exits without waiting for it, as after a
+  // SIGKILL (every acknowledged write is already committed), and the mission, still "planning"
+  // in the store, is planned again on the next start. Queued missions never start while draining.
+  const auto grace = std::chrono::milliseconds(static_cast<long>(o.drain_s * 1000.0));
+  auto drained = std::async(std::launch::async, [&server, grace] { server.drain(grace); });
+  // Stopping the listener and the HTTP threads takes a moment past the in-flight deadline.
+  if (drained.wait_for(grace + std::chrono::milliseconds(500)) == std::future_status::timeout) {
+    std::cerr << "waverley-server: drain deadline reached; abandoning the running planning "
+                 "job (re-queued on the next start)\n"
+              << std::flush;
+    std::_Exit(0);
+  }
+  drained.get();
   std::cerr << "waverley-server: stopped\n";
 }
 

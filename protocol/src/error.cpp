@@ -7,7 +7,7 @@
 namespace waverley {
 namespace {
 
-constexpr std::array<ErrorCodeInfo, 14> kTable = {{
+constexpr std::array<ErrorCodeInfo, 15> kTable = {{
     {ErrorCode::kInvalidField, "invalid_field", 400,
      "a value has the wrong type or is out of range"},
     {ErrorCode::kMissingField, "missing_field", 400, "a required field is absent"},
@@ -23,6 +23,8 @@ constexpr std::array<ErrorCodeInfo, 14> kTable = {{
      "HTTP method not served on this route"},
     {ErrorCode::kQueueFull, "queue_full", 503, "the job queue is full"},
     {ErrorCode::kDraining, "draining", 503, "the server is shutting down"},
+    {ErrorCode::kRateLimited, "rate_limited", 429,
+     "too many requests for this vehicle; retry later"},
     {ErrorCode::kInternal, "internal", 500, "internal error"},
 }};
 

@@ -18,6 +18,16 @@ bool JobPool::try_submit(std::function<void()> job) {
   return true;
 }
 
+bool JobPool::submit_acknowledged(std::function<void()> job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return false;
+    queue_.push_back(std::move(job));
+  }
+  cv_.notify_one();
+  return true;
+}
+
 void JobPool::stop() {
   {
     std::lock_guard lock(mutex_);

@@ -192,7 +192,16 @@ bool MissionService::enqueue(const std::string& id, const std::string& body) {
   return pool_.try_submit([this, id, body] { run_job(id, body); });
 }
 
+void MissionService::drain() { draining_ = true; }
+
+bool MissionService::draining() const {
+  // Server::drain closes the event bus first thing: that is the drain's start for the jobs too.
+  return draining_ || (events_ && events_->closed());
+}
+
 void MissionService::run_job(const std::string& id, const std::string& body) {
+  // Draining: a job not started yet stays "queued" in the store, for the next start.
+  if (draining()) return;
   {
     std::lock_guard lock(mutex_);
     progress_[id] = 0.0;
@@ -238,7 +247,7 @@ std::optional<MissionStatus> MissionService::status(const std::string& id,
     auto record = store_.mission(id);
     if (!record) return std::nullopt;
     const bool done = is_finished(record->status);
-    if (done || stopping_ || std::chrono::steady_clock::now() >= deadline) {
+    if (done || stopping_ || draining() || std::chrono::steady_clock::now() >= deadline) {
       MissionStatus s;
       s.record = std::move(*record);
       if (s.record.status == "ready") {
@@ -261,13 +270,18 @@ std::optional<PlanRecord> MissionService::latest_plan(const std::string& id) {
 }
 
 void MissionService::resume_unfinished() {
+  // Every one goes back on the queue, whatever its bound: a stored mission may have been
+  // acknowledged (201) before the previous process died, and acknowledged work is never failed
+  // by a restart. The bound only governs admission of new missions (create()), which get 503
+  // queue_full until the queue is below it again. A mission left "planning" was running when the
+  // process died (SIGKILL, or a drain that abandoned it at its deadline): planned again from the
+  // start. Rows the previous process stored but never acknowledged are planned too (nobody
+  // waits for them; harmless), since the store cannot tell them apart.
   for (const auto& m : store_.unfinished_missions()) {
-    set_status(m.id, "queued");
-    if (!enqueue(m.id, m.body)) {
-      set_status(
-          m.id, "failed",
-          error_json(ErrorCode::kQueueFull, "job queue full when the server restarted").dump());
-    }
+    if (m.status != "queued") set_status(m.id, "queued");
+    const std::string id = m.id;
+    const std::string body = m.body;
+    pool_.submit_acknowledged([this, id, body] { run_job(id, body); });
   }
 }
 

@@ -7,13 +7,45 @@
 
 namespace waverley::server {
 
-ReplanStore::ReplanStore(Database& db) : db_(db) {
+ReplanStore::ReplanStore(Database& db, RetentionPolicy retention) : db_(db), retention_(retention) {
   db_.create_table(
       "CREATE TABLE IF NOT EXISTS replans ("
       " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
       " request_id TEXT NOT NULL, request TEXT NOT NULL, answer TEXT NOT NULL,"
       " plan_version INTEGER NOT NULL, created INTEGER NOT NULL,"
       " PRIMARY KEY (mission_id, vehicle, request_id))");
+  // The vehicle's replans in version order, for retention.
+  db_.create_table(
+      "CREATE INDEX IF NOT EXISTS replans_by_version ON replans (mission_id, vehicle,"
+      " plan_version)");
+}
+
+void ReplanStore::prune(const std::string& mission, const std::string& vehicle, int version) {
+  if (retention_.plan_versions > 0) {
+    // Versions 2 .. version - N go; version 1 (the initial plan) and the latest N stay.
+    Statement s(db_,
+                "DELETE FROM plans WHERE rowid IN (SELECT rowid FROM plans WHERE mission_id = ?"
+                " AND version > 1 AND version <= ? ORDER BY version LIMIT ?)");
+    s.bind(1, mission)
+        .bind(2, static_cast<std::int64_t>(version) -
+                     static_cast<std::int64_t>(retention_.plan_versions))
+        .bind(3, kPruneBatch);
+    s.step();
+  }
+  if (retention_.replans > 0) {
+    // The vehicle's replans older than its N-th latest (they have distinct versions).
+    Statement s(db_,
+                "DELETE FROM replans WHERE rowid IN (SELECT rowid FROM replans"
+                " WHERE mission_id = ?1 AND vehicle = ?2 AND plan_version <"
+                " (SELECT plan_version FROM replans WHERE mission_id = ?1 AND vehicle = ?2"
+                "  ORDER BY plan_version DESC LIMIT 1 OFFSET ?3)"
+                " ORDER BY plan_version LIMIT ?4)");
+    s.bind(1, mission)
+        .bind(2, vehicle)
+        .bind(3, static_cast<std::int64_t>(retention_.replans) - 1)
+        .bind(4, kPruneBatch);
+    s.step();
+  }
 }
 
 std::optional<StoredReplan> ReplanStore::find(const std::string& mission,
@@ -57,7 +89,10 @@ StoredReplan ReplanStore::commit(const std::string& mission, const std::string& 
     s.bind(5, out.answer).bind(6, static_cast<std::int64_t>(out.plan_version)).bind(7, now);
     s.step();
   }
+  // In the same transaction (no second fsync), at most kPruneBatch rows per table.
+  prune(mission, vehicle, out.plan_version);
   transaction.commit();
+  if (++commits_ % kReclaimEvery == 0) db_.reclaim_free_pages(kKeepFreePages, kReclaimPages);
   return out;
 }
 

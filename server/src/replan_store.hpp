@@ -4,6 +4,9 @@
 // request would be replanned a second time on retry, nor an answer naming a missing version.
 #pragma once
 
+#include "waverley/server/store.hpp"
+
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -21,7 +24,9 @@ struct StoredReplan {
 
 class ReplanStore {
  public:
-  explicit ReplanStore(Database& db);  // creates the table if needed
+  // Creates the table if needed. Each commit also deletes what `retention` no longer keeps of
+  // the mission's plan versions and the vehicle's replans (a bounded batch, same transaction).
+  explicit ReplanStore(Database& db, RetentionPolicy retention = {});
 
   std::optional<StoredReplan> find(const std::string& mission, const std::string& vehicle,
                                    const std::string& request_id);
@@ -34,7 +39,20 @@ class ReplanStore {
                       const Build& build);
 
  private:
+  // Rows deleted per table and commit at most: a commit after a lowered retention catches up
+  // within a few replans without one of them paying for the whole backlog.
+  static constexpr std::int64_t kPruneBatch = 256;
+  // Every kReclaimEvery commits, free pages beyond kKeepFreePages (4 KiB each) go back to the
+  // file system, at most kReclaimPages at a time.
+  static constexpr std::uint64_t kReclaimEvery = 64;
+  static constexpr std::int64_t kKeepFreePages = 1024;
+  static constexpr std::int64_t kReclaimPages = 2048;
+
+  void prune(const std::string& mission, const std::string& vehicle, int version);
+
   Database& db_;
+  RetentionPolicy retention_;
+  std::uint64_t commits_ = 0;  // under the database mutex
 };
 
 }  // namespace waverley::server

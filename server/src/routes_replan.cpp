@@ -4,6 +4,7 @@
 // per mission so that each replan builds on the latest plan version, idempotent on request_id.
 #include "context.hpp"
 #include "replan_store.hpp"
+#include "vehicle_rate_limit.hpp"
 
 #include "waverley/planner/replan.hpp"
 #include "waverley/protocol/json_text.hpp"
@@ -23,7 +24,10 @@ using protocol::json_text;
 
 class ReplanService {
  public:
-  explicit ReplanService(ServerContext& ctx) : ctx_(ctx), replans_(ctx.store.database()) {}
+  explicit ReplanService(ServerContext& ctx)
+      : ctx_(ctx),
+        replans_(ctx.store.database(), ctx.config.retention),
+        limiter_(ctx.config.rate_limits.replan) {}
 
   void handle(const httplib::Request& req, httplib::Response& res) {
     const auto start = std::chrono::steady_clock::now();
@@ -42,6 +46,7 @@ class ReplanService {
                      [&](const protocol::Vehicle& v) { return v.id == vehicle; })) {
       throw Error(ErrorCode::kNotFound, "mission " + id + " has no vehicle " + vehicle);
     }
+    take_or_throw(limiter_, id, vehicle, "replans", res);
     const nlohmann::json document = parse_body_json(req.body);
     const protocol::ReplanRequest report = protocol::parse_replan_request(document, *mission);
     const std::string canonical = document.dump();
@@ -113,6 +118,7 @@ class ReplanService {
 
   ServerContext& ctx_;
   ReplanStore replans_;
+  RateLimiter limiter_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "mission_vehicles.hpp"
 #include "telemetry.hpp"
 #include "telemetry_store.hpp"
+#include "vehicle_rate_limit.hpp"
 #include "waverley/server/json_text.hpp"
 
 #include <algorithm>
@@ -71,17 +72,20 @@ void announce(ServerContext& ctx, const std::string& mission, const std::string&
 }  // namespace
 
 void add_telemetry_routes(ServerContext& ctx) {
-  auto store = std::make_shared<TelemetryStore>(ctx.store.database());
+  auto store = std::make_shared<TelemetryStore>(ctx.store.database(),
+                                                ctx.config.retention.telemetry_samples);
   auto vehicles = std::make_shared<MissionVehicles>(ctx.store);
+  auto limiter = std::make_shared<RateLimiter>(ctx.config.rate_limits.telemetry);
 
   ctx.route(
       "/v1/missions/{id}/vehicles/{vehicle}/telemetry", "POST",
-      [&ctx, store, vehicles](const httplib::Request& req, httplib::Response& res) {
+      [&ctx, store, vehicles, limiter](const httplib::Request& req, httplib::Response& res) {
         const std::string id = req.matches[1];
         const std::string vehicle = req.matches[2];
         // Before any lookup: a vehicle learns nothing about other vehicles' missions.
         if (!ctx.authorize(req, res, &vehicle)) return;
         vehicles->require(id, vehicle);
+        take_or_throw(*limiter, id, vehicle, "telemetry posts", res);
         const std::vector<TelemetryRecord> samples =
             protocol::parse_telemetry_batch(parse_body_json(req.body));
         std::vector<TelemetryRow> rows;

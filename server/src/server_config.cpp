@@ -47,6 +47,15 @@ void ServerConfig::validate() const {
   require(cors_origin.empty() || is_origin(cors_origin), "--cors-origin",
           "must be * or an origin such as https://ops.example.org (scheme://host[:port], no "
           "path)");
+  // Retention and rate limits (the retention counts take any value: 0 keeps everything).
+  const auto check_rate = [](const RateLimit& r, const std::string& rate,
+                             const std::string& burst) {
+    require(std::isfinite(r.per_second) && r.per_second >= 0.0, rate,
+            "must be a number of requests per second >= 0 (0: no limit)");
+    require(std::isfinite(r.burst) && r.burst >= 1.0, burst, "must be at least 1 request");
+  };
+  check_rate(rate_limits.replan, "--replan-rate", "--replan-burst");
+  check_rate(rate_limits.telemetry, "--telemetry-rate", "--telemetry-burst");
 }
 
 }  // namespace waverley::server

@@ -4,6 +4,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace waverley::server {
@@ -17,7 +18,16 @@ Database::Database(const std::string& path) {
   // Planning threads and HTTP threads share the connection through mutex_, but a second
   // process (or a test restarting the server) may briefly hold the file.
   sqlite3_busy_timeout(db_, 5000);
+  // Pages freed by retention go back to the file system (reclaim_free_pages), so the file's
+  // size follows what is kept. The mode takes effect with the first table of a new file; a file
+  // made before it is converted once, by a VACUUM (a one-off copy of the file at that start).
+  exec("PRAGMA auto_vacuum=INCREMENTAL");
+  if (pragma_integer("PRAGMA auto_vacuum") != 2 && pragma_integer("PRAGMA page_count") > 0) {
+    exec("VACUUM");
+  }
   exec("PRAGMA journal_mode=WAL");
+  // The WAL is reset at each checkpoint but keeps its largest size unless capped.
+  exec("PRAGMA journal_size_limit=16777216");
   exec("PRAGMA synchronous=FULL");
   exec("PRAGMA foreign_keys=ON");
 }
@@ -48,6 +58,20 @@ std::int64_t unix_seconds_now() {
   return std::chrono::duration_cast<std::chrono::seconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+std::int64_t Database::pragma_integer(const char* sql) {
+  Statement s(*this, sql);
+  return s.step() ? s.integer(0) : 0;
+}
+
+void Database::reclaim_free_pages(std::int64_t keep_pages, std::int64_t max_pages) {
+  const std::int64_t free_pages = pragma_integer("PRAGMA freelist_count");
+  if (free_pages <= 2 * keep_pages) return;
+  const std::int64_t n = std::min(max_pages, free_pages - keep_pages);
+  const std::string sql = "PRAGMA incremental_vacuum(" + std::to_string(n) + ")";
+  Statement s(*this, sql.c_str());
+  s.finish();
 }
 
 void Database::fail(const std::string& what) const {

@@ -23,6 +23,11 @@ class Database {
   // Under the mutex: a store's CREATE TABLE IF NOT EXISTS, run from its constructor.
   void create_table(const char* sql);
   [[noreturn]] void fail(const std::string& what) const;
+  // The first column of a one-row statement (a PRAGMA's value); 0 when it returns no row.
+  std::int64_t pragma_integer(const char* sql);
+  // Hands free pages back to the file system once more than 2 * keep_pages are free, down to
+  // keep_pages, at most max_pages per call (one short write transaction). Hold the mutex.
+  void reclaim_free_pages(std::int64_t keep_pages, std::int64_t max_pages);
 
   sqlite3* handle() const { return db_; }
   // Held by every store method for the whole of its statement(s).

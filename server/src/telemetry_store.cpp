@@ -2,11 +2,14 @@
 
 #include "sqlite.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 
 namespace waverley::server {
-TelemetryStore::TelemetryStore(Database& db) : db_(db) {
+TelemetryStore::TelemetryStore(Database& db, std::size_t keep_per_vehicle)
+    : db_(db), keep_(keep_per_vehicle) {
   db_.create_table(
       "CREATE TABLE IF NOT EXISTS telemetry ("
       " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
@@ -35,8 +38,36 @@ TelemetryInsert TelemetryStore::insert(const std::string& mission, const std::st
     out.inserted.push_back(added);
     ++(added ? out.accepted : out.duplicates);
   }
+  const bool pruned = prune_if_due(mission, vehicle, out.accepted);
   tx.commit();
+  if (pruned) db_.reclaim_free_pages(kKeepFreePages, kReclaimPages);
   return out;
+}
+
+bool TelemetryStore::prune_if_due(const std::string& mission, const std::string& vehicle,
+                                  std::size_t accepted) {
+  if (keep_ == 0) return false;
+  // Counted per vehicle since its last prune; a vehicle new to this process is pruned on its
+  // first batch (a lowered retention takes effect at once).
+  auto [it, fresh] = added_since_prune_.try_emplace(mission + '\n' + vehicle, kPruneEvery);
+  it->second += accepted;
+  if (it->second < std::min(kPruneEvery, keep_)) return false;
+  it->second = 0;
+  // The samples before the vehicle's keep_-th latest, oldest first, a bounded batch.
+  Statement s(db_,
+              "DELETE FROM telemetry WHERE mission_id = ?1 AND vehicle = ?2 AND t IN"
+              " (SELECT t FROM telemetry WHERE mission_id = ?1 AND vehicle = ?2 AND t <"
+              "  (SELECT t FROM telemetry WHERE mission_id = ?1 AND vehicle = ?2"
+              "   ORDER BY t DESC LIMIT 1 OFFSET ?3)"
+              "  ORDER BY t LIMIT ?4)");
+  s.bind(1, mission)
+      .bind(2, vehicle)
+      .bind(3, static_cast<std::int64_t>(keep_) - 1)
+      .bind(4, static_cast<std::int64_t>(kPruneBatch));
+  s.step();
+  // More left (retention lowered, or a huge batch): the next batch prunes again.
+  if (s.changes() == static_cast<int>(kPruneBatch)) it->second = kPruneEvery;
+  return s.changes() > 0;
 }
 
 TelemetryPage TelemetryStore::since(const std::string& mission, const std::string& vehicle,

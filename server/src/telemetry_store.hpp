@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,7 +36,11 @@ struct TelemetryPage {
 
 class TelemetryStore {
  public:
-  explicit TelemetryStore(Database& db);
+  // `keep_per_vehicle`: samples kept per (mission, vehicle), the latest by t (0: all). Older
+  // ones are deleted in the inserting transaction, at most kPruneBatch at a time, once at least
+  // kPruneEvery new samples arrived since the vehicle's last prune (so the bound is
+  // keep_per_vehicle + kPruneEvery samples, and the cost of finding the cut is paid rarely).
+  explicit TelemetryStore(Database& db, std::size_t keep_per_vehicle = 0);
 
   // Stores the batch in one transaction; returns once it is committed. Throws Error(kInternal)
   // (after rolling back) when the database fails.
@@ -46,7 +52,17 @@ class TelemetryStore {
                       std::optional<double> after, std::size_t limit);
 
  private:
+  static constexpr std::size_t kPruneEvery = 1000;
+  static constexpr std::size_t kPruneBatch = 8192;  // > kMaxTelemetryBatch: pruning keeps up
+  static constexpr std::int64_t kKeepFreePages = 1024;
+  static constexpr std::int64_t kReclaimPages = 2048;
+
+  // Under the database mutex, inside the insert's transaction; true when it deleted rows.
+  bool prune_if_due(const std::string& mission, const std::string& vehicle, std::size_t accepted);
+
   Database& db_;
+  std::size_t keep_;
+  std::map<std::string, std::size_t> added_since_prune_;  // "mission\nvehicle" -> samples
 };
 
 }  // namespace waverley::server

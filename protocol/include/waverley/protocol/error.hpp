@@ -23,6 +23,7 @@ enum class ErrorCode {
   kMethodNotAllowed,  // HTTP method not served on this route
   kQueueFull,         // job queue saturated
   kDraining,          // server shutting down
+  kRateLimited,       // a per-vehicle rate limit (replans, telemetry) is exhausted for now
   kInternal,          // a bug: never the caller's fault
 };
 

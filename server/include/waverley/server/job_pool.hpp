@@ -22,6 +22,10 @@ class JobPool {
 
   // False when the queue already holds `capacity` jobs or the pool is stopping.
   bool try_submit(std::function<void()> job);
+  // Queues `job` whatever the queue holds (false only when the pool is stopping): for work that
+  // was already acknowledged, such as missions a previous process left unfinished. The bound
+  // governs the admission of new work only.
+  bool submit_acknowledged(std::function<void()> job);
   void stop();
 
   std::size_t queued() const;

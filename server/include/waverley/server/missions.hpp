@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -72,9 +73,16 @@ class MissionService {
   std::optional<MissionStatus> status(const std::string& id, std::chrono::milliseconds wait = {});
   std::optional<PlanRecord> latest_plan(const std::string& id);
 
-  // Re-queues missions a previous process left queued or planning; the ones that do not fit
-  // in the queue are marked failed with the reason, never silently dropped.
+  // Re-queues every mission a previous process left queued or planning (planning: it was
+  // running when that process died), regardless of the queue bound, which governs only the
+  // admission of new missions: an acknowledged mission is never failed by a restart.
   void resume_unfinished();
+
+  // The drain's start: no further job starts (queued ones stay "queued" in the store for the
+  // next start), status waits return at once; running jobs go on until stop(). A closed event
+  // bus (Server::drain closes it first) means the same.
+  void drain();
+  bool draining() const;
 
   // Running jobs finish; queued ones stay "queued" in the store for the next start.
   void stop();
@@ -100,6 +108,7 @@ class MissionService {
   std::condition_variable changed_;
   std::map<std::string, double> progress_;  // missions being planned by this process
   bool stopping_ = false;
+  std::atomic<bool> draining_{false};
   PlanStateCache plan_states_;
   JobPool pool_;  // last: destroyed (joined) first, while the members its jobs use still live
 };

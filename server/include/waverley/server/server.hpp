@@ -4,6 +4,8 @@
 
 #include "waverley/server/auth.hpp"
 #include "waverley/server/missions.hpp"
+#include "waverley/server/rate_limit.hpp"
+#include "waverley/server/store.hpp"
 
 #include <chrono>
 #include <cstddef>
@@ -40,6 +42,12 @@ struct ServerConfig {
   // (https://ops.example.org) is sent as Access-Control-Allow-Origin on every answer and
   // preflight, so that a page served from elsewhere may call the API.
   std::string cors_origin;
+  // Retention and rate limits (issue 11; server/README.md "Storage and retention"): history
+  // kept per mission and vehicle (--keep-plan-versions, --keep-replans, --keep-telemetry) and
+  // per-vehicle token buckets on replans and telemetry posts (--replan-rate, --replan-burst,
+  // --telemetry-rate, --telemetry-burst; 429 rate_limited with Retry-After beyond).
+  RetentionPolicy retention;
+  RateLimits rate_limits;
   // Nothing means no authentication at all; only main.cpp's explicit --insecure-no-auth sets it.
   std::optional<TokenTable> tokens;
   // Receives each log line (one per request, with its newline), from HTTP threads

@@ -4,6 +4,7 @@
 // The other tables (replans, telemetry) live in their own store classes on the same Database.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -20,6 +21,21 @@ struct MissionRecord {
   std::string status;        // queued | planning | ready | failed
   std::string error;         // empty unless failed
   std::int64_t created = 0;  // unix seconds
+};
+
+// How much history the store keeps per mission (server/README.md "Storage and retention").
+// Older rows are deleted on write, a bounded batch at a time in the writing transaction, and
+// the freed pages go back to the file system (auto_vacuum=INCREMENTAL), so the file's size is
+// bounded by these counts, not by how long or how fast vehicles write. 0 keeps everything.
+struct RetentionPolicy {
+  // Plan versions per mission besides the initial plan (version 1, always kept): the latest N
+  // answer GET .../plan?version=N; older ones are 404 like a version that never existed.
+  std::size_t plan_versions = 100;
+  // Replan answers per (mission, vehicle) kept for idempotent replay: a retry of one of the
+  // vehicle's latest N request_ids gets the stored answer; an older request_id is a new request.
+  std::size_t replans = 100;
+  // Telemetry samples per (mission, vehicle): the latest N by t (about 28 h at 1 Hz).
+  std::size_t telemetry_samples = 100000;
 };
 
 struct PlanRecord {

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Issue 11's durability run: CYCLES times, a server (forked, on one database file) under load —
+# two clients posting missions into a queue of 3 kept full, one posting telemetry, one replanning —
+# is killed with SIGKILL after 30-300 ms and started again; then a last start checks every
+# acknowledged mission (there, and planned: none failed), telemetry sample and replan (replayed
+# byte for byte). Prints the acknowledged / lost / failed counts; exits non-zero on any loss.
+# It is the server test ServerSigkill.CyclesUnderLoad* (tests/server/sigkill_test.cpp), which CI
+# runs with 20 cycles, here with more.
+#   bench/loadtest/sigkill_cycles.sh [BUILD_DIR] [CYCLES]   (default: build 100)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+cycles=${2:-100}
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+status=0
+WAVERLEY_SIGKILL_CYCLES=$cycles "$build/bin/server_tests" \
+  --gtest_filter='ServerSigkill.CyclesUnderLoadLoseAndFailNothingAcknowledged' >"$out" 2>&1 ||
+  status=$?
+grep -E '^sigkill cycles|Failure|acknowledged mission|\[  (PASSED|FAILED) ' "$out" || cat "$out"
+exit "$status"
