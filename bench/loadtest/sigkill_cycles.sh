@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 11's durability run: CYCLES times, a server (forked, on one database file) under load —
-# two clients posting missions into a queue of 3 kept full, one posting telemetry, one replanning —
-# is killed with SIGKILL after 30-300 ms and started again; then a last start checks every
+# two clients posting missions into a queue of 1 kept full, one posting telemetry, one replanning —
+# is killed with SIGKILL after 0.3-1 s and started again; then a last start checks every
 # acknowledged mission (there, and planned: none failed), telemetry sample and replan (replayed
 # byte for byte). Prints the acknowledged / lost / failed counts; exits non-zero on any loss.
 # It is the server test ServerSigkill.CyclesUnderLoad* (tests/server/sigkill_test.cpp), which CI

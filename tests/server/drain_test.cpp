@@ -133,7 +133,9 @@ TEST(ServerDrain, DeadlineAbandonsTheRunningJobAndLeavesTheQueueQueued) {
             << " s\n";
   const auto waited = waiting.get();
   ASSERT_TRUE(waited);  // answered (still queued), not cut off at the exit
-  if (waited->status == 200) EXPECT_EQ(body_json(waited)["status"], "queued");
+  if (waited->status == 200) {
+    EXPECT_EQ(body_json(waited)["status"], "queued");
+  }
   EXPECT_NE(server.stderr_text().find("abandoning the running planning job"), std::string::npos)
       << server.stderr_text();
   {

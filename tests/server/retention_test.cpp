@@ -188,8 +188,10 @@ TEST(ServerRetention, KeepsTheInitialPlanAndTheLatestVersionsAndReplans) {
 
 std::vector<double> stored_t(httplib::Client& cli, const std::string& path) {
   auto r = cli.Get(path + "?limit=10000");
+  EXPECT_EQ(r->status, 200) << r->body;
+  const nlohmann::json page = body_json(r);
   std::vector<double> out;
-  for (const auto& s : body_json(r)["samples"]) out.push_back(s["t"]);
+  for (const auto& s : page["samples"]) out.push_back(s["t"]);
   return out;
 }
 
