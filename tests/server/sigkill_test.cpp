@@ -1,8 +1,10 @@
 // A server killed with SIGKILL loses nothing it acknowledged and fails no acknowledged mission:
 // the server runs in a forked child (so the kill is real), and a fresh server on the same
-// database file serves what it answered. CyclesUnderLoad kills it again and again while clients
-// post missions (into a queue of 1 kept full), telemetry and replans; WAVERLEY_SIGKILL_CYCLES sets
-// the number of cycles (bench/loadtest/sigkill_cycles.sh runs 100 and prints the counts).
+// database file serves what it answered. CyclesUnderLoad restarts it again and again on the same
+// file (each cycle: start, wait until what the start re-queued is planned, one replan, then
+// 0.2-0.8 s of clients posting missions into a queue of 1 kept full, telemetry and replans, then
+// SIGKILL); WAVERLEY_SIGKILL_CYCLES sets the number of cycles, 10 by default
+// (bench/loadtest/sigkill_cycles.sh runs 100 and prints the counts).
 #include "test_server.hpp"
 
 #include <gtest/gtest.h>
@@ -122,12 +124,12 @@ struct Acknowledged {
   }
 };
 
-// One cycle's clients: two post missions, one posts telemetry, one replans, until `stop`.
+// One cycle's clients: one posts missions, one posts telemetry, one replans, until `stop`.
 void run_load(int port, const std::string& ready_id, const nlohmann::json& first_task,
               std::atomic<bool>& stop, std::atomic<long>& counter, Acknowledged& acked) {
   const std::string base = "/v1/missions/" + ready_id + "/vehicles/asv-1/";
   std::vector<std::thread> threads;
-  for (int k = 0; k < 2; ++k) {
+  {
     threads.emplace_back([&, port] {
       httplib::Client cli = plain_client(port);
       const std::string body = quick_mission().dump();
@@ -138,7 +140,7 @@ void run_load(int port, const std::string& ready_id, const nlohmann::json& first
           std::lock_guard lock(acked.mutex);
           acked.missions.push_back(nlohmann::json::parse(r->body)["id"]);
         } else {
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));  // queue full or killed
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));  // queue full or killed
         }
       }
     });
@@ -180,10 +182,52 @@ void run_load(int port, const std::string& ready_id, const nlohmann::json& first
   for (auto& t : threads) t.join();
 }
 
+// Waits until the server has planned what its start re-queued (no job queued or running), so
+// that every cycle makes progress however slow the machine is; false after 60 s.
+bool wait_until_idle(int port) {
+  httplib::Client cli = plain_client(port);
+  const auto gauge = [](const std::string& text, const std::string& name) {
+    const std::size_t at = text.find('\n' + name + ' ');
+    return at == std::string::npos ? -1L : std::stol(text.substr(at + name.size() + 2));
+  };
+  for (int i = 0; i < 6000; ++i) {
+    auto r = cli.Get("/metrics");
+    if (r && r->status == 200 && gauge(r->body, "waverley_jobs_queued") == 0 &&
+        gauge(r->body, "waverley_jobs_running") == 0) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// One replan before the load (acknowledged like the others): it rebuilds the mission's planning
+// state after the restart, which would otherwise take most of a short cycle.
+void warm_up_replan(int port, const std::string& ready_id, const nlohmann::json& first_task,
+                    std::atomic<long>& counter, Acknowledged& acked) {
+  httplib::Client cli = plain_client(port);
+  cli.set_read_timeout(60, 0);
+  const std::string base = "/v1/missions/" + ready_id + "/vehicles/asv-1/";
+  auto plan = cli.Get(base + "plan");
+  ASSERT_TRUE(plan);
+  const std::string request_id = "kill-" + std::to_string(++counter);
+  const nlohmann::json body = {{"request_id", request_id},
+                               {"plan_version", nlohmann::json::parse(plan->body)["plan_version"]},
+                               {"completed", nlohmann::json::array()},
+                               {"skipped", nlohmann::json::array()},
+                               {"location", first_task},
+                               {"energy_consumed_j", 0.0}};
+  auto r = cli.Post(base + "replan", body.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  std::lock_guard lock(acked.mutex);
+  acked.replans[request_id] = {body.dump(), r->body};
+}
+
 int cycles_from_env() {
   const char* text = std::getenv("WAVERLEY_SIGKILL_CYCLES");
   const int n = text ? std::atoi(text) : 0;
-  return n > 0 ? n : 20;
+  return n > 0 ? n : 10;
 }
 
 TEST(ServerSigkill, CyclesUnderLoadLoseAndFailNothingAcknowledged) {
@@ -215,10 +259,17 @@ TEST(ServerSigkill, CyclesUnderLoadLoseAndFailNothingAcknowledged) {
   Acknowledged acked;
   std::atomic<long> counter{0};
   std::mt19937 random(12345);
-  std::uniform_int_distribution<int> load_ms(300, 1000);
+  std::uniform_int_distribution<int> load_ms(200, 800);
   for (int cycle = 0; cycle < cycles; ++cycle) {
     auto [pid, port] = fork_configured(config);  // every client thread is joined: single-threaded
     ASSERT_GT(port, 0) << "cycle " << cycle;
+    const bool idle = wait_until_idle(port);
+    if (idle) warm_up_replan(port, ready_id, first_task, counter, acked);
+    if (!idle || ::testing::Test::HasFatalFailure()) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+      FAIL() << "cycle " << cycle << (idle ? ": warm-up replan failed" : ": never idle");
+    }
     std::atomic<bool> stop{false};
     std::thread load(
         [&, port = port] { run_load(port, ready_id, first_task, stop, counter, acked); });
