@@ -17,5 +17,5 @@ status=0
 WAVERLEY_SIGKILL_CYCLES=$cycles "$build/bin/server_tests" \
   --gtest_filter='ServerSigkill.CyclesUnderLoadLoseAndFailNothingAcknowledged' >"$out" 2>&1 ||
   status=$?
-grep -E '^sigkill cycles|Failure|acknowledged mission|\[  (PASSED|FAILED) ' "$out" || cat "$out"
+grep -E '^sigkill cycles|^answers|Failure|acknowledged mission|\[  (PASSED|FAILED) ' "$out" || cat "$out"
 exit "$status"
