@@ -93,7 +93,8 @@ void Server::run() { impl_->loop->run(); }
 
 void Server::drain(std::chrono::milliseconds grace) {
   impl_->ctx.draining = true;
-  impl_->ctx.events.close();  // ends event streams
+  impl_->ctx.missions.drain();  // queued jobs stay queued for the next start
+  impl_->ctx.events.close();    // ends event streams
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (impl_->loop->in_flight() > 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
