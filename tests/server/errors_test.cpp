@@ -213,8 +213,8 @@ TEST(ServerBadInput, EachHttpLevelRowIsTheErrorShapeAndTheServerKeepsServing) {
     c.send(row.bytes);
     if (row.half_close) c.shutdown_write();
     const std::string answer = c.read_answer();
-    EXPECT_EQ(status_of(answer), row.status) << answer.substr(0, 300);
-    const auto body = nlohmann::json::parse(body_of(answer), nullptr, false);
+    EXPECT_EQ(answer_status(answer), row.status) << answer.substr(0, 300);
+    const auto body = nlohmann::json::parse(answer_body(answer), nullptr, false);
     ASSERT_TRUE(body.is_object()) << answer.substr(0, 300);
     EXPECT_EQ(body["error"]["code"], row.code);
     EXPECT_TRUE(body["error"]["message"].is_string());
@@ -225,7 +225,7 @@ TEST(ServerBadInput, EachHttpLevelRowIsTheErrorShapeAndTheServerKeepsServing) {
   // A good mission still goes through, chunked too.
   RawConnection c(server.port());
   c.send(mission_head(json + "Transfer-Encoding: chunked\r\n") + chunk_of(mission) + "0\r\n\r\n");
-  EXPECT_EQ(status_of(c.read_answer()), 201);
+  EXPECT_EQ(answer_status(c.read_answer()), 201);
 }
 
 TEST_F(ServerErrors, OverLimitMissionIsTooLarge) {

@@ -21,7 +21,7 @@ void expect_healthy(const TestServer& server) {
 }
 
 std::string error_code(const std::string& answer) {
-  const auto j = nlohmann::json::parse(body_of(answer), nullptr, false);
+  const auto j = nlohmann::json::parse(answer_body(answer), nullptr, false);
   return j.is_object() && j.contains("error") ? j["error"].value("code", "") : "";
 }
 
@@ -57,7 +57,7 @@ TEST(HttpLayer, AHeadSentByteByByteGetsATimeoutAnswer) {
     std::this_thread::sleep_for(milliseconds(20));
   }
   const std::string answer = c.read_answer();
-  EXPECT_EQ(status_of(answer), 408) << answer;
+  EXPECT_EQ(answer_status(answer), 408) << answer;
   EXPECT_EQ(error_code(answer), "timeout");
   EXPECT_TRUE(c.closed_within(std::chrono::seconds(5)));
 }
@@ -70,7 +70,7 @@ TEST(HttpLayer, ABodyThatStopsGetsATimeoutAnswer) {
       "POST /v1/missions HTTP/1.1\r\nContent-Type: application/json\r\nContent-Length: 100\r\n"
       "\r\n{\"version\":");
   const std::string answer = c.read_answer();
-  EXPECT_EQ(status_of(answer), 408) << answer;
+  EXPECT_EQ(answer_status(answer), 408) << answer;
   EXPECT_EQ(error_code(answer), "timeout");
 }
 
@@ -89,14 +89,14 @@ TEST(HttpLayer, OneClientPastItsConnectionCapGets429WithRetryAfter) {
   RawConnection extra(server.port());
   extra.send("GET /healthz HTTP/1.1\r\n\r\n");
   const std::string answer = extra.read_answer();
-  EXPECT_EQ(status_of(answer), 429) << answer;
+  EXPECT_EQ(answer_status(answer), 429) << answer;
   EXPECT_EQ(error_code(answer), "rate_limited");
   EXPECT_NE(answer.find("Retry-After: "), std::string::npos) << answer;
   held.clear();  // freed: the client may connect again
   for (int i = 0; i < 100; ++i) {
     RawConnection again(server.port());
     again.send("GET /healthz HTTP/1.1\r\n\r\n");
-    if (status_of(again.read_answer()) == 200) return;
+    if (answer_status(again.read_answer()) == 200) return;
     std::this_thread::sleep_for(milliseconds(20));
   }
   ADD_FAILURE() << "connections were never freed";
@@ -117,7 +117,7 @@ TEST(HttpLayer, ConcurrentLargeBodiesBeyondTheBudgetGet503WithRetryAfter) {
   RawConnection second(server.port());
   second.send(head);
   const std::string answer = second.read_answer();
-  EXPECT_EQ(status_of(answer), 503) << answer;
+  EXPECT_EQ(answer_status(answer), 503) << answer;
   EXPECT_EQ(error_code(answer), "queue_full");
   EXPECT_NE(answer.find("Retry-After: "), std::string::npos) << answer;
   expect_healthy(server);  // small requests still pass
@@ -137,7 +137,7 @@ TEST(HttpLayer, EventStreamsDoNotTakeTheWorkers) {
   }
   for (auto& s : streams) {
     const std::string head = s->read_answer(std::chrono::seconds(10));
-    EXPECT_EQ(status_of(head), 200) << head;
+    EXPECT_EQ(answer_status(head), 200) << head;
     EXPECT_NE(head.find("text/event-stream"), std::string::npos) << head;
   }
   expect_healthy(server);
@@ -158,16 +158,16 @@ TEST(HttpLayer, AStreamWhoseClientLeftFreesItsPlace) {
   {
     RawConnection first(server.port());
     first.send(request);
-    ASSERT_EQ(status_of(first.read_answer()), 200);
+    ASSERT_EQ(answer_status(first.read_answer()), 200);
     RawConnection second(server.port());
     second.send(request);
-    EXPECT_EQ(status_of(second.read_answer()), 503);  // the cap
+    EXPECT_EQ(answer_status(second.read_answer()), 503);  // the cap
   }
   // Both gone: a new stream opens, long before a heartbeat would have noticed.
   for (int i = 0; i < 100; ++i) {
     RawConnection again(server.port());
     again.send(request);
-    if (status_of(again.read_answer()) == 200) return;
+    if (answer_status(again.read_answer()) == 200) return;
     std::this_thread::sleep_for(milliseconds(100));
   }
   ADD_FAILURE() << "the stream's place was never freed";
@@ -180,9 +180,9 @@ TEST(HttpLayer, KeepAliveEndsAfterItsRequestLimit) {
   c.send("GET /healthz HTTP/1.1\r\n\r\nGET /healthz HTTP/1.1\r\n\r\n");  // pipelined
   const std::string first = c.read_answer();
   const std::string second = c.read_answer();
-  EXPECT_EQ(status_of(first), 200);
+  EXPECT_EQ(answer_status(first), 200);
   EXPECT_NE(first.find("Connection: keep-alive"), std::string::npos) << first;
-  EXPECT_EQ(status_of(second), 200);
+  EXPECT_EQ(answer_status(second), 200);
   EXPECT_NE(second.find("Connection: close"), std::string::npos) << second;
   EXPECT_TRUE(c.closed_within(std::chrono::seconds(5)));
 }
@@ -193,9 +193,9 @@ TEST(HttpLayer, HeadAnswersTheHeadersOfGet) {
   RawConnection c(server.port());
   c.send("HEAD /healthz HTTP/1.1\r\nConnection: close\r\n\r\n");
   const std::string answer = c.read_until_close();
-  EXPECT_EQ(status_of(answer), 200) << answer;
+  EXPECT_EQ(answer_status(answer), 200) << answer;
   EXPECT_NE(answer.find("Content-Length: "), std::string::npos);
-  EXPECT_EQ(body_of(answer), "");
+  EXPECT_EQ(answer_body(answer), "");
 }
 
 TEST(HttpLayer, ExpectContinueGetsAnInterimAnswerBeforeTheBody) {
@@ -206,9 +206,9 @@ TEST(HttpLayer, ExpectContinueGetsAnInterimAnswerBeforeTheBody) {
   c.send("POST /v1/missions HTTP/1.1\r\nAuthorization: Bearer " + kOperatorToken +
          "\r\nContent-Type: application/json\r\nExpect: 100-continue\r\nContent-Length: " +
          std::to_string(mission.size()) + "\r\n\r\n");
-  EXPECT_EQ(status_of(c.read_answer()), 100);
+  EXPECT_EQ(answer_status(c.read_answer()), 100);
   c.send(mission);
-  EXPECT_EQ(status_of(c.read_answer()), 201);
+  EXPECT_EQ(answer_status(c.read_answer()), 201);
 }
 
 }  // namespace

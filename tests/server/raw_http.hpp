@@ -108,12 +108,12 @@ class RawConnection {
 };
 
 // The status code of an answer's status line (0 when there is none).
-inline int status_of(const std::string& answer) {
+inline int answer_status(const std::string& answer) {
   if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12) return 0;
   return std::stoi(answer.substr(9, 3));
 }
 
-inline std::string body_of(const std::string& answer) {
+inline std::string answer_body(const std::string& answer) {
   const std::size_t end = answer.find("\r\n\r\n");
   return end == std::string::npos ? std::string() : answer.substr(end + 4);
 }
