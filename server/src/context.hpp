@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -44,6 +45,8 @@ struct ServerContext {
   Metrics metrics;
   MissionService missions;
   std::atomic<bool> draining{false};
+  // When the drain began (steady_clock ticks): requests that started before it are served.
+  std::atomic<std::chrono::steady_clock::rep> drain_started{0};
 
   void log(const std::string& line);
 
@@ -72,7 +75,9 @@ struct ServerContext {
   // Answers one request (on an HTTP worker): the draining check, the route (405 with Allow for
   // a method it does not serve, OPTIONS on every path), the operator page's files, 404; then
   // CORS, the log line and metrics.
-  void dispatch(httplib::Request& req, httplib::Response& res);
+  // `started`: when the request's first byte came.
+  void dispatch(httplib::Request& req, httplib::Response& res,
+                std::chrono::steady_clock::time_point started);
   // The answer the HTTP layer gives by itself (a limit or a deadline), logged and counted.
   void reject(const std::string& method, ErrorCode code, const std::string& message,
               httplib::Response& res);

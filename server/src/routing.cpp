@@ -83,12 +83,14 @@ void ServerContext::install_routes() {
   }
 }
 
-void ServerContext::dispatch(httplib::Request& req, httplib::Response& res) {
+void ServerContext::dispatch(httplib::Request& req, httplib::Response& res,
+                             std::chrono::steady_clock::time_point started) {
   request_start = std::chrono::steady_clock::now();
   request_route.clear();
   // While draining only the health check answers (with 503 too), so that load balancers and
-  // vehicles see the state instead of a refused connection.
-  if (draining && req.path != "/healthz") {
+  // vehicles see the state instead of a refused connection. Requests already arriving when the
+  // drain began are served: their clients were there first.
+  if (draining && started.time_since_epoch().count() >= drain_started && req.path != "/healthz") {
     res.set_header("Retry-After", "5");
     send_error(res, ErrorCode::kDraining, "the server is shutting down; retry shortly");
     finish(req, res);

@@ -61,7 +61,8 @@ struct Server::Impl {
     add_export_routes(ctx);
     ctx.install_routes();
     http::LoopHooks hooks{
-        [this](httplib::Request& req, httplib::Response& res) { ctx.dispatch(req, res); },
+        [this](httplib::Request& req, httplib::Response& res,
+               std::chrono::steady_clock::time_point started) { ctx.dispatch(req, res, started); },
         [this](const std::string& method, ErrorCode code, const std::string& message,
                httplib::Response& res) { ctx.reject(method, code, message, res); }};
     const ServerConfig& cfg = ctx.config;
@@ -92,6 +93,7 @@ void Server::start() {
 void Server::run() { impl_->loop->run(); }
 
 void Server::drain(std::chrono::milliseconds grace) {
+  impl_->ctx.drain_started = std::chrono::steady_clock::now().time_since_epoch().count();
   impl_->ctx.draining = true;
   impl_->ctx.missions.drain();  // queued jobs stay queued for the next start
   impl_->ctx.events.close();    // ends event streams

@@ -91,8 +91,11 @@ TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
 
 // A planning job of several seconds (the medium mission at 40 times the tests' samples).
 nlohmann::json slow_mission() {
+  // The most samples the server allows and a long solver budget: seconds of planning on any
+  // machine, well past the --drain 0.5 deadline below.
   nlohmann::json m = medium_mission();
-  m["planner"]["samples"] = 20000;
+  m["planner"]["samples"] = ServerConfig{}.limits.max_samples;
+  m["planner"]["time_limit_s"] = 10.0;
   return m;
 }
 

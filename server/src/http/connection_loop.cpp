@@ -73,6 +73,8 @@ struct Connection {
   std::size_t out_sent = 0;
   Phase phase = Phase::kReading;
   Clock::time_point since = Clock::now();  // start of the current wait (idle, head, body, write)
+  Clock::time_point started;               // first byte of the request in progress
+  bool active = false;                     // a request begun and not yet answered
   std::size_t served = 0;
   bool keep_alive = true;  // of the answer being written
   bool peer_done = false;  // the client closed its side
@@ -138,8 +140,7 @@ struct ConnectionLoop::Impl {
   int epoll = -1;
   int wake = -1;
   std::atomic<bool> stopping{false};
-  std::atomic<std::size_t> in_flight{0};  // requests a worker has or will have
-  std::atomic<std::size_t> receiving{0};  // being read or written, as of the last sweep
+  std::atomic<std::size_t> active{0};  // requests begun and not yet answered
   std::uint64_t next_id = 2;
   std::unordered_map<std::uint64_t, Connection> conns;
   std::unordered_map<std::string, std::size_t> per_client;
@@ -300,7 +301,10 @@ struct ConnectionLoop::Impl {
     using State = RequestParser::State;
     const State before = c.parser.state();
     const State state = c.parser.feed(c.in);
-    if (before == State::kIdle && state != State::kIdle) c.since = Clock::now();
+    if (before == State::kIdle && state != State::kIdle) {
+      c.since = c.started = Clock::now();
+      begin_request(c);
+    }
     const bool head_done = state == State::kBody || state == State::kComplete;
     if (head_done && (before == State::kIdle || before == State::kHead)) {
       c.since = Clock::now();
@@ -362,26 +366,25 @@ struct ConnectionLoop::Impl {
     auto req = std::make_shared<httplib::Request>(to_handler_request(std::move(parsed)));
     req->remote_addr = c.client;
     req->remote_port = c.client_port;
-    ++in_flight;
-    const bool queued = pool.try_submit([this, id, req, keep_alive, head_only] {
-      auto res = std::make_shared<httplib::Response>();
-      try {
-        hooks.handle(*req, *res);
-      } catch (const std::exception&) {
-        *res = httplib::Response();
-        res->status = 500;
-      }
-      Completion answer{id, {}, keep_alive, nullptr, false};
-      if (res->content_provider_ && res->is_chunked_content_provider_) {
-        answer.bytes = response_head(*res, false);
-        answer.stream = std::move(res);
-      } else {
-        answer.bytes = response_bytes(*res, keep_alive, head_only);
-      }
-      post(std::move(answer));
-    });
+    const bool queued =
+        pool.try_submit([this, id, req, keep_alive, head_only, started = c.started] {
+          auto res = std::make_shared<httplib::Response>();
+          try {
+            hooks.handle(*req, *res, started);
+          } catch (const std::exception&) {
+            *res = httplib::Response();
+            res->status = 500;
+          }
+          Completion answer{id, {}, keep_alive, nullptr, false};
+          if (res->content_provider_ && res->is_chunked_content_provider_) {
+            answer.bytes = response_head(*res, false);
+            answer.stream = std::move(res);
+          } else {
+            answer.bytes = response_bytes(*res, keep_alive, head_only);
+          }
+          post(std::move(answer));
+        });
     if (!queued) {
-      --in_flight;
       answer_error(id, c, ErrorCode::kQueueFull,
                    "the server has as many requests waiting as it queues; retry shortly");
     }
@@ -399,7 +402,6 @@ struct ConnectionLoop::Impl {
         if (c != nullptr) close(d.id);
         continue;
       }
-      --in_flight;
       if (c == nullptr) continue;
       body_in_use -= c->reserved;
       c->reserved = 0;
@@ -412,6 +414,7 @@ struct ConnectionLoop::Impl {
   }
 
   void start_stream(std::uint64_t id, Connection& c, Completion d) {
+    end_request(c);  // answered: the stream that follows is not a request in flight
     c.phase = Phase::kStreaming;
     ::epoll_ctl(epoll, EPOLL_CTL_DEL, c.sock->fd(), nullptr);
     streams->start(c.sock.get(), std::move(d.stream), std::move(d.bytes), [this, id] {
@@ -450,6 +453,7 @@ struct ConnectionLoop::Impl {
       c->out_sent += n;
     }
     std::string().swap(c->out);
+    end_request(*c);
     ++c->served;
     c->since = Clock::now();
     c->method.clear();
@@ -466,15 +470,9 @@ struct ConnectionLoop::Impl {
 
   void sweep(Clock::time_point now) {
     std::vector<std::uint64_t> expired;
-    std::size_t busy = 0;
     for (const auto& [id, c] : conns) {
       if (now - c.since > deadline(c)) expired.push_back(id);
-      const auto state = c.parser.state();
-      busy += c.phase == Phase::kWriting ||
-              (c.phase == Phase::kReading &&
-               (state == RequestParser::State::kHead || state == RequestParser::State::kBody));
     }
-    receiving = busy;
     for (std::uint64_t id : expired) {
       Connection& c = conns.at(id);
       const auto state = c.parser.state();
@@ -512,10 +510,21 @@ struct ConnectionLoop::Impl {
     }
   }
 
+  // A request is in flight from its first byte until its answer is written (for drain).
+  void begin_request(Connection& c) {
+    if (!c.active) ++active;
+    c.active = true;
+  }
+  void end_request(Connection& c) {
+    if (c.active) --active;
+    c.active = false;
+  }
+
   void close(std::uint64_t id) {
     const auto it = conns.find(id);
     if (it == conns.end()) return;
     Connection& c = it->second;  // its socket closes with it, and leaves the epoll set
+    end_request(c);
     body_in_use -= c.reserved;
     if (c.counted) {
       const auto pc = per_client.find(c.client);
@@ -541,6 +550,6 @@ void ConnectionLoop::stop() {
   [[maybe_unused]] const ssize_t n = ::write(impl_->wake, &one, sizeof one);
 }
 
-std::size_t ConnectionLoop::in_flight() const { return impl_->in_flight + impl_->receiving; }
+std::size_t ConnectionLoop::in_flight() const { return impl_->active; }
 
 }  // namespace waverley::server::http

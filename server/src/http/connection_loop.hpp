@@ -15,6 +15,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -23,8 +24,10 @@
 namespace waverley::server::http {
 
 struct LoopHooks {
-  // Answers one complete request, on a worker thread.
-  std::function<void(httplib::Request&, httplib::Response&)> handle;
+  // Answers one complete request, on a worker thread; `started` is when its first byte came.
+  std::function<void(httplib::Request&, httplib::Response&,
+                     std::chrono::steady_clock::time_point started)>
+      handle;
   // Fills the answer the layer itself gives (a limit, a deadline, a full queue), on the loop
   // thread: the one error shape, CORS, the log line and metrics. `method` may be empty.
   std::function<void(const std::string& method, ErrorCode code, const std::string& message,
@@ -54,8 +57,7 @@ class ConnectionLoop {
   void run();
   // From any thread, signal handlers excepted.
   void stop();
-  // Requests begun and not yet answered: being received (as of the last 100 ms sweep), with a
-  // worker, or being written (for drain).
+  // Requests begun (a first byte came) and not yet answered, for drain.
   std::size_t in_flight() const;
 
  private:

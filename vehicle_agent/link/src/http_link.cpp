@@ -44,8 +44,10 @@ LinkReply to_reply(const httplib::Result& result) {
   }
   reply.http_status = result->status;
   const int s = result->status;
+  // 408 and 429 say "not now" (a deadline missed, a rate limit), not "never": retried as 5xx.
+  const bool retry_later = s >= 500 || s == 408 || s == 429;
   reply.status = s >= 200 && s < 300 ? LinkStatus::kOk
-                 : s >= 500          ? LinkStatus::kServerError
+                 : retry_later       ? LinkStatus::kServerError
                                      : LinkStatus::kRejected;  // 4xx (and redirects, not followed)
   if (!result->body.empty()) {
     try {
@@ -250,7 +252,7 @@ bool HttpShoreLink::post_telemetry(std::unique_lock<std::mutex>& lock, Clock::ti
     next_telemetry =
         telemetry_.empty() ? Clock::now() + seconds(options_.telemetry_period_s) : Clock::now();
   } else {
-    // Unreachable or 5xx: keep the samples, try again at the next period.
+    // Unreachable, 5xx, 408 or 429: keep the samples, try again at the next period.
     next_telemetry = Clock::now() + seconds(options_.telemetry_period_s);
     flush_requested_ = false;
   }

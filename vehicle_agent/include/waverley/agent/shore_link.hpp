@@ -23,7 +23,7 @@ enum class LinkStatus {
   kOk,           // 2xx: body is the answer
   kUnreachable,  // no answer: out of range, connection refused, timeout
   kRejected,     // 4xx: the server refused the request (body has its error); retrying won't help
-  kServerError,  // 5xx (draining, queue full, a fault): worth retrying later
+  kServerError,  // 5xx (draining, queue full, a fault), 408 or 429: worth retrying later
 };
 
 const char* to_string(LinkStatus status);
