@@ -17,12 +17,25 @@ option(WAVERLEY_BUILD_BENCH "Build the benchmark programs" ON)
 # optimisation, the agent, the simulator and the agent program), and neither Ceres nor NLopt is
 # needed. The planner, solver, server, CLI and benchmarks are shoreside.
 option(WAVERLEY_BUILD_SHORESIDE "Build the shoreside libraries and programs (Ceres, NLopt)" ON)
+# ON (clang only; scripts/fuzz.sh): every target is instrumented for libFuzzer, ASan and UBSan,
+# and fuzz/ builds the harnesses as libFuzzer programs instead of corpus replays.
+option(WAVERLEY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; see scripts/fuzz.sh)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 include(cmake/Warnings.cmake)
+if(WAVERLEY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WAVERLEY_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  # All code, not only the harnesses, so that libFuzzer sees the parsers' coverage and the
+  # sanitizers check them. -fno-sanitize-recover: a UBSan report is a crash libFuzzer keeps.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency is a Debian package found here; nothing is downloaded at build time.
 find_package(Threads REQUIRED)
@@ -33,7 +46,7 @@ if(WAVERLEY_BUILD_SHORESIDE)
   # Debian's Ceres target is the static libceres.a. Linked statically into a sanitizer build, its
   # code and ours share one copy of each out-of-line Eigen template, compiled both ways, and ASan
   # stops on a buffer one copy allocates and the other frees. The shared library keeps its own.
-  if(WAVERLEY_SANITIZE)
+  if(WAVERLEY_SANITIZE OR WAVERLEY_FUZZ)
     get_target_property(waverley_ceres_static Ceres::ceres IMPORTED_LOCATION_RELEASE)
     string(REGEX REPLACE "\\.a$" ".so" waverley_ceres_shared "${waverley_ceres_static}")
     if(EXISTS "${waverley_ceres_shared}")
@@ -66,6 +79,11 @@ if(WAVERLEY_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# The fuzz harnesses: corpus replays registered as tests, or (WAVERLEY_FUZZ) libFuzzer programs.
+if(WAVERLEY_BUILD_TESTS OR WAVERLEY_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(WAVERLEY_BUILD_BENCH AND WAVERLEY_BUILD_SHORESIDE)
