@@ -43,7 +43,9 @@ for t in "${targets[@]}"; do
   # New inputs go to $work (first directory); the corpus is only read.
   nice -n 19 "$build_dir/bin/fuzz_$t" -max_total_time="$seconds" -timeout=25 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" "$work" "$corpus" 2>&1 |
-    tee "$build_dir/fuzz-$t.log" | grep -E '^(#[0-9]+ +(INITED|DONE)|stat::|==[0-9]+==ERROR|SUMMARY)' >&2
-  # Keep only the inputs that add coverage to what the corpus has already.
-  nice -n 19 "$build_dir/bin/fuzz_$t" -merge=1 "$corpus" "$work" 2>&1 | tail -n 1 >&2
+    tee "$build_dir/fuzz-$t.log" | grep -E '^(#[0-9]+[[:space:]]+(INITED|DONE)|stat::|==[0-9]+==ERROR|SUMMARY)' >&2
+  # Keep only the inputs that reach new edges (not new hit counts: that would keep hundreds
+  # more files) beyond what the corpus reaches already.
+  nice -n 19 "$build_dir/bin/fuzz_$t" -merge=1 -use_counters=0 "$corpus" "$work" 2>&1 |
+    tail -n 1 >&2
 done
