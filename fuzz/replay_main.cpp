@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::sort(files.begin(), files.end());
-  const bool verbose = std::getenv("WAVERLEY_REPLAY_VERBOSE") != nullptr;
+  const char* verbose_env = std::getenv("WAVERLEY_REPLAY_VERBOSE");
+  const bool verbose =
+      verbose_env != nullptr && std::string(verbose_env) != "" && std::string(verbose_env) != "0";
   for (const auto& file : files) {
     if (verbose) std::fprintf(stderr, "replay: %s\n", file.c_str());
     const std::vector<std::uint8_t> bytes = read_bytes(file);
