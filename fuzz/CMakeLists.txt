@@ -21,6 +21,7 @@ function(waverley_fuzz_harness name)
     target_link_libraries(${target} PRIVATE waverley_fuzz_replay_main)
     add_test(NAME fuzz_replay.${name}
              COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS fuzz)
   endif()
 endfunction()
 
