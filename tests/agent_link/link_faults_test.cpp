@@ -368,7 +368,10 @@ TEST_F(LinkFaults, ProxyForwardsExactlyAndHoldsInABlackout) {
     EXPECT_TRUE(r->body == direct->body) << "the body changed on the way";
   }
   EXPECT_GT(proxy_->counters().chunks_delayed, 0u);
-  EXPECT_GT(proxy_->counters().bytes_to_client, 3 * direct->body.size());
+  // The proxy counts a chunk after sending it, so the client may read it first.
+  EXPECT_TRUE(
+      eventually([&] { return proxy_->counters().bytes_to_client > 3 * direct->body.size(); }, 5.0))
+      << proxy_->counters().bytes_to_client;
 
   proxy_->set_loss({});
   proxy_->set_latency(0.0);

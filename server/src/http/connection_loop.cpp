@@ -1,5 +1,6 @@
 #include "connection_loop.hpp"
 
+#include "connection.hpp"
 #include "listen_socket.hpp"
 #include "request_parser.hpp"
 #include "request_target.hpp"
@@ -35,71 +36,14 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kListenerId = 0;
 constexpr std::uint64_t kWakeId = 1;
 constexpr std::size_t kReadChunk = 64u << 10;
-// A connection answered with "close" is read and discarded for this long after its answer, so
-// that unread request bytes do not turn the close into a reset that destroys the answer.
-constexpr auto kLinger = std::chrono::seconds(2);
 // Connections beyond max_connections that still get an answer (503) before being closed; past
 // this many more, they are closed at once, so that a connect flood cannot use up descriptors.
 constexpr std::size_t kRejectSlack = 64;
 constexpr auto kSweepEvery = std::chrono::milliseconds(100);
 
-bool is_json_type(const std::string& content_type) {
-  std::string type = content_type.substr(0, content_type.find(';'));
-  while (!type.empty() && type.back() == ' ') type.pop_back();
-  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return type == "application/json" ||
-         (type.starts_with("application/") && type.ends_with("+json"));
-}
-
 }  // namespace
 
-// Named, not anonymous: ConnectionLoop::Impl holds them.
-namespace loop {
-
-enum class Phase { kReading, kHandling, kWriting, kStreaming, kLingering };
-
-struct Connection {
-  Connection(std::unique_ptr<Socket> s, std::string address, int port, const HttpLimits& limits)
-      : sock(std::move(s)), client(std::move(address)), client_port(port), parser(limits) {}
-
-  std::unique_ptr<Socket> sock;
-  bool handshaken = false;  // TLS: the handshake is done (plain: at once)
-  std::string client;
-  int client_port;
-  bool counted = false;  // in the per-client count
-  RequestParser parser;
-  std::string in;
-  std::string out;
-  std::size_t out_sent = 0;
-  Phase phase = Phase::kReading;
-  Clock::time_point since = Clock::now();  // start of the current wait (idle, head, body, write)
-  Clock::time_point started;               // first byte of the request in progress
-  bool active = false;                     // a request begun and not yet answered
-  std::size_t served = 0;
-  bool keep_alive = true;  // of the answer being written
-  bool peer_done = false;  // the client closed its side
-  bool read_more = false;  // reading stopped before the socket was drained
-  bool continue_sent = false;
-  std::size_t reserved = 0;  // body budget held by the request in progress
-  std::string method;        // of the request in progress, for the log
-};
-
-// What a worker or stream thread hands back to the loop.
-struct Completion {
-  std::uint64_t id = 0;
-  std::string bytes;
-  bool keep_alive = false;
-  std::shared_ptr<httplib::Response> stream;  // a streamed answer: `bytes` is its head
-  bool stream_ended = false;
-};
-
-}  // namespace loop
-
 struct ConnectionLoop::Impl {
-  using Phase = loop::Phase;
-  using Connection = loop::Connection;
-  using Completion = loop::Completion;
-
   Impl(const HttpLimits& l, std::size_t workers, LoopHooks h, const ListenOptions& where)
       : limits(l),
         hooks(std::move(h)),
@@ -471,7 +415,7 @@ struct ConnectionLoop::Impl {
   void sweep(Clock::time_point now) {
     std::vector<std::uint64_t> expired;
     for (const auto& [id, c] : conns) {
-      if (now - c.since > deadline(c)) expired.push_back(id);
+      if (now - c.since > wait_limit(c, limits)) expired.push_back(id);
     }
     for (std::uint64_t id : expired) {
       Connection& c = conns.at(id);
@@ -487,26 +431,6 @@ struct ConnectionLoop::Impl {
       } else {
         close(id);  // idle, not reading its answer, or done lingering
       }
-    }
-  }
-
-  Clock::duration deadline(const Connection& c) const {
-    switch (c.phase) {
-      case Phase::kReading:
-        switch (c.parser.state()) {
-          case RequestParser::State::kHead:
-            return limits.head_timeout;
-          case RequestParser::State::kBody:
-            return limits.body_timeout;
-          default:
-            return limits.idle_timeout;
-        }
-      case Phase::kWriting:
-        return limits.write_timeout;
-      case Phase::kLingering:
-        return kLinger;
-      default:
-        return Clock::duration::max();
     }
   }
 

@@ -1,5 +1,6 @@
 #include "request_target.hpp"
 
+#include <cctype>
 #include <utility>
 
 namespace waverley::server::http {
@@ -60,6 +61,14 @@ httplib::Request to_handler_request(ParsedRequest parsed) {
   req.headers = std::move(parsed.headers);
   req.body = std::move(parsed.body);
   return req;
+}
+
+bool is_json_type(const std::string& content_type) {
+  std::string type = content_type.substr(0, content_type.find(';'));
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return type == "application/json" ||
+         (type.starts_with("application/") && type.ends_with("+json"));
 }
 
 }  // namespace waverley::server::http

@@ -17,4 +17,8 @@ std::string percent_decode(std::string_view text, bool plus_is_space);
 
 httplib::Request to_handler_request(ParsedRequest parsed);
 
+// application/json, or any application/*+json (GeoJSON: application/geo+json), parameters
+// (charset) aside: the only bodies the server reads.
+bool is_json_type(const std::string& content_type);
+
 }  // namespace waverley::server::http
