@@ -33,4 +33,6 @@ waverley_fuzz_harness(command waverley_protocol)
 if(WAVERLEY_BUILD_SHORESIDE)
   # Chao / OP text (solver) and the matrix JSON (planner).
   waverley_fuzz_harness(top waverley_planner waverley_solver)
+  # Raw HTTP requests through the server in process (Server::answer_raw).
+  waverley_fuzz_harness(http_request waverley_server)
 endif()

@@ -16,7 +16,7 @@ while (($#)); do
     *) targets+=("$1"); shift ;;
   esac
 done
-((${#targets[@]})) || targets=(mission vessel replan telemetry command top)
+((${#targets[@]})) || targets=(mission vessel replan telemetry command top http_request)
 
 # libFuzzer comes with Debian's clang; the normal build and CI do not need it.
 if ! command -v clang++ >/dev/null; then

@@ -2,6 +2,9 @@
 
 #include "context.hpp"
 #include "http/connection_loop.hpp"
+#include "http/request_parser.hpp"
+#include "http/request_target.hpp"
+#include "http/response_writer.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -109,6 +112,29 @@ void Server::stop() {
   impl_->loop->stop();
   if (impl_->thread.joinable()) impl_->thread.join();
   impl_->ctx.missions.stop();
+}
+
+std::string Server::answer_raw(std::string_view request_bytes) {
+  using State = http::RequestParser::State;
+  ServerContext& ctx = impl_->ctx;
+  http::RequestParser parser(ctx.config.http);
+  std::string input(request_bytes);
+  std::string out;
+  while (true) {
+    State state = parser.feed(input);
+    if (state != State::kComplete && state != State::kError) state = parser.end_of_input();
+    if (state == State::kError) {
+      httplib::Response res;
+      ctx.reject(parser.head().method, parser.error().code, parser.error().message, res);
+      return out + http::response_bytes(res, false, false);
+    }
+    if (state != State::kComplete) return out;  // nothing more: the input ended between requests
+    httplib::Request req = http::to_handler_request(parser.take());
+    httplib::Response res;
+    ctx.dispatch(req, res, std::chrono::steady_clock::now());
+    const bool streamed = res.content_provider_ && res.is_chunked_content_provider_;
+    out += streamed ? http::response_head(res, false) : http::response_bytes(res, true, false);
+  }
 }
 
 }  // namespace waverley::server

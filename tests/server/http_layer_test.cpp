@@ -213,3 +213,24 @@ TEST(HttpLayer, ExpectContinueGetsAnInterimAnswerBeforeTheBody) {
 
 }  // namespace
 }  // namespace waverley::server::testing
+
+namespace waverley::server::testing {
+namespace {
+
+// The fuzz harness's way in (fuzz/fuzz_http_request.cpp): the same parser, limits and dispatch.
+TEST(HttpLayer, AnswerRawServesRequestsInProcess) {
+  TempDb db;
+  Server server(quiet_config(db.path()));
+  const std::string two = server.answer_raw(
+      "GET /healthz HTTP/1.1\r\n\r\nGET /v1/missions/x HTTP/1.1\r\nAuthorization: Bearer " +
+      kOperatorToken + "\r\n\r\n");
+  EXPECT_EQ(answer_status(two), 200) << two;
+  EXPECT_NE(two.find("HTTP/1.1 404 "), std::string::npos) << two;
+  const std::string refused =
+      server.answer_raw("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n\r\n");
+  EXPECT_EQ(answer_status(refused), 414) << refused;
+  EXPECT_EQ(server.answer_raw(""), "");
+}
+
+}  // namespace
+}  // namespace waverley::server::testing

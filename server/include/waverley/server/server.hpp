@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace waverley::server {
@@ -82,6 +83,11 @@ class Server {
   void drain(std::chrono::milliseconds grace);
   // Immediate: stops listening, lets the running planning job finish, keeps the queue stored.
   void stop();
+
+  // Answers raw HTTP/1.1 request bytes in process, with no socket: the same request parser and
+  // limits, and the same dispatch, as a request that came over the network (streamed answers
+  // are not streamed). Returns the answers' bytes, in order. For the fuzz harness and tools.
+  std::string answer_raw(std::string_view request_bytes);
 
  private:
   struct Impl;
