@@ -1,5 +1,9 @@
 #include "waverley/server/events.hpp"
 
+#include "waverley/server/json_text.hpp"
+
+#include <algorithm>
+
 namespace waverley::server {
 
 // Microseconds since the epoch are about 1.8e15: exact in a JavaScript number (< 2^53) for
@@ -13,28 +17,35 @@ EventBus::EventBus(std::size_t window_per_mission)
 
 std::uint64_t EventBus::publish(const std::string& mission, const std::string& type,
                                 nlohmann::json data) {
+  auto event = std::make_shared<Event>(Event{0, mission, type, std::move(data), {}});
+  const std::string data_text = json_text(event->data);  // outside the lock: it may be large
   std::uint64_t id = 0;
   {
     std::lock_guard lock(mutex_);
-    id = next_id_++;
+    id = event->id = next_id_++;
+    event->text =
+        "id: " + std::to_string(id) + "\nevent: " + type + "\ndata: " + data_text + "\n\n";
     auto& window = events_[mission];
-    window.push_back({id, mission, type, std::move(data)});
+    window.push_back(std::move(event));
     while (window.size() > window_) window.pop_front();
   }
   changed_.notify_all();
   return id;
 }
 
-std::vector<Event> EventBus::since(const std::string& mission, std::uint64_t after,
-                                   std::chrono::milliseconds wait) {
+std::vector<std::shared_ptr<const Event>> EventBus::since(const std::string& mission,
+                                                          std::uint64_t after,
+                                                          std::chrono::milliseconds wait) {
   const auto deadline = std::chrono::steady_clock::now() + wait;
   std::unique_lock lock(mutex_);
   for (;;) {
-    std::vector<Event> out;
+    std::vector<std::shared_ptr<const Event>> out;
     if (auto it = events_.find(mission); it != events_.end()) {
-      for (const Event& e : it->second) {
-        if (e.id > after) out.push_back(e);
-      }
+      const auto& window = it->second;
+      const auto first = std::upper_bound(
+          window.begin(), window.end(), after,
+          [](std::uint64_t id, const std::shared_ptr<const Event>& e) { return id < e->id; });
+      out.assign(first, window.end());
     }
     if (!out.empty() || closed_) return out;
     if (changed_.wait_until(lock, deadline) == std::cv_status::timeout) return {};

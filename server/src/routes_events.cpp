@@ -20,13 +20,9 @@ constexpr std::chrono::milliseconds kLeftCheck{500};
 // Reconnection delay suggested to EventSource clients.
 constexpr int kRetryMs = 3000;
 
-std::string format_events(const std::vector<Event>& events) {
+std::string format_events(const std::vector<std::shared_ptr<const Event>>& events) {
   std::string out;
-  for (const Event& e : events) {
-    out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: ";
-    out += json_text(e.data);
-    out += "\n\n";
-  }
+  for (const auto& e : events) out += e->text;
   return out;
 }
 
@@ -112,7 +108,7 @@ void add_event_routes(ServerContext& ctx) {
               if (!sink.is_writable()) return false;
               const auto wait =
                   std::clamp(kHeartbeat - quiet, std::chrono::milliseconds(0), kLeftCheck);
-              const std::vector<Event> events = ctx.events.since(id, state->last_id, wait);
+              const auto events = ctx.events.since(id, state->last_id, wait);
               if (events.empty()) {
                 if (ctx.events.closed()) {  // server stopping or draining: end the stream
                   sink.done();
@@ -123,7 +119,7 @@ void add_event_routes(ServerContext& ctx) {
                 static const std::string heartbeat = ": keep-alive\n\n";
                 return sink.write(heartbeat.data(), heartbeat.size());
               }
-              state->last_id = events.back().id;
+              state->last_id = events.back()->id;
               state->last_write = std::chrono::steady_clock::now();
               const std::string text = format_events(events);
               return sink.write(text.data(), text.size());

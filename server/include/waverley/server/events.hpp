@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ struct Event {
   std::string mission;
   std::string type;  // e.g. "status", "plan", "replan", "vehicle_event"
   nlohmann::json data;
+  // The server-sent-events record ("id: N\nevent: TYPE\ndata: JSON\n\n"), formatted once when
+  // published: every subscriber sends the same bytes.
+  std::string text;
 };
 
 class EventBus {
@@ -33,10 +37,11 @@ class EventBus {
   // Thread-safe; returns the event's id.
   std::uint64_t publish(const std::string& mission, const std::string& type, nlohmann::json data);
 
-  // The mission's events with id > after, oldest first. When there are none, waits up to
-  // `wait` for one; empty on timeout or once closed.
-  std::vector<Event> since(const std::string& mission, std::uint64_t after,
-                           std::chrono::milliseconds wait = {});
+  // The mission's events with id > after, oldest first, shared (not copied: a hundred
+  // subscribers read the same events). When there are none, waits up to `wait` for one; empty
+  // on timeout or once closed.
+  std::vector<std::shared_ptr<const Event>> since(const std::string& mission, std::uint64_t after,
+                                                  std::chrono::milliseconds wait = {});
 
   // Wakes every waiter and makes further waits return at once (server stopping or draining).
   void close();
@@ -46,7 +51,7 @@ class EventBus {
   std::size_t window_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<std::string, std::deque<Event>> events_;
+  std::map<std::string, std::deque<std::shared_ptr<const Event>>> events_;  // by id, ascending
   std::uint64_t next_id_;
   bool closed_ = false;
 };
