@@ -53,6 +53,8 @@ void add_listener_options(CLI::App& app, Options& o) {
   app.add_option("--db", c.db, "SQLite database file (created on first start)")
       ->capture_default_str();
   add_ranged(app, "--threads", c.http_threads, "HTTP worker threads", 1, 256);
+  add_ranged(app, "--replan-threads", c.replan_threads,
+             "HTTP worker threads of replans alone (they queue on their mission's lock)", 1, 256);
   add_ranged(app, "--job-workers", c.job_workers,
              "Planning jobs run at once (each already uses every core)", 1, 64);
   add_ranged(app, "--queue", c.queue_capacity,

@@ -67,10 +67,13 @@ struct Server::Impl {
         [this](httplib::Request& req, httplib::Response& res,
                std::chrono::steady_clock::time_point started) { ctx.dispatch(req, res, started); },
         [this](const std::string& method, ErrorCode code, const std::string& message,
-               httplib::Response& res) { ctx.reject(method, code, message, res); }};
+               httplib::Response& res) { ctx.reject(method, code, message, res); },
+        [](const httplib::Request& req) -> std::size_t {
+          return req.method == "POST" && req.path.ends_with("/replan") ? 1 : 0;
+        }};
     const ServerConfig& cfg = ctx.config;
     loop = std::make_unique<http::ConnectionLoop>(
-        cfg.http, cfg.http_threads, std::move(hooks),
+        cfg.http, std::vector<std::size_t>{cfg.http_threads, cfg.replan_threads}, std::move(hooks),
         http::ListenOptions{cfg.host, cfg.port, cfg.tls_cert, cfg.tls_key});
   }
 

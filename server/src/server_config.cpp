@@ -33,6 +33,7 @@ void ServerConfig::validate() const {
   require(port >= 0 && port <= 65535, "--port", "must be in [0, 65535] (0: any free port)");
   require(!db.empty(), "--db", "must not be empty");
   require(http_threads >= 1, "--threads", "must be at least 1");
+  require(replan_threads >= 1, "--replan-threads", "must be at least 1");
   require(job_workers >= 1, "--job-workers", "must be at least 1");
   // queue_capacity 0 is allowed: a queue that holds nothing (every POST /v1/missions 503s).
   http.validate();

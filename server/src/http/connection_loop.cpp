@@ -44,14 +44,19 @@ constexpr auto kSweepEvery = std::chrono::milliseconds(100);
 }  // namespace
 
 struct ConnectionLoop::Impl {
-  Impl(const HttpLimits& l, std::size_t workers, LoopHooks h, const ListenOptions& where)
+  Impl(const HttpLimits& l, const std::vector<std::size_t>& lanes, LoopHooks h,
+       const ListenOptions& where)
       : limits(l),
         hooks(std::move(h)),
         tls(where.tls_cert.empty() ? nullptr
                                    : std::make_unique<TlsContext>(where.tls_cert, where.tls_key)),
         listener(where.host, where.port),
-        pool(workers, limits.max_queued_requests),
+
         streams(std::make_unique<StreamRunner>(limits.write_timeout)) {
+    for (const std::size_t workers : lanes) {
+      pools.push_back(std::make_unique<JobPool>(workers, limits.max_queued_requests));
+    }
+    if (pools.empty()) pools.push_back(std::make_unique<JobPool>(1, limits.max_queued_requests));
     // Descriptors beyond the connections: the store, the log, the stream runner's sockets.
     const std::size_t descriptors = raise_descriptor_limit();
     const std::size_t reserve = kRejectSlack + 64;
@@ -68,7 +73,8 @@ struct ConnectionLoop::Impl {
   }
 
   ~Impl() {
-    pool.stop();      // running handlers finish; their answers are dropped with the connections
+    // Running handlers finish; their answers are dropped with the connections.
+    for (auto& pool : pools) pool->stop();
     streams.reset();  // joins the streams (the event bus is closed by now), then their sockets
     conns.clear();
     ::close(wake);
@@ -79,7 +85,7 @@ struct ConnectionLoop::Impl {
   LoopHooks hooks;
   std::unique_ptr<TlsContext> tls;
   ListenSocket listener;
-  JobPool pool;
+  std::vector<std::unique_ptr<JobPool>> pools;  // one per lane
   std::unique_ptr<StreamRunner> streams;
   int epoll = -1;
   int wake = -1;
@@ -310,24 +316,26 @@ struct ConnectionLoop::Impl {
     auto req = std::make_shared<httplib::Request>(to_handler_request(std::move(parsed)));
     req->remote_addr = c.client;
     req->remote_port = c.client_port;
+    const std::size_t lane = hooks.lane ? hooks.lane(*req) : 0;
     const bool queued =
-        pool.try_submit([this, id, req, keep_alive, head_only, started = c.started] {
-          auto res = std::make_shared<httplib::Response>();
-          try {
-            hooks.handle(*req, *res, started);
-          } catch (const std::exception&) {
-            *res = httplib::Response();
-            res->status = 500;
-          }
-          Completion answer{id, {}, keep_alive, nullptr, false};
-          if (res->content_provider_ && res->is_chunked_content_provider_) {
-            answer.bytes = response_head(*res, false);
-            answer.stream = std::move(res);
-          } else {
-            answer.bytes = response_bytes(*res, keep_alive, head_only);
-          }
-          post(std::move(answer));
-        });
+        pools.at(lane < pools.size() ? lane : 0)
+            ->try_submit([this, id, req, keep_alive, head_only, started = c.started] {
+              auto res = std::make_shared<httplib::Response>();
+              try {
+                hooks.handle(*req, *res, started);
+              } catch (const std::exception&) {
+                *res = httplib::Response();
+                res->status = 500;
+              }
+              Completion answer{id, {}, keep_alive, nullptr, false};
+              if (res->content_provider_ && res->is_chunked_content_provider_) {
+                answer.bytes = response_head(*res, false);
+                answer.stream = std::move(res);
+              } else {
+                answer.bytes = response_bytes(*res, keep_alive, head_only);
+              }
+              post(std::move(answer));
+            });
     if (!queued) {
       answer_error(id, c, ErrorCode::kQueueFull,
                    "the server has as many requests waiting as it queues; retry shortly");
@@ -458,9 +466,9 @@ struct ConnectionLoop::Impl {
   }
 };
 
-ConnectionLoop::ConnectionLoop(const HttpLimits& limits, std::size_t workers, LoopHooks hooks,
-                               const ListenOptions& where)
-    : impl_(std::make_unique<Impl>(limits, workers, std::move(hooks), where)) {}
+ConnectionLoop::ConnectionLoop(const HttpLimits& limits, const std::vector<std::size_t>& lanes,
+                               LoopHooks hooks, const ListenOptions& where)
+    : impl_(std::make_unique<Impl>(limits, lanes, std::move(hooks), where)) {}
 
 ConnectionLoop::~ConnectionLoop() = default;
 

@@ -20,6 +20,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace waverley::server::http {
 
@@ -33,6 +34,10 @@ struct LoopHooks {
   std::function<void(const std::string& method, ErrorCode code, const std::string& message,
                      httplib::Response& res)>
       reject;
+  // Which worker lane answers a request (an index into the constructor's `lanes`; none: 0).
+  // Requests that may wait long on a lock get a lane of their own (replans queue behind their
+  // mission's), so that they never hold the threads health checks and telemetry need.
+  std::function<std::size_t(const httplib::Request&)> lane;
 };
 
 struct ListenOptions {
@@ -45,7 +50,8 @@ struct ListenOptions {
 class ConnectionLoop {
  public:
   // Loads the certificate, binds and listens (throws Error naming the option when it cannot).
-  ConnectionLoop(const HttpLimits& limits, std::size_t workers, LoopHooks hooks,
+  // `lanes`: the worker threads of each lane (at least one lane).
+  ConnectionLoop(const HttpLimits& limits, const std::vector<std::size_t>& lanes, LoopHooks hooks,
                  const ListenOptions& where);
   ~ConnectionLoop();
   ConnectionLoop(const ConnectionLoop&) = delete;

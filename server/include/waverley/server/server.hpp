@@ -30,6 +30,10 @@ struct ServerConfig {
   int port = 8080;  // 0: any free port (see Server::port)
   std::string db = "waverley.db";
   std::size_t http_threads = 8;
+  // Workers of replans alone: replans of one mission queue behind each other on its lock, and
+  // on workers of their own they never hold the threads that answer health checks, telemetry
+  // and plan fetches.
+  std::size_t replan_threads = 4;
   std::size_t job_workers = 1;  // planning jobs at a time; each already uses every core
   std::size_t queue_capacity = 64;
   // Deadlines and limits of the HTTP layer (request size, connections, event streams).
