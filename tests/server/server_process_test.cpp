@@ -1,5 +1,6 @@
 // The waverley-server binary itself: options from a config file, no start without tokens, HTTPS
 // with a certificate, and SIGTERM draining to a clean exit. Each test runs the real executable.
+#include "server_process.hpp"
 #include "test_server.hpp"
 
 #include <gtest/gtest.h>
@@ -16,89 +17,9 @@ namespace waverley::server::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A scratch folder with a tokens file, removed at the end.
-class Scratch {
- public:
-  Scratch()
-      : dir_(fs::temp_directory_path() /
-             ("waverley-process-" + std::to_string(getpid()) + "-" + std::to_string(counter()++))) {
-    fs::create_directories(dir_);
-    std::ofstream(path("tokens.json"))
-        << nlohmann::json{{"tokens", {{{"token", kOperatorToken}, {"role", "operator"}}}}}.dump();
-  }
-  ~Scratch() { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-  fs::path dir_;
-};
-
-// The binary running with `args`; stderr is read until it says which port it listens on.
-class ServerProcess {
- public:
-  explicit ServerProcess(std::vector<std::string> args) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], STDERR_FILENO);
-      close(fds[0]);
-      close(fds[1]);
-      const std::string exe = std::string(WAVERLEY_BIN_DIR) + "/waverley-server";
-      std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(exe.c_str(), argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    err_ = fdopen(fds[0], "r");
-    static const std::regex listening(R"(listening on port (\d+))");
-    char line[4096];
-    while (std::fgets(line, sizeof line, err_)) {
-      stderr_ += line;
-      std::smatch m;
-      const std::string text = line;
-      if (std::regex_search(text, m, listening)) {
-        port_ = std::stoi(m[1]);
-        break;
-      }
-    }
-  }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (err_) std::fclose(err_);
-  }
-  ServerProcess(const ServerProcess&) = delete;
-  ServerProcess& operator=(const ServerProcess&) = delete;
-
-  int port() const { return port_; }
-  // Sends `signal` (if any) and waits for the exit; returns the exit code, -1 if killed.
-  int wait_exit(int signal = 0) {
-    if (signal) kill(pid_, signal);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    char line[4096];
-    while (std::fgets(line, sizeof line, err_)) stderr_ += line;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  const std::string& stderr_text() const { return stderr_; }
-
- private:
-  pid_t pid_ = -1;
-  FILE* err_ = nullptr;
-  int port_ = 0;
-  std::string stderr_;
-};
+// The helpers of server_process.hpp, by the names these tests were written with.
+using Scratch = ProcessScratch;
+using ServerProcess = BinaryServer;
 
 // The options every test gives: any free port, a database and the tokens in `scratch`.
 std::vector<std::string> base_args(const Scratch& scratch, std::vector<std::string> more = {}) {

@@ -31,9 +31,10 @@ struct HttpLimits {
   // One body as received (chunked: decoded): 413 beyond, Content-Length checked before reading.
   std::size_t max_body_bytes = 4u << 20;
   // Every body being received or handled at once: a request that would take more gets 503 with
-  // Retry-After, so that concurrent large bodies cannot exhaust memory (each parsed JSON body
-  // takes several times its size while a handler holds it).
-  std::size_t body_budget_bytes = 32u << 20;
+  // Retry-After, so that concurrent large bodies cannot exhaust memory. A parsed JSON body takes
+  // up to about 26 times its size while its handler holds it (a 3.8 MB array of numbers: about
+  // 100 MB), so the server's peak is about 11 MB + 26 x this; two largest bodies at once.
+  std::size_t body_budget_bytes = 8u << 20;
   // Open connections in all, and from one client address: the connection past either cap gets
   // 503 (all) or 429 (one client), with Retry-After, and is closed.
   std::size_t max_connections = 2048;
