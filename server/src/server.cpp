@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 namespace waverley::server {
@@ -126,9 +127,12 @@ std::string Server::answer_raw(std::string_view request_bytes) {
   while (true) {
     State state = parser.feed(input);
     if (state != State::kComplete && state != State::kError) state = parser.end_of_input();
-    if (state == State::kError) {
+    std::optional<http::ParseError> refusal;
+    if (state == State::kError) refusal = parser.error();
+    if (state == State::kComplete) refusal = http::body_type_refusal(parser);
+    if (refusal) {
       httplib::Response res;
-      ctx.reject(parser.head().method, parser.error().code, parser.error().message, res);
+      ctx.reject(parser.head().method, refusal->code, refusal->message, res);
       return out + http::response_bytes(res, false, false);
     }
     if (state != State::kComplete) return out;  // nothing more: the input ended between requests

@@ -100,14 +100,8 @@ class LinkFaults : public ::testing::Test {
                     {"scenarios", 500},
                     {"route_scenarios", 48},
                     {"time_limit_s", 0.5}};
-    auto op = server_->client();
-    auto created = op.Post("/v1/missions", m.dump(), "application/json");
-    ASSERT_TRUE(created);
-    ASSERT_EQ(created->status, 201) << created->body;
-    mission_ = body_json(created)["id"];
-    auto ready = op.Get("/v1/missions/" + mission_ + "?wait=60");
-    ASSERT_TRUE(ready);
-    ASSERT_EQ(body_json(ready)["status"], "ready") << ready->body;
+    mission_ = server::testing::post_and_wait(*server_, m);
+    ASSERT_FALSE(HasFailure());
     proxy_ = std::make_unique<FaultProxy>(server_->port(), 11);
   }
 

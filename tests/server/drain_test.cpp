@@ -14,14 +14,6 @@
 namespace waverley::server::testing {
 namespace {
 
-httplib::Client plain_operator_client(int port) {
-  httplib::Client cli("127.0.0.1", port);
-  validate_answers(cli, port);
-  cli.set_bearer_token_auth(kOperatorToken.c_str());
-  cli.set_read_timeout(60, 0);
-  return cli;
-}
-
 TEST(ServerDrain, InFlightFinishesNewRequestsGet503) {
   TempDb db;
   Server server(quiet_config(db.path()));
@@ -113,7 +105,7 @@ TEST(ServerDrain, DeadlineAbandonsTheRunningJobAndLeavesTheQueueQueued) {
   first.insert(first.end(), {"--drain", "0.5"});
   BinaryServer server(first);
   ASSERT_GT(server.port(), 0) << server.stderr_text();
-  httplib::Client cli = plain_operator_client(server.port());
+  httplib::Client cli = operator_client(server.port());
   const std::string running = create_mission(cli, slow_mission());
   const std::string queued_1 = create_mission(cli);
   const std::string queued_2 = create_mission(cli);
@@ -123,7 +115,7 @@ TEST(ServerDrain, DeadlineAbandonsTheRunningJobAndLeavesTheQueueQueued) {
   ASSERT_EQ(status_of(cli, running), "planning");
   // A status wait in flight must not hold the drain until the mission is planned.
   auto waiting = std::async(std::launch::async, [port = server.port(), queued_1] {
-    httplib::Client waiter = plain_operator_client(port);
+    httplib::Client waiter = operator_client(port);
     return waiter.Get("/v1/missions/" + queued_1 + "?wait=60");
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -158,7 +150,7 @@ TEST(ServerDrain, DeadlineAbandonsTheRunningJobAndLeavesTheQueueQueued) {
   second[second.size() - 1] = "3";
   BinaryServer again(second);
   ASSERT_GT(again.port(), 0) << again.stderr_text();
-  httplib::Client cli2 = plain_operator_client(again.port());
+  httplib::Client cli2 = operator_client(again.port());
   for (const std::string& id : {queued_1, queued_2}) {
     auto r = cli2.Get("/v1/missions/" + id + "?wait=60");
     ASSERT_TRUE(r);

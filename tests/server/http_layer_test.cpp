@@ -229,6 +229,9 @@ TEST(HttpLayer, AnswerRawServesRequestsInProcess) {
   const std::string refused =
       server.answer_raw("GET /" + std::string(9000, 'a') + " HTTP/1.1\r\n\r\n");
   EXPECT_EQ(answer_status(refused), 414) << refused;
+  const std::string text = server.answer_raw(
+      "POST /v1/missions HTTP/1.1\r\nContent-Type: text/plain\r\nContent-Length: 2\r\n\r\n{}");
+  EXPECT_EQ(answer_status(text), 415) << text;
   EXPECT_EQ(server.answer_raw(""), "");
 }
 

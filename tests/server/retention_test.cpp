@@ -3,8 +3,8 @@
 // plan versions, replan answers and telemetry samples, the SQLite file in incremental
 // auto-vacuum, and the options' validation naming each flag.
 #include "test_server.hpp"
-#include "waverley/server/rate_limit.hpp"
 #include "waverley/protocol/error.hpp"
+#include "waverley/server/rate_limit.hpp"
 #include "waverley/server/store.hpp"
 
 #include <gtest/gtest.h>

@@ -101,4 +101,13 @@ class BinaryServer {
   std::string stderr_;
 };
 
+// An operator's client of the server on `port`, its answers checked against /openapi.json.
+inline httplib::Client operator_client(int port) {
+  httplib::Client cli("127.0.0.1", port);
+  validate_answers(cli, port);
+  cli.set_bearer_token_auth(kOperatorToken.c_str());
+  cli.set_read_timeout(60, 0);
+  return cli;
+}
+
 }  // namespace waverley::server::testing

@@ -29,15 +29,6 @@ std::vector<std::string> base_args(const Scratch& scratch, std::vector<std::stri
   return args;
 }
 
-// An operator's client of the server on `port`, its answers checked against /openapi.json.
-httplib::Client operator_client(int port) {
-  httplib::Client cli("127.0.0.1", port);
-  validate_answers(cli, port);
-  cli.set_bearer_token_auth(kOperatorToken.c_str());
-  cli.set_read_timeout(60, 0);
-  return cli;
-}
-
 TEST(ServerProcess, RefusesToStartWithoutTokens) {
   Scratch scratch;
   ServerProcess server({"--port", "0", "--db", scratch.path("w.db")});

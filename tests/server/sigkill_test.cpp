@@ -82,26 +82,6 @@ nlohmann::json quick_mission() {
   return m;
 }
 
-// fork_server with `config` (see test_server.hpp: fork only while single-threaded).
-std::pair<pid_t, int> fork_configured(const ServerConfig& config) {
-  int fds[2];
-  if (pipe(fds) != 0) return {-1, 0};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    Server server(config);
-    server.start();
-    const int port = server.port();
-    if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);
-    for (;;) pause();  // until SIGKILL
-  }
-  close(fds[1]);
-  int port = 0;
-  if (read(fds[0], &port, sizeof port) != sizeof port) port = 0;
-  close(fds[0]);
-  return {pid, port};
-}
-
 httplib::Client plain_client(int port) {
   httplib::Client cli("127.0.0.1", port);
   cli.set_bearer_token_auth(kOperatorToken.c_str());
@@ -237,7 +217,7 @@ TEST(ServerSigkill, CyclesUnderLoadLoseAndFailNothingAcknowledged) {
   std::string ready_id;
   nlohmann::json first_task;
   {
-    auto [pid, port] = fork_configured(config);
+    auto [pid, port] = fork_server(config);
     ASSERT_GT(port, 0);
     httplib::Client cli = plain_client(port);
     auto created = cli.Post("/v1/missions", quick_mission().dump(), "application/json");
@@ -261,7 +241,7 @@ TEST(ServerSigkill, CyclesUnderLoadLoseAndFailNothingAcknowledged) {
   std::mt19937 random(12345);
   std::uniform_int_distribution<int> load_ms(200, 800);
   for (int cycle = 0; cycle < cycles; ++cycle) {
-    auto [pid, port] = fork_configured(config);  // every client thread is joined: single-threaded
+    auto [pid, port] = fork_server(config);  // every client thread is joined: single-threaded
     ASSERT_GT(port, 0) << "cycle " << cycle;
     const bool idle = wait_until_idle(port);
     if (idle) warm_up_replan(port, ready_id, first_task, counter, acked);

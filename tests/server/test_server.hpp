@@ -195,16 +195,17 @@ inline std::string post_and_wait(const TestServer& server,
   return id;
 }
 
-// Forks a child serving `db` on an ephemeral port (so that a SIGKILL is a real one); returns its
+// Forks a child serving `config` (or a quiet server on `db`) on an ephemeral port (so that a
+// SIGKILL is a real one); returns its
 // pid and port. Fork only while the test process is single-threaded (earlier tests have joined
 // their servers).
-inline std::pair<pid_t, int> fork_server(const std::string& db) {
+inline std::pair<pid_t, int> fork_server(const ServerConfig& config) {
   int fds[2];
   if (pipe(fds) != 0) return {-1, 0};
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
-    Server server(quiet_config(db));
+    Server server(config);
     server.start();
     const int port = server.port();
     if (write(fds[1], &port, sizeof port) != sizeof port) _exit(1);
@@ -215,6 +216,9 @@ inline std::pair<pid_t, int> fork_server(const std::string& db) {
   if (read(fds[0], &port, sizeof port) != sizeof port) port = 0;
   close(fds[0]);
   return {pid, port};
+}
+inline std::pair<pid_t, int> fork_server(const std::string& db) {
+  return fork_server(quiet_config(db));
 }
 
 // A server in a forked child (fork_server) and a client for it. kill_hard() is the test's

@@ -9,7 +9,6 @@
 #include "stream_runner.hpp"
 #include "waverley/server/job_pool.hpp"
 
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/epoll.h>
@@ -19,7 +18,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -51,7 +49,6 @@ struct ConnectionLoop::Impl {
         tls(where.tls_cert.empty() ? nullptr
                                    : std::make_unique<TlsContext>(where.tls_cert, where.tls_key)),
         listener(where.host, where.port),
-
         streams(std::make_unique<StreamRunner>(limits.write_timeout)) {
     for (const std::size_t workers : lanes) {
       pools.push_back(std::make_unique<JobPool>(workers, limits.max_queued_requests));
@@ -259,7 +256,10 @@ struct ConnectionLoop::Impl {
     if (head_done && (before == State::kIdle || before == State::kHead)) {
       c.since = Clock::now();
       c.method = c.parser.head().method;
-      if (!head_accepted(id, c)) return false;
+      if (const auto refusal = body_type_refusal(c.parser)) {
+        answer_error(id, c, refusal->code, refusal->message);
+        return false;
+      }
     }
     if (state == State::kError) {
       answer_error(id, c, c.parser.error().code, c.parser.error().message);
@@ -277,19 +277,6 @@ struct ConnectionLoop::Impl {
       return false;
     }
     return true;
-  }
-
-  // The server reads JSON bodies only: anything else is refused before its body is read.
-  bool head_accepted(std::uint64_t id, Connection& c) {
-    const ParsedRequest& head = c.parser.head();
-    const bool has_body = c.parser.body_bytes_expected() > 0 ||
-                          head.headers.find("Transfer-Encoding") != head.headers.end();
-    const auto type = head.headers.find("Content-Type");
-    if (!has_body || (type != head.headers.end() && is_json_type(type->second))) return true;
-    answer_error(id, c, ErrorCode::kUnsupportedMediaType,
-                 "Content-Type must be application/json or application/geo+json, not " +
-                     (type == head.headers.end() ? std::string("none") : type->second));
-    return false;
   }
 
   bool reserve_body(std::uint64_t id, Connection& c) {

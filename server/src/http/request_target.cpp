@@ -28,6 +28,14 @@ void add_params(std::string_view query, httplib::Params& params) {
   }
 }
 
+bool is_json_type(const std::string& content_type) {
+  std::string type = content_type.substr(0, content_type.find(';'));
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return type == "application/json" ||
+         (type.starts_with("application/") && type.ends_with("+json"));
+}
+
 }  // namespace
 
 std::string percent_decode(std::string_view text, bool plus_is_space) {
@@ -63,12 +71,14 @@ httplib::Request to_handler_request(ParsedRequest parsed) {
   return req;
 }
 
-bool is_json_type(const std::string& content_type) {
-  std::string type = content_type.substr(0, content_type.find(';'));
-  while (!type.empty() && type.back() == ' ') type.pop_back();
-  for (char& c : type) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return type == "application/json" ||
-         (type.starts_with("application/") && type.ends_with("+json"));
+std::optional<ParseError> body_type_refusal(const RequestParser& parser) {
+  const httplib::Headers& headers = parser.head().headers;
+  const bool has_body = parser.body_bytes_expected() > 0 || headers.count("Transfer-Encoding") > 0;
+  const auto type = headers.find("Content-Type");
+  if (!has_body || (type != headers.end() && is_json_type(type->second))) return std::nullopt;
+  return ParseError{ErrorCode::kUnsupportedMediaType,
+                    "Content-Type must be application/json or application/geo+json, not " +
+                        (type == headers.end() ? std::string("none") : type->second)};
 }
 
 }  // namespace waverley::server::http

@@ -6,6 +6,7 @@
 
 #include <httplib.h>
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -17,8 +18,9 @@ std::string percent_decode(std::string_view text, bool plus_is_space);
 
 httplib::Request to_handler_request(ParsedRequest parsed);
 
-// application/json, or any application/*+json (GeoJSON: application/geo+json), parameters
-// (charset) aside: the only bodies the server reads.
-bool is_json_type(const std::string& content_type);
+// Once `parser` has a request's head: the 415 for a body that is not JSON (application/json, or
+// any application/*+json such as GeoJSON's application/geo+json, parameters aside; none is not
+// JSON), the only bodies the server reads, so that it is refused before it is read.
+std::optional<ParseError> body_type_refusal(const RequestParser& parser);
 
 }  // namespace waverley::server::http
