@@ -54,6 +54,7 @@ struct Options {
   int vehicles = 16;
   double duration_s = 60.0;
   std::string mission = WAVERLEY_DEFAULT_MISSION;
+  std::string planner_mode;  // empty: the mission's own (flight unless it says otherwise)
   bool json_out = false;
   double replan_interval_s = 0.0;
   double plan_wait_s = 600.0;
@@ -561,6 +562,7 @@ json summary(const Options& o, const InitialPlan& ip, const Recorder& rec, doubl
           {"vehicles", o.vehicles},
           {"duration_s", elapsed_s},
           {"replan_interval_s", o.replan_interval_s},
+          {"planner_mode", o.planner_mode.empty() ? json(nullptr) : json(o.planner_mode)},
           {"initial_planning",
            {{"wall_s", ip.wall_s},
             {"matrix_s", ip.matrix_s},
@@ -587,7 +589,11 @@ std::string fixed(const json& x, int digits = 1) {
 void print_text(const json& s) {
   std::cout << "waverley-loadtest: " << s["vehicles"] << " vehicles for " << fixed(s["duration_s"])
             << " s against " << s["server"].get<std::string>() << ", mission "
-            << s["mission"].get<std::string>() << " (" << s["tasks"] << " tasks)\n";
+            << s["mission"].get<std::string>() << " (" << s["tasks"] << " tasks"
+            << (s["planner_mode"].is_string()
+                    ? ", " + s["planner_mode"].get<std::string>() + " mode"
+                    : std::string())
+            << ")\n";
   const auto& ip = s["initial_planning"];
   std::cout << "initial planning: " << fixed(ip["total_s"], 3) << " s (matrix "
             << fixed(ip["matrix_s"], 3) << " s + solve " << fixed(ip["solve_s"], 3)
@@ -649,7 +655,8 @@ int run(const Options& o) {
   std::ifstream in(o.mission);
   if (!in) fail("cannot read mission file " + o.mission);
   const json doc = json::parse(in);
-  const json mission = fleet_mission(doc, o.vehicles);
+  json mission = fleet_mission(doc, o.vehicles);
+  if (!o.planner_mode.empty()) mission["planner"]["mode"] = o.planner_mode;
   waverley::protocol::MissionParseOptions parse_options;
   parse_options.resolve_vessel = waverley::protocol::default_vessel_resolver(
       std::filesystem::path(o.mission).parent_path().string());
@@ -738,6 +745,11 @@ int main(int argc, char** argv) {
   app.add_option("--mission", o.mission, "mission file (GeoJSON or native JSON)")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
+  app.add_option("--planner-mode", o.planner_mode,
+                 "the mission's leg-energy model for this run (paper, realistic or flight; "
+                 "default: the mission's own); paper mode's replans cost about 2 ms, flight "
+                 "mode's fly the new route in every route world")
+      ->check(CLI::IsMember({"paper", "realistic", "flight"}));
   app.add_option("--replan-interval", o.replan_interval_s,
                  "pause in seconds between one vehicle's replans (0: back to back)")
       ->check(CLI::NonNegativeNumber)
