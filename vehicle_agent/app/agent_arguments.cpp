@@ -42,6 +42,15 @@ void AgentArguments::add_to(CLI::App& app) {
       ->check(CLI::Range(-1.0, 1.0));
   app.add_option("--delta-t", delta_t, "Override the plan's task-skip threshold (< 0 disables)")
       ->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--low-voltage", low_voltage_v,
+                 "Low-voltage failsafe in volts: below it for --low-voltage-timer, return home "
+                 "(default: off; <= 0 disables; must be above the plan's limit voltage)");
+  app.add_option("--low-voltage-timer", low_voltage_timer_s,
+                 "Seconds the voltage must stay below --low-voltage before it acts (default 10)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--gaussian-survival", gaussian_survival,
+               "Survivals from the legs' Gaussians even when they carry scenario samples (the "
+               "paper's policy)");
   app.add_option("--max-duration", max_duration_s, "Mission time limit, agent seconds")
       ->check(CLI::PositiveNumber);
   app.add_option("--plan-timeout", plan_timeout_s, "Wall seconds to wait for the first plan")
@@ -95,6 +104,9 @@ AgentOptions AgentArguments::agent_options() const {
   o.delta_b = delta_b;
   o.delta_p = delta_p;
   o.delta_t = delta_t;
+  o.low_voltage_v = low_voltage_v;
+  o.low_voltage_timer_s = low_voltage_timer_s;
+  if (gaussian_survival) o.use_scenarios = false;
   o.telemetry_epoch_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   return o;

@@ -25,6 +25,8 @@ struct AgentArguments {
   double shore_range_m = 55.0;
   std::string los = "pure-pursuit";
   std::optional<double> delta_b, delta_p, delta_t, battery_soc;
+  std::optional<double> low_voltage_v, low_voltage_timer_s;
+  bool gaussian_survival = false;
   double max_duration_s = 7200.0;
   double plan_timeout_s = 120.0;
   bool nominal_plant = false;

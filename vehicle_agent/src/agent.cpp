@@ -22,6 +22,9 @@ SupervisorOptions supervisor_options(const OnboardPlan& plan, const AgentOptions
   s.delta_p = o.delta_p.value_or(plan.delta_p);
   s.delta_t = o.delta_t.value_or(plan.delta_t);
   s.limit_voltage_v = o.limit_voltage_v.value_or(plan.limit_voltage_v);
+  s.low_voltage_v = o.low_voltage_v.value_or(s.low_voltage_v);
+  s.low_voltage_timer_s = o.low_voltage_timer_s.value_or(s.low_voltage_timer_s);
+  s.use_scenarios = o.use_scenarios.value_or(s.use_scenarios);
   return s;
 }
 
@@ -75,6 +78,13 @@ bool AgentOptions::IsValid(std::string* error) const {
   }
   if (limit_voltage_v && !std::isfinite(*limit_voltage_v)) {
     return invalid(error, "limit_voltage_v must be finite");
+  }
+  if (low_voltage_v && !std::isfinite(*low_voltage_v)) {
+    return invalid(error, "low_voltage_v must be finite (<= 0 disables)");
+  }
+  if (low_voltage_timer_s &&
+      !(std::isfinite(*low_voltage_timer_s) && *low_voltage_timer_s >= 0.0)) {
+    return invalid(error, "low_voltage_timer_s must be finite and >= 0");
   }
   if (!std::isfinite(telemetry_epoch_s)) return invalid(error, "telemetry_epoch_s must be finite");
   return true;
@@ -264,6 +274,7 @@ void Agent::resume_plan() {
 
 void Agent::supervise(double t_s) {
   SupervisorInput in;
+  in.time_s = t_s;
   in.voltage_v = monitor_.has_samples() ? monitor_.voltage_filtered_v() : 1e9;
   in.battery_energy_j = monitor_.battery_energy_j();
   in.plan_energy_j = monitor_.plan_energy_j();
@@ -280,7 +291,16 @@ void Agent::supervise(double t_s) {
       emit(t_s, EventKind::kEmergency, {{"voltage_v", in.voltage_v}});
       break;
     case Recourse::kReturnHome:
-      emit(t_s, EventKind::kReturnHome, {{"reason", "battery"}, {"s_b", d.s_b}});
+      if (d.return_reason == ReturnReason::kLowVoltage) {
+        // It may fire while holding for a replan: an answer arriving now is not wanted.
+        replan_.cancel();
+        emit(t_s, EventKind::kReturnHome,
+             {{"reason", to_string(d.return_reason)},
+              {"voltage_v", in.voltage_v},
+              {"below_s", d.low_voltage_s}});
+      } else {
+        emit(t_s, EventKind::kReturnHome, {{"reason", to_string(d.return_reason)}, {"s_b", d.s_b}});
+      }
       start_leg();
       break;
     case Recourse::kReplan: {

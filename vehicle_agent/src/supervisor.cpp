@@ -35,6 +35,12 @@ constexpr core::EnumName<Recourse> kRecourseNames[] = {
     {Recourse::kEmergency, "emergency"},
 };
 
+constexpr core::EnumName<ReturnReason> kReturnReasonNames[] = {
+    {ReturnReason::kNone, "none"},
+    {ReturnReason::kBattery, "battery"},
+    {ReturnReason::kLowVoltage, "low_voltage"},
+};
+
 }  // namespace
 
 bool SupervisorPlan::IsValid(std::string* error) const {
@@ -61,6 +67,16 @@ bool SupervisorOptions::IsValid(std::string* error) const {
     }
   }
   if (!std::isfinite(limit_voltage_v)) return invalid(error, "limit_voltage_v must be finite");
+  if (!std::isfinite(low_voltage_v)) {
+    return invalid(error, "low_voltage_v must be finite (<= 0 disables)");
+  }
+  if (low_voltage_v > 0.0 && limit_voltage_v > 0.0 && low_voltage_v <= limit_voltage_v) {
+    // ArduPilot refuses to arm likewise: the low level would never act before V_lim.
+    return invalid(error, "low_voltage_v must be > limit_voltage_v (when both are enabled)");
+  }
+  if (!(std::isfinite(low_voltage_timer_s) && low_voltage_timer_s >= 0.0)) {
+    return invalid(error, "low_voltage_timer_s must be finite and >= 0");
+  }
   return true;
 }
 
@@ -69,6 +85,9 @@ const char* to_string(SupervisorMode mode) { return core::name_of(mode).data(); 
 
 constexpr const auto& enum_names(Recourse) { return kRecourseNames; }
 const char* to_string(Recourse recourse) { return core::name_of(recourse).data(); }
+
+constexpr const auto& enum_names(ReturnReason) { return kReturnReasonNames; }
+const char* to_string(ReturnReason reason) { return core::name_of(reason).data(); }
 
 Supervisor::Supervisor(SupervisorPlan plan, SupervisorOptions options) : options_(options) {
   std::string error;
@@ -148,6 +167,23 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
     d.mode = mode_;
     return d;
   }
+  // 1b. Low voltage: like V_lim never paused (a replan hold draws little but does not charge),
+  // but only once V_m has stayed below V_low for the timer, so that load sag does not trigger it.
+  if (options_.low_voltage_v > 0.0 && in.voltage_v < options_.low_voltage_v) {
+    if (!low_voltage_since_s_) low_voltage_since_s_ = in.time_s;
+    d.low_voltage_s = in.time_s - *low_voltage_since_s_;
+  } else {
+    low_voltage_since_s_.reset();  // a recovery restarts the timer
+  }
+  const bool may_go_home =
+      mode_ == SupervisorMode::kFollowingPlan || mode_ == SupervisorMode::kHoldingForReplan;
+  if (may_go_home && low_voltage_since_s_ && d.low_voltage_s >= options_.low_voltage_timer_s) {
+    mode_ = SupervisorMode::kReturningHome;
+    d.recourse = Recourse::kReturnHome;
+    d.return_reason = ReturnReason::kLowVoltage;
+    d.mode = mode_;
+    return d;
+  }
   if (mode_ != SupervisorMode::kFollowingPlan) {
     // Holding for a replan (checks paused), already going home, or done.
     d.mode = mode_;
@@ -163,6 +199,7 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
   if (below(d.s_b, options_.delta_b)) {
     mode_ = SupervisorMode::kReturningHome;
     d.recourse = Recourse::kReturnHome;
+    d.return_reason = ReturnReason::kBattery;
     d.mode = mode_;
     return d;
   }

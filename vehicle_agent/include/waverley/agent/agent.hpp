@@ -6,7 +6,7 @@
 //
 // Each tick: read the sensors -> EKF (IMU predict + heading, yaw rate; GPS position) -> energy
 // monitor (trapezoid on V I) -> operator commands (operator_commands.hpp) -> supervisor (V_lim,
-// delta_b, delta_p, delta_t in that order) -> the replan client while holding for a replan
+// V_low, delta_b, delta_p, delta_t in that order) -> the replan client while holding for a replan
 // (replan_client.hpp) -> advance (arrivals, the end of a hold or of a go-to's hold) -> the command
 // for the activity (guidance, control, allocation -> duty cycles) -> log row and telemetry
 // (agent_telemetry.hpp). What the vehicle does is one state machine (activity.hpp): the
@@ -64,6 +64,12 @@ struct AgentOptions {
   double replan_backoff_max_s = 8.0;
   // Overrides of the plan's supervisor settings (the plan's values when empty).
   std::optional<double> delta_b, delta_p, delta_t, limit_voltage_v;
+  // The low-voltage failsafe (SupervisorOptions::low_voltage_v, low_voltage_timer_s). The plan
+  // document carries no low level: empty means disabled, and the default 10 s timer.
+  std::optional<double> low_voltage_v, low_voltage_timer_s;
+  // SupervisorOptions::use_scenarios (empty: true). false keeps the Gaussian survivals even when
+  // the plan's legs carry scenario samples (the paper's policy).
+  std::optional<bool> use_scenarios;
   LosLaw los_law = LosLaw::kPurePursuit;
   // Added to the telemetry t (seconds) so that samples of separate runs stay distinct on the
   // server, which deduplicates on (mission, vehicle, t): the wall clock at start, typically.

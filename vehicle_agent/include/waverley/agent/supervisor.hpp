@@ -1,14 +1,16 @@
 // The onboard supervisor (SPEC §3): a state machine of measured values and the plan, with no
 // I/O, so that the simulator and the real agent drive the same code. Every tick checks the
 // recourse actions in subsumption order (highest first):
-//   1. V_m < V_lim            -> emergency power save (latched: motors off for good)
-//   2. S_Hb(E_b) < delta_b    -> return home
-//   3. S_Hp(E_p) < delta_p    -> replan request (hold position until a plan or a failure)
-//   4. S_Ht(E_t) < delta_t    -> task-skip heuristic (Alg. 1): skip the current task or keep it
-//   5. otherwise continue.
-// A threshold < 0 disables its check (V_lim <= 0 likewise). Survival checks (2-4) pause while
-// holding for a replan; the voltage check never pauses. On the final leg home there is nothing
-// to replan or skip, so checks 3 and 4 do not apply there.
+//   1.  V_m < V_lim           -> emergency power save (latched: motors off for good)
+//   1b. V_m < V_low for T_low -> return home (ArduPilot's BATT_LOW_VOLT / BATT_LOW_TIMER: the
+//                                low-voltage failsafe; the timer filters out load sag)
+//   2.  S_Hb(E_b) < delta_b   -> return home
+//   3.  S_Hp(E_p) < delta_p   -> replan request (hold position until a plan or a failure)
+//   4.  S_Ht(E_t) < delta_t   -> task-skip heuristic (Alg. 1): skip the current task or keep it
+//   5.  otherwise continue.
+// A threshold < 0 disables its check (V_lim <= 0 and V_low <= 0 likewise). Survival checks (2-4)
+// pause while holding for a replan; the voltage checks (1, 1b) never pause. On the final leg home
+// there is nothing to replan or skip, so checks 3 and 4 do not apply there.
 // The caller acts on a decision: kTaskSkip -> mark o_t and steer for the next task; kReplan ->
 // hold position (DP) and send the request with record(); kReturnHome -> steer home.
 //
@@ -50,15 +52,21 @@ struct SupervisorPlan {
 
 struct SupervisorOptions {
   double limit_voltage_v = 10.2;  // V_lim (trial ASV); <= 0 disables
-  double delta_b = 0.5;           // < 0 disables
-  double delta_p = 0.85;          // < 0 disables
-  double delta_t = -1.0;          // < 0 disables
+  // V_low: V_m below it continuously for low_voltage_timer_s -> return home. <= 0 disables (the
+  // default: the plan document carries no low level). When both are enabled it must be above
+  // V_lim, or V_lim always fires first.
+  double low_voltage_v = 0.0;
+  double low_voltage_timer_s = 10.0;  // T_low (ArduPilot's BATT_LOW_TIMER default); >= 0
+  double delta_b = 0.5;               // < 0 disables
+  double delta_p = 0.85;              // < 0 disables
+  double delta_t = -1.0;              // < 0 disables
   bool use_scenarios = true;
   bool IsValid(std::string* error) const;
 };
 
 // What the supervisor sees each tick (energy monitor, guidance).
 struct SupervisorInput {
+  double time_s = 0.0;                // the tick's time (non-decreasing): the low-voltage timer
   double voltage_v = 0.0;             // V_m
   double battery_energy_j = 0.0;      // E_b
   double plan_energy_j = 0.0;         // E_p
@@ -70,8 +78,12 @@ struct SupervisorInput {
 enum class SupervisorMode { kFollowingPlan, kHoldingForReplan, kReturningHome, kEmergency, kDone };
 enum class Recourse { kContinue, kTaskSkip, kReplan, kReturnHome, kEmergency };
 
+// Why kReturnHome fired (the return_home event's "reason"): battery (S_b) or low_voltage.
+enum class ReturnReason { kNone, kBattery, kLowVoltage };
+
 const char* to_string(SupervisorMode mode);
 const char* to_string(Recourse recourse);
+const char* to_string(ReturnReason reason);
 
 struct SupervisorDecision {
   Recourse recourse = Recourse::kContinue;               // what this tick triggered
@@ -80,8 +92,11 @@ struct SupervisorDecision {
   double s_b = std::numeric_limits<double>::quiet_NaN();
   double s_p = std::numeric_limits<double>::quiet_NaN();
   double s_t = std::numeric_limits<double>::quiet_NaN();
-  std::optional<TaskSkipResult> skip;  // when Alg. 1 ran
-  std::string skipped_task;            // the task given up (kTaskSkip)
+  std::optional<TaskSkipResult> skip;                // when Alg. 1 ran
+  std::string skipped_task;                          // the task given up (kTaskSkip)
+  ReturnReason return_reason = ReturnReason::kNone;  // set with kReturnHome
+  // How long V_m has been below V_low up to this tick; NaN when not below (or disabled).
+  double low_voltage_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 // What a replan request carries besides location and E(k) (SPEC §3: C, D, E).
@@ -136,6 +151,8 @@ class Supervisor {
   SupervisorMode mode_ = SupervisorMode::kFollowingPlan;
   RecourseRecord record_;
   bool operator_hold_ = false;
+  // When V_m went below V_low (kept across plans: the battery does not care about the plan).
+  std::optional<double> low_voltage_since_s_;
   bool scenarios_ = false;
   EmpiricalSurvival plan_scenarios_;
   std::vector<EmpiricalSurvival> leg_scenarios_;  // tasks..., home
