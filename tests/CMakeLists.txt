@@ -77,6 +77,8 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_test_suite(acceptance_tests acceptance waverley_mission_sim waverley_agent_link
                       waverley_server waverley_openapi_validator)
   waverley_test_suite(flight_model_tests flight_model waverley_flight_model waverley_mission_sim)
+  # One process: the flights share the navigation-error record and a campaign flown once.
+  waverley_test_suite(campaign_tests campaign waverley_campaign ONE_PROCESS Campaign)
   # Identification from logs flown by the agent against the simulated plant.
   waverley_test_suite(identification_tests identification waverley_identification
                       waverley_mission_sim ONE_PROCESS Recovery)

@@ -56,6 +56,22 @@ def tune(waverley, path):
           f"{plan['reward_available']:.0f} = {fraction:.0%} (planned route {tour:.0f} J)")
 
 
+# The campaigns' mission (issue 12): the medium mission on a battery charged so that the tuned
+# budget is about 91 % of what it holds at launch (waverley-asv: 302400 J full).
+LOW_CHARGE_FRACTION_OF_BATTERY = 0.91
+ASV_CAPACITY_J = 302400.0
+
+
+def write_low_charge(here):
+    text = open(os.path.join(here, "waverley-medium.geojson")).read()
+    budget = float(re.search(r'"budget_j": ([0-9.]+)', text).group(1))
+    charge = round(budget / LOW_CHARGE_FRACTION_OF_BATTERY / ASV_CAPACITY_J, 3)
+    text = text.replace('"name": "waverley-medium"', '"name": "waverley-medium-low-charge"', 1)
+    text = re.sub(r'("budget_j": [0-9.]+)', rf'\1, "state_of_charge": {charge}', text, count=1)
+    open(os.path.join(here, "waverley-medium-low-charge.geojson"), "w").write(text)
+    print(f"waverley-medium-low-charge.geojson: state of charge {charge}")
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--waverley", default="build/bin/waverley")
@@ -63,3 +79,4 @@ if __name__ == "__main__":
     here = os.path.dirname(os.path.abspath(__file__))
     for name in MISSIONS:
         tune(args.waverley, os.path.join(here, name + ".geojson"))
+    write_low_charge(here)

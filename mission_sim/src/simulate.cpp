@@ -2,6 +2,7 @@
 
 #include "waverley/protocol/error.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -74,7 +75,11 @@ MissionSimResult fly_plan(std::shared_ptr<const protocol::Mission> shared,
   plant_options.initial_x_m = pose.x();
   plant_options.initial_y_m = pose.y();
   plant_options.initial_psi_rad = pose.z();
-  protocol::Vessel real_vessel = vehicle->vessel;
+  // The vehicle launches with the charge its mission says; options may make it lower still (a
+  // battery the plan does not know is low), never higher.
+  plant_options.battery.initial_state_of_charge =
+      std::min(plant_options.battery.initial_state_of_charge, vehicle->state_of_charge);
+  protocol::Vessel real_vessel = options.plant_vessel.value_or(vehicle->vessel);
   if (options.plant_battery_capacity_j) {
     real_vessel.battery.capacity_j = *options.plant_battery_capacity_j;
   }
@@ -91,6 +96,8 @@ MissionSimResult fly_plan(std::shared_ptr<const protocol::Mission> shared,
   result.mission_s = agent::run_agent(onboard, options.run);
   result.simulation_s = seconds_since(sim_start);
   result.summary = onboard.summary();
+  result.final_state_of_charge = plant.battery().state_of_charge();
+  result.battery_capacity_j = plant.battery().capacity_j();
   if (log) log->summary(result.summary.to_json());
   return result;
 }

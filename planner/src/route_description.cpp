@@ -15,8 +15,9 @@ constexpr int kLocation = solver::ReplanProblem::kLocation;
 SupervisorSettings supervisor_settings(const protocol::Mission& mission,
                                        const protocol::Vehicle& vehicle) {
   SupervisorSettings s;
-  s.battery_capacity_j = vehicle.vessel.battery.capacity_j;
-  s.battery_capacity_std_j = vehicle.vessel.battery.capacity_std_j;
+  // H_b: what the battery holds at launch.
+  s.battery_capacity_j = vehicle.launch_energy_j();
+  s.battery_capacity_std_j = vehicle.launch_energy_std_j();
   s.limit_voltage_v = vehicle.vessel.battery.limit_voltage_v;
   s.delta_b = mission.planner.delta_b;
   s.delta_p = mission.planner.delta_p;

@@ -53,6 +53,10 @@ Mission parse_mission(const nlohmann::json& j, const MissionParseOptions& option
   return detail::parse_native_mission(root, options);
 }
 
+Environment parse_environment(const nlohmann::json& j, const std::string& path) {
+  return detail::parse_environment(JsonReader(j, path));
+}
+
 Mission read_mission_file(const std::string& path, MissionParseOptions options) {
   if (!options.resolve_vessel) {
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();

@@ -50,13 +50,16 @@ Vehicle parse_vehicle(ObjectReader o, const LocalFrame& frame, const MissionPars
     vessel.fail("expected a vessel name or file (string) or a vessel object");
   }
 
-  const double capacity = v.battery_capacity_j();
+  if (const auto charge = o.optional("state_of_charge")) {
+    v.state_of_charge = charge->number(Bound::open_closed(0.0, 1.0));
+  }
+  const double capacity = v.launch_energy_j();
   o.exclusive("budget_j", "reserve_fraction");
   if (const auto budget = o.optional("budget_j")) {
     v.budget_j = budget->number(Bound::positive());
     if (v.budget_j > capacity) {
       budget->fail("expected a positive number <= the battery capacity (" + format_j(capacity) +
-                   ")");
+                   (v.state_of_charge < 1.0 ? " at the state of charge" : "") + ")");
     }
   } else if (const auto reserve = o.optional("reserve_fraction")) {
     v.reserve_fraction = reserve->number(Bound::closed_open(0.0, 1.0));

@@ -20,6 +20,7 @@ json vehicles_to_json(const std::vector<Vehicle>& vehicles) {
     } else {
       j["budget_j"] = v.budget_j;
     }
+    if (v.state_of_charge < 1.0) j["state_of_charge"] = v.state_of_charge;
     j["start"] = latlon_to_json(v.start.geo);
     if (v.cruise_speed_mps) j["cruise_speed_mps"] = *v.cruise_speed_mps;
     out.push_back(std::move(j));

@@ -24,6 +24,8 @@ const PlantOptions& validated(const PlantOptions& options) {
   return options;
 }
 
+}  // namespace
+
 energy::SampleModel true_model(const protocol::Vessel& vessel, const PlantOptions& options) {
   // The environment of the draw is discarded: the plant's weather is its own options.
   const protocol::Environment unused;
@@ -39,6 +41,8 @@ double true_capacity_j(const protocol::Vessel& vessel, const PlantOptions& optio
   // Truncated far below any plausible draw, only to keep the capacity positive.
   return std::max(0.01 * b.capacity_j, b.capacity_j + b.capacity_std_j * rng.normal());
 }
+
+namespace {
 
 WorldSpec true_world(const protocol::Vessel& vessel, const PlantOptions& options) {
   WorldSpec w;

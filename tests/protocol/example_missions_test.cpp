@@ -66,7 +66,7 @@ TEST_P(ExampleMission, ParsesWithTheRequestedShape) {
   EXPECT_EQ(v.id, "asv-1");
   EXPECT_EQ(v.vessel_ref, "waverley-asv");
   EXPECT_GT(v.budget_j, 0.0);
-  EXPECT_LT(v.budget_j, v.battery_capacity_j());
+  EXPECT_LE(v.budget_j, v.launch_energy_j());
   EXPECT_DOUBLE_EQ(m.environment.wind_speed_mps, 3.0);
   EXPECT_DOUBLE_EQ(m.environment.wind_from_deg, 270.0);
   EXPECT_DOUBLE_EQ(m.environment.gust_mps, 1.0);
@@ -84,12 +84,32 @@ INSTANTIATE_TEST_SUITE_P(Missions, ExampleMission,
                          ::testing::Values(Example{"waverley-close", 25.5, 20.0, 0, false},
                                            Example{"waverley-medium", 46.0, 40.0, 2, false},
                                            Example{"waverley-long", 92.0, 85.0, 2, false},
-                                           Example{"waverley-rectangle", 60.0, 30.0, 0, true}),
+                                           Example{"waverley-rectangle", 60.0, 30.0, 0, true},
+                                           Example{"waverley-medium-low-charge", 46.0, 40.0, 2,
+                                                   false}),
                          [](const auto& param_info) {
                            std::string name = param_info.param.name;
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });
+
+// The campaigns' mission: the medium tasks on a battery whose launch energy is near the budget,
+// so that a plan that underestimates strands the vehicle (issue 12).
+TEST(ExampleMission, LowChargeMediumHasItsBudgetNearItsBattery) {
+  const Mission low =
+      read_mission_file(source_path("examples/missions/waverley-medium-low-charge.geojson"));
+  const Mission medium =
+      read_mission_file(source_path("examples/missions/waverley-medium.geojson"));
+  ASSERT_EQ(low.tasks.size(), medium.tasks.size());
+  for (std::size_t k = 0; k < low.tasks.size(); ++k) {
+    EXPECT_EQ(low.tasks[k].id, medium.tasks[k].id);
+    EXPECT_EQ(low.tasks[k].position.geo.lat_deg, medium.tasks[k].position.geo.lat_deg);
+  }
+  const Vehicle& v = low.vehicles[0];
+  EXPECT_EQ(v.budget_j, medium.vehicles[0].budget_j);
+  EXPECT_GT(v.budget_j, 0.85 * v.launch_energy_j());
+  EXPECT_LT(v.budget_j, 0.95 * v.launch_energy_j());
+}
 
 TEST(ExampleMission, RectangleCornersAreARectangle) {
   const Mission m = read_mission_file(source_path("examples/missions/waverley-rectangle.geojson"));

@@ -79,6 +79,20 @@ TEST(NativeMission, ReserveFractionGivesBudget) {
   EXPECT_FALSE(to_json(m)["vehicles"][0].contains("budget_j"));
 }
 
+TEST(NativeMission, StateOfChargeScalesTheBatteryTheBudgetIsOf) {
+  json j = native_mission();
+  j["vehicles"][0].erase("budget_j");
+  j["vehicles"][0]["reserve_fraction"] = 0.1;
+  j["vehicles"][0]["state_of_charge"] = 0.25;
+  const Mission m = parse(j);
+  EXPECT_DOUBLE_EQ(m.vehicles[0].state_of_charge, 0.25);
+  EXPECT_DOUBLE_EQ(m.vehicles[0].launch_energy_j(), 0.25 * kAsvCapacity);
+  EXPECT_DOUBLE_EQ(m.vehicles[0].budget_j, 0.25 * kAsvCapacity * 0.9);
+  EXPECT_DOUBLE_EQ(parse(to_json(m)).vehicles[0].state_of_charge, 0.25);
+  // A full battery is the default and is not written.
+  EXPECT_FALSE(to_json(parse(native_mission()))["vehicles"][0].contains("state_of_charge"));
+}
+
 TEST(NativeMission, StartAndCruiseSpeed) {
   json j = native_mission();
   j["vehicles"][0]["start"] = {{"east_m", -3.0}, {"north_m", 4.0}};
@@ -166,6 +180,11 @@ const BadCase kBadNativeCases[] = {
      "/vehicles/0/budget_j", "reserve_fraction"},
     {"BudgetOverCapacity", R"([{"op":"replace","path":"/vehicles/0/budget_j","value":400000}])",
      ErrorCode::kInvalidField, "/vehicles/0/budget_j", "battery capacity (302400 J)"},
+    {"StateOfChargeZero", R"([{"op":"add","path":"/vehicles/0/state_of_charge","value":0}])",
+     ErrorCode::kInvalidField, "/vehicles/0/state_of_charge", "(0, 1]"},
+    {"BudgetOverChargedEnergy",
+     R"([{"op":"add","path":"/vehicles/0/state_of_charge","value":0.01}])",
+     ErrorCode::kInvalidField, "/vehicles/0/budget_j", "3024 J at the state of charge"},
     {"ReserveOne", R"([{"op":"replace","path":"/vehicles/0","value":
        {"id":"v","vessel":"waverley-asv","reserve_fraction":1.0}}])",
      ErrorCode::kInvalidField, "/vehicles/0/reserve_fraction", "[0, 1)"},

@@ -21,7 +21,8 @@ struct MissionSimOptions {
   std::string vehicle;  // empty: the mission's first vehicle
   agent::AgentOptions agent;
   // The plant's seed, battery, sensors and weather. Its initial pose is the plan's start, facing
-  // the first task.
+  // the first task; its initial state of charge the lower of battery.initial_state_of_charge
+  // and the mission vehicle's state_of_charge.
   simulation::PlantOptions plant;
   // true: the plant's weather is the mission's environment (the forecast was right); false:
   // plant.weather as given (weather the planner did not know).
@@ -29,6 +30,10 @@ struct MissionSimOptions {
   // The real battery's capacity when it differs from the vessel file's: the file's capacity is
   // the supervisor's usable capacity H_b, which may keep a reserve. Empty: the file's.
   std::optional<double> plant_battery_capacity_j;
+  // The real vessel the plant draws its truth from (with plant.seed), when the plan was made
+  // with another belief than the mission's vessel (campaigns: every policy flies the same world
+  // whatever it planned with). Empty: the mission vehicle's vessel.
+  std::optional<protocol::Vessel> plant_vessel;
   agent::RunOptions run{0.0, 7200.0, nullptr};
   std::string log_dir;  // empty: no logs
   // Called with the link before the run, e.g. to script operator commands or a shore outage.
@@ -43,6 +48,10 @@ struct MissionSimResult {
   double planning_s = 0.0;    // wall
   double simulation_s = 0.0;  // wall, the agent and plant only
   double mission_s = 0.0;     // agent time when the run ended
+  // The real battery at the end (it only discharges, so this is the run's minimum), and its
+  // usable capacity, J.
+  double final_state_of_charge = 1.0;
+  double battery_capacity_j = 0.0;
 };
 
 // Throws waverley::Error for a mission that cannot be planned or an unknown vehicle,

@@ -22,7 +22,7 @@ enum class EventKind {
   kReplanUnanswered,  // status, error, retry_in_s
   kReplanFailed,      // reason (and http_status, error when refused)
   kReplanReceived,    // plan_version, tasks, energy_mean_j, return_home, held_s
-  kReturnHome,        // reason (battery: s_b)
+  kReturnHome,        // reason (battery: s_b; low_voltage: voltage_v, below_s; replan, operator)
   kCommand,           // an operator command: command, seq (ignored: why, when not applied)
   kGotoReached,       // x, y
   kResumed,           // reason

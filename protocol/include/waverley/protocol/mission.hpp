@@ -35,12 +35,19 @@ struct Vehicle {
   Vessel vessel;
   std::string vessel_ref;  // the preset or file name the vessel came from, if any
   // Usable energy in this mission. Exactly one of budget_j / reserve_fraction is given in the
-  // file; after parsing budget_j is always set (capacity * (1 - reserve) when a reserve is given).
+  // file; after parsing budget_j is always set (the launch energy * (1 - reserve) when a reserve
+  // is given), and it is at most the launch energy.
   double budget_j = 0.0;
   std::optional<double> reserve_fraction;
+  // The battery's state of charge at launch, (0, 1]: a battery not fully charged holds this
+  // fraction of the vessel's capacity, which is what the supervisor's H_b then is.
+  double state_of_charge = 1.0;
   Position start;                          // defaults to the mission home
   std::optional<double> cruise_speed_mps;  // overrides vessel.control.cruise_speed_mps
   double battery_capacity_j() const { return vessel.battery.capacity_j; }
+  // The energy in the battery at launch (and its spread): capacity x state of charge.
+  double launch_energy_j() const { return state_of_charge * vessel.battery.capacity_j; }
+  double launch_energy_std_j() const { return state_of_charge * vessel.battery.capacity_std_j; }
   double speed_mps() const { return cruise_speed_mps.value_or(vessel.control.cruise_speed_mps); }
 };
 

@@ -13,7 +13,10 @@
 //       "id": "asv-1",
 //       "vessel": "waverley-asv" | "path/to.json" | {inline vessel, as parse_vessel},
 //       "vessel_ref": "waverley-asv",                 only beside an inline vessel (provenance)
-//       "budget_j": 150000 | "reserve_fraction": 0.3, exactly one of the two
+//       "budget_j": 150000 | "reserve_fraction": 0.3, exactly one of the two, of the
+//                                                   energy in the battery at launch
+//       "state_of_charge": 0.4,                       optional, (0, 1], default 1: the
+//                                                   battery's charge at launch
 //       "start": {"lat", "lon"} | {"east_m", "north_m"},  optional, default home
 //       "cruise_speed_mps": 0.7                       optional, within the vessel's speed range
 //     }],
@@ -97,6 +100,10 @@ struct MissionParseOptions {
 // Accepts the native mission JSON and a GeoJSON FeatureCollection (told apart by the GeoJSON
 // "type" member), as described at the top of this file.
 Mission parse_mission(const nlohmann::json& j, const MissionParseOptions& options);
+
+// An environment block on its own, as a mission's "environment" (a weather file); errors name
+// their field below `path`.
+Environment parse_environment(const nlohmann::json& j, const std::string& path = "");
 
 // The native JSON of a mission, self-contained (vessels inline, with "vessel_ref" naming where
 // they came from; positions as lat/lon) so that parse_mission(to_json(m)) reproduces m.

@@ -17,6 +17,7 @@
 
 #include "waverley/agent/vehicle_io.hpp"
 #include "waverley/energy_model/dynamics.hpp"
+#include "waverley/energy_model/scenario.hpp"
 #include "waverley/protocol/vessel.hpp"
 #include "waverley/simulation/battery.hpp"
 #include "waverley/simulation/sensors.hpp"
@@ -52,6 +53,12 @@ struct PlantOptions {
 // The draw's stream: far above any planner sample index, so the true vessel is independent of
 // the planner's scenarios for the same seed.
 inline constexpr std::uint64_t kTrueModelStream = 0x5157'0000'0000ULL;
+
+// The plant's truth for `options` (its seed, draw_true_model and battery.draw_capacity): the
+// hull, power scale and hotel load, and the battery's usable capacity. What a planner told the
+// truth would plan with (campaigns' hindsight policy).
+energy::SampleModel true_model(const protocol::Vessel& vessel, const PlantOptions& options);
+double true_capacity_j(const protocol::Vessel& vessel, const PlantOptions& options);
 
 class SimulatedPlant final : public agent::VehicleIo {
  public:

@@ -1,0 +1,131 @@
+// `waverley campaign`: outcome campaigns (issue 12). Every run draws a true vessel and weather,
+// every policy flies that same draw, and the outputs say how much each collected and how often
+// it stranded (campaign/).
+#include "commands.hpp"
+#include "progress.hpp"
+#include "waverley/campaign/campaign.hpp"
+#include "waverley/campaign/report.hpp"
+#include "waverley/protocol/error.hpp"
+#include "waverley/protocol/mission_io.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+namespace waverley::cli {
+namespace {
+
+struct CampaignArguments {
+  std::vector<std::string> missions;
+  int runs = 100;
+  std::string weather = "forecast";
+  std::string policies = "fixed-margin,paper,waverley,hindsight";
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double max_duration_s = 7200.0;
+  std::string out;
+};
+
+campaign::WeatherCase weather_case(const std::string& text) {
+  campaign::WeatherCase w;
+  if (text == "forecast") return w;
+  if (text == "drift") {
+    w.kind = campaign::WeatherKind::kDrift;
+    return w;
+  }
+  // Anything else is a weather file: an environment block, or a mission-like document with one.
+  const nlohmann::json doc = protocol::read_json_file(text);
+  w.kind = campaign::WeatherKind::kFile;
+  w.file = text;
+  try {
+    w.environment = doc.contains("environment")
+                        ? protocol::parse_environment(doc.at("environment"), "/environment")
+                        : protocol::parse_environment(doc);
+  } catch (const Error& e) {
+    throw Error(e.code(), "in weather file \"" + text + "\": " + std::string(e.what()),
+                "--weather");
+  }
+  return w;
+}
+
+std::vector<campaign::NamedMission> load_missions(const std::vector<std::string>& paths) {
+  std::vector<campaign::NamedMission> out;
+  for (const std::string& path : paths) {
+    campaign::NamedMission m{std::filesystem::path(path).stem().string(),
+                             protocol::read_mission_file(path)};
+    for (const auto& other : out) {
+      if (other.name == m.name) {
+        throw Error(ErrorCode::kInvalidField, "two missions named \"" + m.name + "\"", "--mission");
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void run_campaign_command(const CampaignArguments& a) {
+  campaign::CampaignOptions o;
+  o.runs = a.runs;
+  o.weather = weather_case(a.weather);
+  o.policies = campaign::parse_policies(a.policies, "--policies");
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.max_duration_s = a.max_duration_s;
+  const std::vector<campaign::NamedMission> missions = load_missions(a.missions);
+  std::vector<campaign::MissionCampaign> result;
+  {
+    ProgressBar bar("campaign runs");
+    result = campaign::run_campaign(
+        missions, o, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  }
+  campaign::write_campaign_outputs(a.out, result, o);
+  // The headline per mission and policy on stdout; everything else is in --out.
+  for (const campaign::MissionCampaign& m : result) {
+    for (const campaign::PolicySummary& s : campaign::summarise(m)) {
+      std::cout << m.name << "  " << campaign::to_string(s.policy) << ": reward " << s.reward.mean
+                << " [" << s.reward.ci95.low << ", " << s.reward.ci95.high << "], stranded "
+                << s.stranded << "/" << s.runs << " [" << s.stranded_wilson95.low << ", "
+                << s.stranded_wilson95.high << "]\n";
+    }
+  }
+  std::cout << "outputs in " << a.out << "\n";
+}
+
+void add_campaign_command(CLI::App& app) {
+  const auto [c, args] = add_command<CampaignArguments>(
+      app, "campaign",
+      "Outcome campaign: fly each mission many times, every policy in the same drawn truth "
+      "(vessel, battery, weather, gusts, sensor noise), and report reward and stranding per "
+      "policy (runs.csv, summary.json, SVG plots in --out)",
+      run_campaign_command);
+  c->add_option("--mission", args->missions, "Mission files (native JSON or GeoJSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("--runs", args->runs, "Runs per mission")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--weather", args->weather,
+                "The real weather: forecast (a draw of the forecast's uncertainty), drift (2 m/s "
+                "more wind from 45 degrees further round, then drawn) or a weather file (an "
+                "environment block as in a mission)")
+      ->capture_default_str();
+  c->add_option("--policies", args->policies,
+                "Comma-separated policies: fixed-margin (today's practice), paper, waverley, "
+                "hindsight (planned knowing the truth)")
+      ->capture_default_str();
+  c->add_option("--seed", args->seed, "Campaign seed: run r's truth is a function of (seed, r)")
+      ->capture_default_str();
+  c->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  c->add_option("--max-duration", args->max_duration_s,
+                "Mission time limit in seconds; a vehicle still out then is stranded")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c->add_option("--out", args->out, "Output directory (created)")->required();
+}
+
+}  // namespace
+
+WAVERLEY_REGISTER_COMMAND("campaign", add_campaign_command);
+
+}  // namespace waverley::cli
