@@ -1,13 +1,16 @@
 // `waverley campaign`: outcome campaigns (issue 12). Every run draws a true vessel and weather,
 // every policy flies that same draw, and the outputs say how much each collected and how often
 // it stranded (campaign/).
+#include "campaign_mpi.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 #include "waverley/campaign/campaign.hpp"
 #include "waverley/campaign/report.hpp"
+#include "waverley/core/threads.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -63,6 +66,8 @@ std::vector<campaign::NamedMission> load_missions(const std::vector<std::string>
 }
 
 void run_campaign_command(const CampaignArguments& a) {
+  const auto start = std::chrono::steady_clock::now();
+  const CampaignProcesses processes;
   campaign::CampaignOptions o;
   o.runs = a.runs;
   o.weather = weather_case(a.weather);
@@ -71,13 +76,27 @@ void run_campaign_command(const CampaignArguments& a) {
   o.threads = a.threads;
   o.max_duration_s = a.max_duration_s;
   const std::vector<campaign::NamedMission> missions = load_missions(a.missions);
-  std::vector<campaign::MissionCampaign> result;
-  {
-    ProgressBar bar("campaign runs");
-    result = campaign::run_campaign(
-        missions, o, [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  std::vector<campaign::MissionCampaign> mine;
+  try {
+    // The bar is rank 0's share: the others' are the same size.
+    ProgressBar bar(processes.size() > 1
+                        ? "campaign runs (rank 0 of " + std::to_string(processes.size()) + ")"
+                        : "campaign runs");
+    mine = campaign::run_campaign(missions, processes.share(o),
+                                  [&](std::size_t done, std::size_t total) {
+                                    if (processes.root()) bar.update(done, total);
+                                  });
+  } catch (...) {
+    processes.abort_all(1);  // the other ranks would wait in the gather for ever
+    throw;
   }
-  campaign::write_campaign_outputs(a.out, result, o);
+  const std::vector<campaign::MissionCampaign> result = processes.gather(std::move(mine));
+  if (!processes.root()) return;
+  campaign::CampaignTimings timings;
+  timings.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timings.processes = processes.size();
+  timings.threads = core::resolve_threads(o.threads);
+  campaign::write_campaign_outputs(a.out, result, o, &timings);
   // The headline per mission and policy on stdout; everything else is in --out.
   for (const campaign::MissionCampaign& m : result) {
     for (const campaign::PolicySummary& s : campaign::summarise(m)) {
@@ -95,7 +114,8 @@ void add_campaign_command(CLI::App& app) {
       app, "campaign",
       "Outcome campaign: fly each mission many times, every policy in the same drawn truth "
       "(vessel, battery, weather, gusts, sensor noise), and report reward and stranding per "
-      "policy (runs.csv, summary.json, SVG plots in --out)",
+      "policy (runs.csv, summary.json, timings.json, SVG plots in --out); under mpirun -np N the "
+      "runs are split over the ranks with the same outputs",
       run_campaign_command);
   c->add_option("--mission", args->missions, "Mission files (native JSON or GeoJSON)")
       ->required()

@@ -7,6 +7,7 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libgeographiclib-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libgtest-dev libgmock-dev
   libvalijson-dev  # the server tests validate every answer against /openapi.json
+  libopenmpi-dev openmpi-bin  # campaigns split over MPI ranks (mpirun -np N waverley campaign)
   openssl  # the TLS test makes a self-signed certificate
   curl jq  # the demo talks to the server
 )

@@ -94,6 +94,22 @@ PolicyPlanSummary plan_summary(const PreparedPolicy& p) {
 
 }  // namespace
 
+void summarise_hindsight_plans(MissionCampaign& campaign) {
+  for (PolicyPlanSummary& plan : campaign.plans) {
+    if (plan.policy != Policy::kHindsight) continue;
+    double reward = 0.0, energy = 0.0;
+    int n = 0;
+    for (const RunRecord& r : campaign.runs) {
+      if (r.policy != Policy::kHindsight) continue;
+      reward += r.reward_planned;
+      energy += r.energy_planned_j;
+      ++n;
+    }
+    plan.reward_planned = n > 0 ? reward / n : 0.0;
+    plan.energy_planned_j = n > 0 ? energy / n : 0.0;
+  }
+}
+
 bool CampaignOptions::IsValid(std::string* error) const {
   if (runs < 1) return invalid(error, "runs must be >= 1");
   if (policies.empty()) return invalid(error, "policies must name at least one policy");
@@ -139,7 +155,7 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
       }
     }
     mc.runs.resize(static_cast<std::size_t>(count) * policies);
-    std::vector<PolicyPlanSummary> hindsight(static_cast<std::size_t>(count));
+    std::vector<double> hindsight_planning_s(static_cast<std::size_t>(count), 0.0);
     energy::parallel_for(static_cast<std::size_t>(count), threads, [&](std::size_t i) {
       const int run = options.first_run + static_cast<int>(i);
       const RunTruth truth =
@@ -148,7 +164,7 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
         std::optional<PreparedPolicy> own;
         if (!shared[p]) {
           own = prepare_policy(options.policies[p], named.mission, &truth, 1);
-          hindsight[i] = plan_summary(*own);
+          hindsight_planning_s[i] = own->planning_s;
         }
         const PreparedPolicy& prepared = shared[p] ? *shared[p] : *own;
         mc.runs[i * policies + p] = fly_run(named, prepared, truth, run, options);
@@ -164,15 +180,12 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
         mc.plans.push_back(plan_summary(*shared[p]));
         continue;
       }
-      PolicyPlanSummary mean;
-      mean.policy = options.policies[p];
-      for (const PolicyPlanSummary& h : hindsight) {
-        mean.reward_planned += h.reward_planned / count;
-        mean.energy_planned_j += h.energy_planned_j / count;
-        mean.planning_s += h.planning_s / count;
-      }
-      mc.plans.push_back(mean);
+      PolicyPlanSummary hindsight;
+      hindsight.policy = options.policies[p];
+      for (double s : hindsight_planning_s) hindsight.planning_s += s / std::max(1, count);
+      mc.plans.push_back(hindsight);
     }
+    summarise_hindsight_plans(mc);
     out.push_back(std::move(mc));
   }
   return out;

@@ -44,34 +44,33 @@ json mean_json(const MeanEstimate& e) {
 }
 
 json policy_json(const PolicySummary& s, const PolicyPlanSummary& plan) {
-  json j = {{"policy", std::string(to_string(s.policy))},
-            {"runs", s.runs},
-            {"reward", mean_json(s.reward)},
-            {"stranded", s.stranded},
-            {"stranded_rate", s.stranded_rate},
-            {"stranded_wilson95", interval_json(s.stranded_wilson95)},
-            {"returned_home_rate", s.returned_home_rate},
-            {"over_budget_rate", s.over_budget_rate},
-            {"reward_fraction_of_hindsight", nullptr},
-            {"reward_minus_fixed_margin", nullptr},
-            {"tasks_done_mean", s.tasks_done_mean},
-            {"tasks_skipped_mean", s.tasks_skipped_mean},
-            {"energy_planned_mean_j", s.energy_planned_mean_j},
-            {"energy_used_mean_j", s.energy_used_mean_j},
-            {"recourse_mean",
-             {{"skips", s.skips_mean},
-              {"replans_requested", s.replans_requested_mean},
-              {"replans_received", s.replans_received_mean},
-              {"replans_failed", s.replans_failed_mean},
-              {"returns_home", s.returns_home_mean},
-              {"low_voltage_returns", s.low_voltage_returns_mean},
-              {"emergencies", s.emergencies_mean}}},
-            {"min_state_of_charge", s.min_state_of_charge},
-            {"min_state_of_charge_mean", s.min_state_of_charge_mean},
-            {"plan",
-             {{"reward_planned", plan.reward_planned},
-              {"energy_planned_j", plan.energy_planned_j},
-              {"planning_s", plan.planning_s}}}};
+  json j = {
+      {"policy", std::string(to_string(s.policy))},
+      {"runs", s.runs},
+      {"reward", mean_json(s.reward)},
+      {"stranded", s.stranded},
+      {"stranded_rate", s.stranded_rate},
+      {"stranded_wilson95", interval_json(s.stranded_wilson95)},
+      {"returned_home_rate", s.returned_home_rate},
+      {"over_budget_rate", s.over_budget_rate},
+      {"reward_fraction_of_hindsight", nullptr},
+      {"reward_minus_fixed_margin", nullptr},
+      {"tasks_done_mean", s.tasks_done_mean},
+      {"tasks_skipped_mean", s.tasks_skipped_mean},
+      {"energy_planned_mean_j", s.energy_planned_mean_j},
+      {"energy_used_mean_j", s.energy_used_mean_j},
+      {"recourse_mean",
+       {{"skips", s.skips_mean},
+        {"replans_requested", s.replans_requested_mean},
+        {"replans_received", s.replans_received_mean},
+        {"replans_failed", s.replans_failed_mean},
+        {"returns_home", s.returns_home_mean},
+        {"low_voltage_returns", s.low_voltage_returns_mean},
+        {"emergencies", s.emergencies_mean}}},
+      {"min_state_of_charge", s.min_state_of_charge},
+      {"min_state_of_charge_mean", s.min_state_of_charge_mean},
+      {"plan",
+       {{"reward_planned", plan.reward_planned}, {"energy_planned_j", plan.energy_planned_j}}}};
   if (s.reward_fraction_of_hindsight) {
     j["reward_fraction_of_hindsight"] = *s.reward_fraction_of_hindsight;
   }
@@ -348,9 +347,33 @@ std::string stranded_vs_reward_svg(const MissionCampaign& campaign) {
   return svg.finish();
 }
 
+json timings_json(const std::vector<MissionCampaign>& missions, const CampaignTimings& timings) {
+  std::size_t flights = 0;
+  double simulated_s = 0.0;
+  json per_mission = json::array();
+  for (const MissionCampaign& m : missions) {
+    json planning = json::object();
+    for (const PolicyPlanSummary& p : m.plans)
+      planning[std::string(to_string(p.policy))] = p.planning_s;
+    per_mission.push_back({{"mission", m.name}, {"planning_s", planning}});
+    for (const RunRecord& r : m.runs) {
+      flights += static_cast<std::size_t>(r.vehicles);
+      simulated_s += r.duration_s * r.vehicles;
+    }
+  }
+  const double core_s = timings.wall_s * timings.processes * timings.threads;
+  return {{"wall_s", timings.wall_s},
+          {"processes", timings.processes},
+          {"threads_per_process", timings.threads},
+          {"flights", flights},
+          {"simulated_s", simulated_s},
+          {"simulated_s_per_core_s", core_s > 0.0 ? json(simulated_s / core_s) : json(nullptr)},
+          {"missions", per_mission}};
+}
+
 void write_campaign_outputs(const std::filesystem::path& dir,
                             const std::vector<MissionCampaign>& missions,
-                            const CampaignOptions& options) {
+                            const CampaignOptions& options, const CampaignTimings* timings) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
@@ -361,6 +384,7 @@ void write_campaign_outputs(const std::filesystem::path& dir,
   write_runs_csv(csv, missions);
   write_file(dir / "runs.csv", csv.str());
   write_file(dir / "summary.json", summary_json(missions, options).dump(2) + "\n");
+  if (timings) write_file(dir / "timings.json", timings_json(missions, *timings).dump(2) + "\n");
   for (const MissionCampaign& m : missions) {
     write_file(dir / (m.name + "-reward.svg"), reward_distribution_svg(m));
     write_file(dir / (m.name + "-stranded.svg"), stranded_vs_reward_svg(m));

@@ -81,7 +81,11 @@ TEST(RangeLimitedLink, ZeroRangeIsUnlimited) {
 using RangeLimitedHttp = LinkFixture;
 
 TEST_F(RangeLimitedHttp, HoldsThenDeliversThroughTheServer) {
-  HttpShoreLink http(options());
+  // The replan at the end is a real flight-mode replan from between tasks: seconds under the
+  // sanitizers on a loaded machine, more than the fixture's 2 s. This test is about range.
+  HttpLinkOptions o = options();
+  o.request_timeout_s = 30.0;
+  HttpShoreLink http(o);
   RangeLimitedLink link(http, {0.0, 0.0}, 55.0);
   link.set_position({80.0, 0.0});
   const auto start = std::chrono::steady_clock::now();
@@ -115,7 +119,7 @@ TEST_F(RangeLimitedHttp, HoldsThenDeliversThroughTheServer) {
   EXPECT_EQ(commands[0]["command"], "return_home");
 
   link.start_replan(replan_request(1, "near"));
-  const auto near = wait_reply([&] { return link.poll_replan(); });
+  const auto near = wait_reply([&] { return link.poll_replan(); }, 60.0);
   ASSERT_TRUE(near);
   EXPECT_EQ(near->status, LinkStatus::kOk) << near->error;
 }

@@ -2,6 +2,7 @@
 // run (common random numbers), the records do not depend on the threads that flew them, the
 // policies are built as documented, and the outputs parse.
 #include "waverley/campaign/campaign.hpp"
+#include "waverley/campaign/records_json.hpp"
 #include "waverley/campaign/report.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/mission_io.hpp"
@@ -77,31 +78,30 @@ TEST_F(Campaign, EveryPolicyFliesTheSameTruthInARun) {
   }
 }
 
-TEST_F(Campaign, RecordsDoNotDependOnTheThreads) {
-  const std::vector<MissionCampaign> one = run_campaign(*missions_, small_campaign(1));
-  const std::vector<RunRecord>& a = one.front().runs;
-  const std::vector<RunRecord>& b = result_->front().runs;
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    SCOPED_TRACE("record " + std::to_string(i));
-    EXPECT_EQ(a[i].reward, b[i].reward);
-    EXPECT_EQ(a[i].energy_used_j, b[i].energy_used_j);
-    EXPECT_EQ(a[i].tasks_done, b[i].tasks_done);
-    EXPECT_EQ(a[i].stranded, b[i].stranded);
-    EXPECT_EQ(a[i].min_state_of_charge, b[i].min_state_of_charge);
-    EXPECT_EQ(a[i].duration_s, b[i].duration_s);
-  }
-  // A share of the runs (one process's) is the same records.
-  CampaignOptions share = small_campaign(1);
-  share.first_run = 1;
-  share.run_count = 1;
-  const std::vector<RunRecord> part = run_campaign(*missions_, share).front().runs;
-  const std::size_t policies = share.policies.size();
-  ASSERT_EQ(part.size(), policies);
-  for (std::size_t p = 0; p < policies; ++p) {
-    EXPECT_EQ(part[p].run, 1);
-    EXPECT_EQ(part[p].energy_used_j, b[policies + p].energy_used_j);
-  }
+std::string runs_csv_text(const std::vector<MissionCampaign>& missions) {
+  std::ostringstream out;
+  write_runs_csv(out, missions);
+  return out.str();
+}
+
+// Shares flown by separate processes (here one thread each, against the fixture's two threads
+// over all runs), merged, give the same outputs byte for byte: how an MPI campaign gathers.
+TEST_F(Campaign, SharesOnOtherThreadsMergeIntoTheSameOutputs) {
+  CampaignOptions first = small_campaign(1), rest = small_campaign(1);
+  first.run_count = 1;
+  rest.first_run = 1;
+  const std::vector<MissionCampaign> a = run_campaign(*missions_, first);
+  const std::vector<MissionCampaign> b = run_campaign(*missions_, rest);
+  ASSERT_EQ(a.front().runs.size(), small_campaign(1).policies.size());
+  EXPECT_EQ(a.front().runs.front().run, 0);
+  EXPECT_EQ(b.front().runs.front().run, 1);
+  // Through JSON, as the ranks send them.
+  const std::vector<MissionCampaign> merged =
+      merge_shares({records_from_json(records_to_json(a)), records_from_json(records_to_json(b))});
+  EXPECT_EQ(runs_csv_text(merged), runs_csv_text(*result_));
+  EXPECT_EQ(summary_json(merged, small_campaign(1)).dump(),
+            summary_json(*result_, small_campaign(2)).dump());
+  EXPECT_GT(runs_csv_text(merged).size(), 1000u);
 }
 
 TEST_F(Campaign, FlightsAreRealAndRecordsConsistent) {

@@ -68,9 +68,9 @@ struct RunRecord {
 
 struct PolicyPlanSummary {
   Policy policy = Policy::kWaverley;
-  double reward_planned = 0.0;    // hindsight: mean over its runs
+  double reward_planned = 0.0;    // hindsight: mean over its runs' plans
   double energy_planned_j = 0.0;  // likewise
-  double planning_s = 0.0;        // wall (hindsight: mean per run)
+  double planning_s = 0.0;        // wall, this process (hindsight: mean per run); not a result
 };
 
 struct MissionCampaign {
@@ -81,6 +81,10 @@ struct MissionCampaign {
 
 // Called after each run with the runs done and the total (all missions).
 using CampaignProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+// Hindsight plans once per run: its plan summary is the mean of its runs' records. Called by
+// run_campaign, and again after records of several processes are merged.
+void summarise_hindsight_plans(MissionCampaign& campaign);
 
 // Throws std::invalid_argument for invalid options, waverley::Error for a mission that cannot
 // be planned.

@@ -52,10 +52,24 @@ nlohmann::json summary_json(const std::vector<MissionCampaign>& missions,
 std::string reward_distribution_svg(const MissionCampaign& campaign);
 std::string stranded_vs_reward_svg(const MissionCampaign& campaign);
 
-// Writes runs.csv, summary.json and, per mission, <name>-reward.svg and <name>-stranded.svg into
-// `dir` (created). Throws waverley::Error naming --out when a file cannot be written.
+// How long the campaign took where it ran: not a result (runs.csv and summary.json are a
+// function of the missions and options alone; timings.json is apart so that they stay so).
+struct CampaignTimings {
+  double wall_s = 0.0;
+  int processes = 1;  // MPI ranks
+  int threads = 1;    // per process
+};
+// Wall time, flights, simulated mission time and its ratio to the CPU time (simulated seconds per
+// core-second), and each policy's planning time.
+nlohmann::json timings_json(const std::vector<MissionCampaign>& missions,
+                            const CampaignTimings& timings);
+
+// Writes runs.csv, summary.json, timings.json (when `timings` is given) and, per mission,
+// <name>-reward.svg and <name>-stranded.svg into `dir` (created). Throws waverley::Error naming
+// --out when a file cannot be written.
 void write_campaign_outputs(const std::filesystem::path& dir,
                             const std::vector<MissionCampaign>& missions,
-                            const CampaignOptions& options);
+                            const CampaignOptions& options,
+                            const CampaignTimings* timings = nullptr);
 
 }  // namespace waverley::campaign

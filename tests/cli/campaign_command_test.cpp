@@ -1,0 +1,85 @@
+// `waverley campaign` as operators run it: its outputs on disk, and under `mpirun -np 2` the
+// same outputs byte for byte as one process with the same seed (issue 12).
+#include "cli_test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace waverley::cli::testing {
+namespace {
+
+std::string campaign_args(const std::filesystem::path& out,
+                          const std::string& policies = "fixed-margin,waverley,hindsight") {
+  return std::string("campaign --mission ") + WAVERLEY_SOURCE_DIR +
+         "/examples/missions/waverley-close.geojson --runs 3 --seed 9 --threads 1 --policies " +
+         policies + " --out " + out.string();
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("waverley_campaign_" + std::to_string(::getpid()) + "_" + name);
+}
+
+TEST(CampaignCommand, WritesItsOutputsAndAHeadline) {
+  const auto dir = scratch("one");
+  const CommandRun r = run(campaign_args(dir));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("waverley-close  waverley: reward"), std::string::npos) << r.out;
+  for (const char* file : {"runs.csv", "summary.json", "timings.json", "waverley-close-reward.svg",
+                           "waverley-close-stranded.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+  const nlohmann::json timings = nlohmann::json::parse(slurp((dir / "timings.json").string()));
+  EXPECT_EQ(timings["processes"], 1);
+  EXPECT_EQ(timings["flights"], 9);
+  EXPECT_GT(timings["simulated_s_per_core_s"].get<double>(), 1.0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CampaignCommand, HelpListsTheOptions) {
+  const CommandRun help = run("campaign --help");
+  EXPECT_EQ(help.status, 0);
+  for (const char* option : {"--mission", "--runs", "--weather", "--policies", "--seed", "--out"}) {
+    EXPECT_NE(help.out.find(option), std::string::npos) << option;
+  }
+}
+
+TEST(CampaignCommand, BadInputNamesTheOption) {
+  const CommandRun policy = run(campaign_args(scratch("bad"), "waverley,fastest"));
+  EXPECT_EQ(policy.status, 2);
+  EXPECT_NE(policy.err.find("--policies"), std::string::npos) << policy.err;
+  EXPECT_NE(policy.err.find("fastest"), std::string::npos) << policy.err;
+  const CommandRun weather = run(campaign_args(scratch("bad")) + " --weather no-such-file.json");
+  EXPECT_NE(weather.status, 0);
+  EXPECT_NE(weather.err.find("no-such-file.json"), std::string::npos) << weather.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch("bad")));
+}
+
+// mpirun from Debian's OpenMPI (scripts/install-deps.sh installs it); two ranks split 3 runs 2 + 1.
+TEST(CampaignCommand, TwoMpiRanksGiveTheOneProcessOutputs) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const auto one = scratch("single"), two = scratch("mpi");
+  ASSERT_EQ(run(campaign_args(one)).status, 0);
+  const std::string mpirun =
+      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np "
+      "2 " +
+      std::string(WAVERLEY_BIN_DIR) + "/waverley " + campaign_args(two);
+  const std::string log = scratch("mpi.log").string();
+  ASSERT_EQ(std::system((mpirun + " >" + log + " 2>&1").c_str()), 0) << slurp(log);
+  const nlohmann::json timings = nlohmann::json::parse(slurp((two / "timings.json").string()));
+  EXPECT_EQ(timings["processes"], 2) << "the binary was built without MPI";
+  for (const char* file :
+       {"runs.csv", "summary.json", "waverley-close-reward.svg", "waverley-close-stranded.svg"}) {
+    EXPECT_EQ(slurp((two / file).string()), slurp((one / file).string())) << file;
+  }
+  EXPECT_GT(slurp((one / "runs.csv").string()).size(), 500u);
+  std::filesystem::remove_all(one);
+  std::filesystem::remove_all(two);
+  std::filesystem::remove(log);
+}
+
+}  // namespace
+}  // namespace waverley::cli::testing
