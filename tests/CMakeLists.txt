@@ -31,6 +31,9 @@ function(waverley_test_suite name dir)
   set(shared "")
   foreach(suite IN LISTS arg_ONE_PROCESS)
     add_test(NAME ${suite}.all COMMAND ${name} --gtest_filter=${suite}.*)
+    # The one-process suites are the longest entries: a high cost makes ctest -j start them first
+    # on a fresh clone (no cost data yet), instead of leaving them for the tail.
+    set_tests_properties(${suite}.all PROPERTIES COST 1000)
     list(APPEND shared "${suite}.*")
   endforeach()
   if(shared)

@@ -44,6 +44,7 @@ class ServerScenario : public ::testing::Test {
     ASSERT_TRUE(created);
     ASSERT_EQ(created->status, 201) << created->body;
     mission_ = body_json(created)["id"];
+    op.set_read_timeout(90, 0);  // longer than the wait: planning under the sanitizers is slow
     auto ready = op.Get("/v1/missions/" + mission_ + "?wait=60");
     ASSERT_TRUE(ready);
     ASSERT_EQ(body_json(ready)["status"], "ready") << ready->body;

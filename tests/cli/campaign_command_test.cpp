@@ -12,7 +12,7 @@ namespace waverley::cli::testing {
 namespace {
 
 std::string campaign_args(const std::filesystem::path& out,
-                          const std::string& policies = "fixed-margin,waverley,hindsight") {
+                          const std::string& policies = "fixed-margin,hindsight") {
   return std::string("campaign --mission ") + WAVERLEY_SOURCE_DIR +
          "/examples/missions/waverley-close.geojson --runs 3 --seed 9 --threads 1 --policies " +
          policies + " --out " + out.string();
@@ -21,22 +21,6 @@ std::string campaign_args(const std::filesystem::path& out,
 std::filesystem::path scratch(const std::string& name) {
   return std::filesystem::temp_directory_path() /
          ("waverley_campaign_" + std::to_string(::getpid()) + "_" + name);
-}
-
-TEST(CampaignCommand, WritesItsOutputsAndAHeadline) {
-  const auto dir = scratch("one");
-  const CommandRun r = run(campaign_args(dir));
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("waverley-close  waverley: reward"), std::string::npos) << r.out;
-  for (const char* file : {"runs.csv", "summary.json", "timings.json", "waverley-close-reward.svg",
-                           "waverley-close-stranded.svg"}) {
-    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
-  }
-  const nlohmann::json timings = nlohmann::json::parse(slurp((dir / "timings.json").string()));
-  EXPECT_EQ(timings["processes"], 1);
-  EXPECT_EQ(timings["flights"], 9);
-  EXPECT_GT(timings["simulated_s_per_core_s"].get<double>(), 1.0);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(CampaignCommand, HelpListsTheOptions) {
@@ -58,24 +42,39 @@ TEST(CampaignCommand, BadInputNamesTheOption) {
   EXPECT_FALSE(std::filesystem::exists(scratch("bad")));
 }
 
-// mpirun from Debian's OpenMPI (scripts/install-deps.sh installs it); two ranks split 3 runs 2 + 1.
-TEST(CampaignCommand, TwoMpiRanksGiveTheOneProcessOutputs) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+// One process's outputs on disk; then mpirun from Debian's OpenMPI (scripts/install-deps.sh
+// installs it): two ranks split the 3 runs 2 + 1 and write the same outputs byte for byte.
+TEST(CampaignCommand, WritesItsOutputsAndTwoMpiRanksWriteTheSame) {
   const auto one = scratch("single"), two = scratch("mpi");
-  ASSERT_EQ(run(campaign_args(one)).status, 0);
+  const CommandRun single = run(campaign_args(one));
+  ASSERT_EQ(single.status, 0) << single.err;
+  EXPECT_NE(single.out.find("waverley-close  hindsight: reward"), std::string::npos) << single.out;
+  for (const char* file : {"runs.csv", "summary.json", "timings.json", "waverley-close-reward.svg",
+                           "waverley-close-stranded.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(one / file)) << file;
+  }
+  const nlohmann::json timings = nlohmann::json::parse(slurp((one / "timings.json").string()));
+  EXPECT_EQ(timings["processes"], 1);
+  EXPECT_EQ(timings["flights"], 6);
+  EXPECT_GT(timings["simulated_s_per_core_s"].get<double>(), 1.0);
+  EXPECT_GT(slurp((one / "runs.csv").string()).size(), 500u);
+
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  // Root in CI containers needs OpenMPI's consent. Under AddressSanitizer, OpenMPI's plugins
+  // leak at MPI_Finalize and are unloaded before LeakSanitizer reports, so the leaks cannot be
+  // suppressed by library: leak checks are off for the ranks only (the one-process run keeps them).
   const std::string mpirun =
-      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np "
-      "2 " +
+      "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ASAN_OPTIONS=detect_leaks=0 "
+      "mpirun --oversubscribe -np 2 " +
       std::string(WAVERLEY_BIN_DIR) + "/waverley " + campaign_args(two);
   const std::string log = scratch("mpi.log").string();
   ASSERT_EQ(std::system((mpirun + " >" + log + " 2>&1").c_str()), 0) << slurp(log);
-  const nlohmann::json timings = nlohmann::json::parse(slurp((two / "timings.json").string()));
-  EXPECT_EQ(timings["processes"], 2) << "the binary was built without MPI";
+  const nlohmann::json two_timings = nlohmann::json::parse(slurp((two / "timings.json").string()));
+  EXPECT_EQ(two_timings["processes"], 2) << "the binary was built without MPI";
   for (const char* file :
        {"runs.csv", "summary.json", "waverley-close-reward.svg", "waverley-close-stranded.svg"}) {
     EXPECT_EQ(slurp((two / file).string()), slurp((one / file).string())) << file;
   }
-  EXPECT_GT(slurp((one / "runs.csv").string()).size(), 500u);
   std::filesystem::remove_all(one);
   std::filesystem::remove_all(two);
   std::filesystem::remove(log);

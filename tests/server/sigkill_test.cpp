@@ -3,8 +3,8 @@
 // database file serves what it answered. CyclesUnderLoad restarts it again and again on the same
 // file (each cycle: start, wait until what the start re-queued is planned, one replan, then
 // 0.2-0.8 s of clients posting missions into a queue of 1 kept full, telemetry and replans, then
-// SIGKILL); WAVERLEY_SIGKILL_CYCLES sets the number of cycles, 10 by default
-// (bench/loadtest/sigkill_cycles.sh runs 100 and prints the counts).
+// SIGKILL); WAVERLEY_SIGKILL_CYCLES sets the number of cycles, 10 by default (4 under
+// AddressSanitizer; bench/loadtest/sigkill_cycles.sh runs 100 and prints the counts).
 #include "test_server.hpp"
 
 #include <gtest/gtest.h>
@@ -204,10 +204,18 @@ void warm_up_replan(int port, const std::string& ready_id, const nlohmann::json&
   acked.replans[request_id] = {body.dump(), r->body};
 }
 
+// A cycle costs about 7 s under AddressSanitizer against 1.5 s in Release; CI runs both builds,
+// so the sanitizer build runs fewer (bench/loadtest/sigkill_cycles.sh runs 100).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kDefaultCycles = 4;
+#else
+constexpr int kDefaultCycles = 10;
+#endif
+
 int cycles_from_env() {
   const char* text = std::getenv("WAVERLEY_SIGKILL_CYCLES");
   const int n = text ? std::atoi(text) : 0;
-  return n > 0 ? n : 10;
+  return n > 0 ? n : kDefaultCycles;
 }
 
 TEST(ServerSigkill, CyclesUnderLoadLoseAndFailNothingAcknowledged) {
