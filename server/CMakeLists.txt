@@ -31,8 +31,9 @@ add_custom_command(
 add_library(waverley_server STATIC ${SERVER_SOURCES} ${OPENAPI_CPP})
 target_include_directories(waverley_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # waverley_optimisation: POST /v1/energy reports the energy-optimal cruise speed as the CLI does.
+# waverley_campaign: POST /v1/campaigns runs the CLI's outcome campaigns as jobs.
 target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisation
-                      waverley_protocol waverley_http PkgConfig::HTTPLIB SQLite::SQLite3
+                      waverley_campaign waverley_protocol waverley_http PkgConfig::HTTPLIB SQLite::SQLite3
                       Threads::Threads
                       PRIVATE waverley_flags)
 

@@ -89,6 +89,24 @@ void add_limit_options(CLI::App& app, Options& o) {
              0.0, 600.0);
 }
 
+// Outcome campaigns (POST /v1/campaigns; server/README.md "Campaigns").
+void add_campaign_options(CLI::App& app, Options& o) {
+  ServerConfig& c = o.config;
+  add_ranged(app, "--campaign-workers", c.campaign_workers,
+             "Campaigns run at once, on a pool of their own (planning jobs never wait for them)", 1,
+             64);
+  add_ranged(app, "--campaign-queue", c.campaign_queue,
+             "Campaigns that may wait; beyond it POST /v1/campaigns gets 503 queue_full", 0,
+             100000);
+  add_ranged(app, "--campaign-threads", c.campaign_threads,
+             "Flight threads of each running campaign (not every core: planning keeps the rest)", 1,
+             256);
+  add_ranged(app, "--max-campaign-runs", c.max_campaign_runs,
+             "Most runs per mission one campaign may ask for (413 beyond)", 1, 100000000);
+  add_ranged(app, "--max-campaign-missions", c.max_campaign_missions,
+             "Most missions in one campaign (413 beyond)", 1, 10000);
+}
+
 // HttpLimits: what one connection, request and client may hold (server/README.md, "Limits").
 void add_http_options(CLI::App& app, Options& o) {
   waverley::server::HttpLimits& h = o.config.http;
@@ -156,6 +174,7 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
                  "below, e.g. port = 8080 (command-line options take precedence)");
   add_listener_options(app, o);
   add_limit_options(app, o);
+  add_campaign_options(app, o);
   add_http_options(app, o);
   add_retention_options(app, o);  // Retention and rate limits
   waverley::add_version_flag(app, "waverley-server");

@@ -126,9 +126,11 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
   const std::size_t total = missions.size() * static_cast<std::size_t>(count);
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
+  const auto cancelled = [&options] { return options.cancel && options.cancel->load(); };
 
   std::vector<MissionCampaign> out;
   for (const NamedMission& named : missions) {
+    if (cancelled()) return {};
     MissionCampaign mc;
     mc.name = named.name;
     // The plans made once, on every thread; hindsight's slot stays empty.
@@ -140,7 +142,13 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
     }
     mc.runs.resize(static_cast<std::size_t>(count) * policies);
     std::vector<PolicyPlanSummary> hindsight(static_cast<std::size_t>(count));
+    std::atomic<bool> skipped{false};
     energy::parallel_for(static_cast<std::size_t>(count), threads, [&](std::size_t i) {
+      // At a run boundary: the runs left are not flown (their records would stay empty).
+      if (cancelled()) {
+        skipped = true;
+        return;
+      }
       const int run = options.first_run + static_cast<int>(i);
       const RunTruth truth =
           draw_truth(named.mission, options.weather, options.seed, static_cast<std::uint64_t>(run));
@@ -159,6 +167,7 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
         progress(finished, total);
       }
     });
+    if (skipped) return {};
     for (std::size_t p = 0; p < policies; ++p) {
       if (shared[p]) {
         mc.plans.push_back(plan_summary(*shared[p]));

@@ -11,6 +11,7 @@
 #include "waverley/server/server.hpp"
 #include "waverley/server/store.hpp"
 
+#include "campaigns.hpp"
 #include "vessel_profiles.hpp"
 
 #include <httplib.h>
@@ -44,6 +45,7 @@ struct ServerContext {
   EventBus events;
   Metrics metrics;
   MissionService missions;
+  CampaignService campaigns;  // after missions: it reads stored missions through the store
   std::atomic<bool> draining{false};
   // When the drain began (steady_clock ticks): requests that started before it are served.
   std::atomic<std::chrono::steady_clock::rep> drain_started{0};
@@ -116,5 +118,6 @@ void add_vessel_routes(ServerContext& ctx);     // routes_vessels.cpp (stored ve
 void add_export_routes(ServerContext& ctx);     // routes_exports.cpp (plan.geojson, .plan)
 void add_command_routes(ServerContext& ctx);    // routes_commands.cpp (operator commands)
 void add_ops_routes(ServerContext& ctx);        // routes_ops.cpp (healthz, metrics, openapi)
+void add_campaign_routes(ServerContext& ctx);   // routes_campaigns.cpp (outcome campaigns)
 
 }  // namespace waverley::server

@@ -26,7 +26,11 @@ ServerContext::ServerContext(ServerConfig c)
       store(config.db),
       vessels(store.database()),
       missions(store, config.job_workers, config.queue_capacity, config.limits, &events,
-               [this](const std::string& name) { return vessels.document(name); }) {}
+               [this](const std::string& name) { return vessels.document(name); }),
+      campaigns(store,
+                {config.campaign_workers, config.campaign_queue, config.campaign_threads,
+                 config.max_campaign_runs, config.max_campaign_missions, config.limits},
+                &events, [this](const std::string& name) { return vessels.document(name); }) {}
 
 void ServerContext::log(const std::string& line) {
   if (config.log) {
@@ -63,6 +67,7 @@ struct Server::Impl {
     add_tool_routes(ctx);
     add_vessel_routes(ctx);
     add_export_routes(ctx);
+    add_campaign_routes(ctx);
     ctx.install_routes();
     http::LoopHooks hooks{
         [this](httplib::Request& req, httplib::Response& res,
@@ -85,6 +90,7 @@ struct Server::Impl {
 
 Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
   impl_->ctx.missions.resume_unfinished();
+  impl_->ctx.campaigns.resume_unfinished();
 }
 
 Server::~Server() { stop(); }
@@ -103,7 +109,9 @@ void Server::drain(std::chrono::milliseconds grace) {
   impl_->ctx.drain_started = std::chrono::steady_clock::now().time_since_epoch().count();
   impl_->ctx.draining = true;
   impl_->ctx.missions.drain();  // queued jobs stay queued for the next start
-  impl_->ctx.events.close();    // ends event streams
+  // A running campaign stops at its next run boundary (queued again for the next start).
+  impl_->ctx.campaigns.drain();
+  impl_->ctx.events.close();  // ends event streams
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (impl_->loop->in_flight() > 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -115,6 +123,7 @@ void Server::stop() {
   impl_->ctx.events.close();
   impl_->loop->stop();
   if (impl_->thread.joinable()) impl_->thread.join();
+  impl_->ctx.campaigns.stop();
   impl_->ctx.missions.stop();
 }
 

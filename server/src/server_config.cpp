@@ -43,6 +43,10 @@ void ServerConfig::validate() const {
   require(limits.max_scenarios >= 0, "--max-scenarios", "must not be negative");
   require(std::isfinite(limits.max_time_limit_s) && limits.max_time_limit_s > 0.0,
           "--max-time-limit", "must be a positive number of seconds");
+  require(campaign_workers >= 1, "--campaign-workers", "must be at least 1");
+  require(campaign_threads >= 1, "--campaign-threads", "must be at least 1");
+  require(max_campaign_runs >= 1, "--max-campaign-runs", "must be at least 1");
+  require(max_campaign_missions >= 1, "--max-campaign-missions", "must be at least 1");
   require(tls_cert.empty() == tls_key.empty(), tls_cert.empty() ? "--tls-cert" : "--tls-key",
           "TLS needs both a certificate and a key");
   require(cors_origin.empty() || is_origin(cors_origin), "--cors-origin",

@@ -9,6 +9,7 @@
 #include "waverley/campaign/truth.hpp"
 #include "waverley/protocol/mission.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -28,6 +29,10 @@ struct CampaignOptions {
   // of -1 means all from first_run (a share of the campaign, e.g. one MPI rank's).
   int first_run = 0;
   int run_count = -1;
+  // Checked before each run (and before each mission's plans): once it is true no further run
+  // starts, and run_campaign returns an empty result when the runs in flight are done, so that
+  // a server stopping does not wait for a long campaign. Not owned; null: never cancelled.
+  const std::atomic<bool>* cancel = nullptr;
 
   bool IsValid(std::string* error) const;
 };
@@ -83,7 +88,8 @@ struct MissionCampaign {
 using CampaignProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 // Throws std::invalid_argument for invalid options, waverley::Error for a mission that cannot
-// be planned.
+// be planned. Empty when options.cancel stopped it before every run was flown (the caller, who
+// set the flag, knows why; a partial campaign is not returned, as its statistics would mislead).
 std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missions,
                                           const CampaignOptions& options,
                                           const CampaignProgress& progress = {});

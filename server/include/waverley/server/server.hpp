@@ -39,6 +39,15 @@ struct ServerConfig {
   // Deadlines and limits of the HTTP layer (request size, connections, event streams).
   HttpLimits http;
   MissionLimits limits;
+  // Outcome campaigns (POST /v1/campaigns; server/README.md "Campaigns"): a job pool of their
+  // own (--campaign-workers, --campaign-queue), each campaign flying on campaign_threads
+  // threads (--campaign-threads), at most max_campaign_runs runs per mission
+  // (--max-campaign-runs) and max_campaign_missions missions (--max-campaign-missions).
+  std::size_t campaign_workers = 1;
+  std::size_t campaign_queue = 16;
+  std::size_t campaign_threads = 2;
+  int max_campaign_runs = 10000;
+  std::size_t max_campaign_missions = 8;
   // Stored vessel profiles (POST /v1/vessels) at most: each is a few kB, kept for good.
   std::size_t max_vessel_profiles = 1000;
   // TLS when both are given (PEM files); plain HTTP otherwise.
