@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "waverley/protocol/error.hpp"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -18,13 +20,13 @@
 namespace waverley::server::testing {
 namespace {
 
-using nlohmann::json;
+using CampaignJson = nlohmann::json;
 
 // The close example with a small Monte Carlo budget, so that the waverley policy's plan takes
 // well under a second (also under a sanitizer).
-json close_campaign_mission() {
+CampaignJson close_campaign_mission() {
   std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-close.geojson");
-  json j = json::parse(in);
+  CampaignJson j = CampaignJson::parse(in);
   j["planner"] = {{"samples", 300},
                   {"scenarios", 100},
                   {"route_scenarios", 16},
@@ -33,7 +35,7 @@ json close_campaign_mission() {
   return j;
 }
 
-json tiny_campaign(json missions) {
+CampaignJson tiny_campaign(CampaignJson missions) {
   return {{"missions", std::move(missions)},
           {"runs", 2},
           {"policies", {"fixed-margin", "waverley"}},
@@ -42,15 +44,15 @@ json tiny_campaign(json missions) {
 
 // Polls the status (each poll waits up to 30 s server-side) until the campaign is done or
 // failed; the last status.
-json campaign_wait_finished(httplib::Client& cli, const std::string& id) {
-  json last;
+CampaignJson campaign_wait_finished(httplib::Client& cli, const std::string& id) {
+  CampaignJson last;
   for (int i = 0; i < 20; ++i) {
     auto r = cli.Get("/v1/campaigns/" + id + "?wait=30");
     if (!r || r->status != 200) {
       ADD_FAILURE() << "status poll failed";
       return last;
     }
-    last = json::parse(r->body);
+    last = CampaignJson::parse(r->body);
     if (last["status"] == "done" || last["status"] == "failed") return last;
   }
   return last;
@@ -66,11 +68,11 @@ std::vector<std::string> csv_lines(const std::string& text) {
 }
 
 // The error answer's field, checking the status on the way.
-std::string campaign_refusal_field(httplib::Client& cli, const json& body, int status) {
+std::string campaign_refusal_field(httplib::Client& cli, const CampaignJson& body, int status) {
   auto r = post(cli, "/v1/campaigns", body);
   if (!r) return "(no answer)";
   EXPECT_EQ(r->status, status) << body.dump().substr(0, 200) << " -> " << r->body;
-  return json::parse(r->body)["error"].value("field", "(none)");
+  return CampaignJson::parse(r->body)["error"].value("field", "(none)");
 }
 
 TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
@@ -86,15 +88,15 @@ TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
                         tiny_campaign({close_campaign_mission(), {{"mission_id", stored}}}));
     ASSERT_TRUE(created);
     ASSERT_EQ(created->status, 202) << created->body;
-    const json c = json::parse(created->body);
+    const CampaignJson c = CampaignJson::parse(created->body);
     id = c["id"];
     EXPECT_EQ(created->get_header_value("Location"), "/v1/campaigns/" + id);
     EXPECT_EQ(c["status"], "queued");
     EXPECT_EQ(c["runs_total"], 4);  // 2 missions x 2 runs
     // Both are the close example: the second gets a unique name.
-    EXPECT_EQ(c["missions"], json({"waverley-close", "waverley-close-2"}));
+    EXPECT_EQ(c["missions"], CampaignJson({"waverley-close", "waverley-close-2"}));
 
-    const json done = campaign_wait_finished(cli, id);
+    const CampaignJson done = campaign_wait_finished(cli, id);
     ASSERT_EQ(done["status"], "done") << done.dump();
     EXPECT_EQ(done["progress"], 1.0);
     EXPECT_EQ(done["runs_done"], 4);
@@ -108,11 +110,11 @@ TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
     ASSERT_TRUE(summary);
     ASSERT_EQ(summary->status, 200);
     summary_before = summary->body;
-    const json s = json::parse(summary->body);
+    const CampaignJson s = CampaignJson::parse(summary->body);
     EXPECT_EQ(s["runs"], 2);
     EXPECT_EQ(s["seed"], 3);
     ASSERT_EQ(s["missions"].size(), 2u);
-    for (const json& m : s["missions"]) {
+    for (const CampaignJson& m : s["missions"]) {
       ASSERT_EQ(m["policies"].size(), 2u);
       EXPECT_EQ(m["policies"][0]["policy"], "fixed-margin");
       EXPECT_EQ(m["policies"][1]["policy"], "waverley");
@@ -149,7 +151,7 @@ TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
   auto list = cli.Get("/v1/campaigns");
   ASSERT_TRUE(list);
   ASSERT_EQ(list->status, 200);
-  const json l = json::parse(list->body);
+  const CampaignJson l = CampaignJson::parse(list->body);
   ASSERT_EQ(l["campaigns"].size(), 1u);
   EXPECT_EQ(l["campaigns"][0]["id"], id);
   EXPECT_EQ(l["campaigns"][0]["status"], "done");
@@ -168,39 +170,42 @@ TEST(CampaignApi, RefusesBadBodiesNamingTheField) {
     c.max_campaign_missions = 2;
   });
   auto cli = server.client();
-  const json mission = close_campaign_mission();
-  const auto with = [&](const std::string& key, json value) {
-    json body = tiny_campaign({mission});
+  const CampaignJson mission = close_campaign_mission();
+  const auto with = [&](const std::string& key, CampaignJson value) {
+    CampaignJson body = tiny_campaign({mission});
     body[key] = std::move(value);
     return body;
   };
   EXPECT_EQ(campaign_refusal_field(cli, with("policies", {"waverley", "optimal"}), 400),
             "/policies/1");
   EXPECT_EQ(campaign_refusal_field(cli, with("policies", {"paper", "paper"}), 400), "/policies/1");
-  EXPECT_EQ(campaign_refusal_field(cli, with("policies", json::array()), 400), "/policies");
+  EXPECT_EQ(campaign_refusal_field(cli, with("policies", CampaignJson::array()), 400), "/policies");
   EXPECT_EQ(campaign_refusal_field(cli, with("runs", 0), 400), "/runs");
   EXPECT_EQ(campaign_refusal_field(cli, with("runs", 1.5), 400), "/runs");
   EXPECT_EQ(campaign_refusal_field(cli, with("runs", 6), 413), "/runs");  // over the cap of 5
   EXPECT_EQ(campaign_refusal_field(cli, with("weather", "stormy"), 400), "/weather");
   EXPECT_EQ(campaign_refusal_field(cli, with("seed", -1), 400), "/seed");
+  // An environment block is parsed as a mission's, under /weather.
+  EXPECT_EQ(campaign_refusal_field(cli, with("weather", {{"wind", {{"speed_mps", -1}}}}), 400),
+            "/weather/wind/speed_mps");
   EXPECT_EQ(campaign_refusal_field(cli, with("rnus", 2), 400), "/rnus");
-  EXPECT_EQ(campaign_refusal_field(cli, with("missions", json::array()), 400), "/missions");
+  EXPECT_EQ(campaign_refusal_field(cli, with("missions", CampaignJson::array()), 400), "/missions");
   EXPECT_EQ(campaign_refusal_field(cli, with("missions", {mission, mission, mission}), 413),
             "/missions");
   EXPECT_EQ(
       campaign_refusal_field(cli, with("missions", {{{"mission_id", "no-such-mission"}}}), 404),
       "/missions/0/mission_id");
-  json broken = mission;
+  CampaignJson broken = mission;
   broken["features"][1]["properties"]["reward"] = -1;
   EXPECT_EQ(campaign_refusal_field(cli, with("missions", {mission, broken}), 400),
             "/missions/1/features/1/properties/reward");
-  json no_runs = tiny_campaign({mission});
+  CampaignJson no_runs = tiny_campaign({mission});
   no_runs.erase("runs");
   EXPECT_EQ(campaign_refusal_field(cli, no_runs, 400), "/runs");
   // Nothing was stored.
   auto list = cli.Get("/v1/campaigns");
   ASSERT_TRUE(list);
-  EXPECT_EQ(json::parse(list->body)["campaigns"].size(), 0u);
+  EXPECT_EQ(CampaignJson::parse(list->body)["campaigns"].size(), 0u);
   auto unknown = cli.Get("/v1/campaigns/nope");
   ASSERT_TRUE(unknown);
   EXPECT_EQ(unknown->status, 404);
@@ -225,7 +230,8 @@ TEST(CampaignApi, VehicleTokensGet403Everywhere) {
   }
   auto list = server.client().Get("/v1/campaigns");
   ASSERT_TRUE(list);
-  EXPECT_EQ(json::parse(list->body)["campaigns"].size(), 0u);  // the vehicle's POST stored nothing
+  EXPECT_EQ(CampaignJson::parse(list->body)["campaigns"].size(),
+            0u);  // the vehicle's POST stored nothing
 }
 
 TEST(CampaignApi, AFullQueueIs503WithRetryAfter) {
@@ -235,7 +241,7 @@ TEST(CampaignApi, AFullQueueIs503WithRetryAfter) {
   auto r = post(cli, "/v1/campaigns", tiny_campaign({close_campaign_mission()}));
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503);
-  EXPECT_EQ(json::parse(r->body)["error"]["code"], "queue_full");
+  EXPECT_EQ(CampaignJson::parse(r->body)["error"]["code"], "queue_full");
   EXPECT_FALSE(r->get_header_value("Retry-After").empty());
 }
 
@@ -243,7 +249,7 @@ TEST(CampaignApi, AFullQueueIs503WithRetryAfter) {
 TEST(CampaignApi, StoppingTheServerEndsALongCampaignAndTheNextStartQueuesItAgain) {
   TempDb db;
   const auto one_thread = [](ServerConfig& c) { c.campaign_threads = 1; };
-  json body = tiny_campaign({close_campaign_mission()});
+  CampaignJson body = tiny_campaign({close_campaign_mission()});
   body["runs"] = 1000;
   body["policies"] = {"fixed-margin"};
   std::string id;
@@ -253,12 +259,12 @@ TEST(CampaignApi, StoppingTheServerEndsALongCampaignAndTheNextStartQueuesItAgain
     auto created = post(cli, "/v1/campaigns", body);
     ASSERT_TRUE(created);
     ASSERT_EQ(created->status, 202) << created->body;
-    id = json::parse(created->body)["id"];
-    json status;
+    id = CampaignJson::parse(created->body)["id"];
+    CampaignJson status;
     for (int i = 0; i < 6000; ++i) {
       auto r = cli.Get("/v1/campaigns/" + id);
       ASSERT_TRUE(r);
-      status = json::parse(r->body);
+      status = CampaignJson::parse(r->body);
       if (status["runs_done"].get<int>() >= 1) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -269,11 +275,31 @@ TEST(CampaignApi, StoppingTheServerEndsALongCampaignAndTheNextStartQueuesItAgain
   auto cli = again.client();
   auto r = cli.Get("/v1/campaigns/" + id);
   ASSERT_TRUE(r);
-  const json status = json::parse(r->body);
+  const CampaignJson status = CampaignJson::parse(r->body);
   // Queued again on start (and maybe started), from its first run: never done.
   EXPECT_TRUE(status["status"] == "queued" || status["status"] == "running") << status.dump();
   EXPECT_LT(status["runs_done"].get<int>(), 1000);
   EXPECT_TRUE(status["finished"].is_null());
+}
+
+// The new options are checked with the others (ServerConfig::validate), named by their flag.
+TEST(CampaignApi, BadCampaignOptionsAreRefusedNamingTheFlag) {
+  const auto refused = [](void (*tweak)(ServerConfig&)) -> std::string {
+    ServerConfig c;
+    tweak(c);
+    try {
+      c.validate();
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  EXPECT_EQ(refused([](ServerConfig& c) { c.campaign_workers = 0; }), "--campaign-workers");
+  EXPECT_EQ(refused([](ServerConfig& c) { c.campaign_threads = 0; }), "--campaign-threads");
+  EXPECT_EQ(refused([](ServerConfig& c) { c.max_campaign_runs = 0; }), "--max-campaign-runs");
+  EXPECT_EQ(refused([](ServerConfig& c) { c.max_campaign_missions = 0; }),
+            "--max-campaign-missions");
+  EXPECT_EQ(refused([](ServerConfig& c) { c.campaign_queue = 0; }), "(accepted)");
 }
 
 }  // namespace
