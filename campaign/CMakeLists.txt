@@ -5,4 +5,4 @@ file(GLOB CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 add_library(waverley_campaign STATIC ${CAMPAIGN_SOURCES})
 target_include_directories(waverley_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(waverley_campaign PUBLIC waverley_mission_sim waverley_planner
-                      PRIVATE waverley_flags)
+                      PRIVATE NLopt::nlopt waverley_flags)
