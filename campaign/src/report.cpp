@@ -48,6 +48,7 @@ json policy_json(const PolicySummary& s, const PolicyPlanSummary& plan) {
       {"policy", std::string(to_string(s.policy))},
       {"runs", s.runs},
       {"reward", mean_json(s.reward)},
+      {"reward_home", mean_json(s.reward_home)},
       {"stranded", s.stranded},
       {"stranded_rate", s.stranded_rate},
       {"stranded_wilson95", interval_json(s.stranded_wilson95)},
@@ -184,6 +185,9 @@ std::vector<PolicySummary> summarise(const MissionCampaign& campaign) {
     s.runs = runs.size();
     const std::vector<double> reward = rewards(runs);
     s.reward = estimate_mean(reward);
+    std::vector<double> home;
+    for (const RunRecord* r : runs) home.push_back(r->returned_home ? r->reward : 0.0);
+    s.reward_home = estimate_mean(home);
     for (const RunRecord* r : runs) {
       if (r->stranded) ++s.stranded;
       s.min_state_of_charge = std::min(s.min_state_of_charge, r->min_state_of_charge);

@@ -22,6 +22,9 @@ struct PolicySummary {
   Policy policy = Policy::kWaverley;
   std::size_t runs = 0;
   MeanEstimate reward;
+  // The reward of the runs that came home, 0 for a stranded run: what the operator has at the end
+  // of the day without a rescue (a stranded vehicle's tasks may be done, but it is not back).
+  MeanEstimate reward_home;
   std::size_t stranded = 0;
   double stranded_rate = 0.0;
   Interval stranded_wilson95;
