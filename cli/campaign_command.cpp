@@ -103,7 +103,7 @@ void run_campaign_command(const CampaignArguments& a) {
       std::cout << m.name << "  " << campaign::to_string(s.policy) << ": reward " << s.reward.mean
                 << " [" << s.reward.ci95.low << ", " << s.reward.ci95.high << "], stranded "
                 << s.stranded << "/" << s.runs << " [" << s.stranded_wilson95.low << ", "
-                << s.stranded_wilson95.high << "]\n";
+                << s.stranded_wilson95.high << "], reward home " << s.reward_home.mean << "\n";
     }
   }
   std::cout << "outputs in " << a.out << "\n";
