@@ -3,6 +3,7 @@
 // it stranded (campaign/).
 #include "campaign_mpi.hpp"
 #include "commands.hpp"
+#include "mission_loading.hpp"
 #include "progress.hpp"
 #include "waverley/campaign/campaign.hpp"
 #include "waverley/campaign/report.hpp"
@@ -11,7 +12,6 @@
 #include "waverley/protocol/mission_io.hpp"
 
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 
 namespace waverley::cli {
@@ -50,21 +50,6 @@ campaign::WeatherCase weather_case(const std::string& text) {
   return w;
 }
 
-std::vector<campaign::NamedMission> load_missions(const std::vector<std::string>& paths) {
-  std::vector<campaign::NamedMission> out;
-  for (const std::string& path : paths) {
-    campaign::NamedMission m{std::filesystem::path(path).stem().string(),
-                             protocol::read_mission_file(path)};
-    for (const auto& other : out) {
-      if (other.name == m.name) {
-        throw Error(ErrorCode::kInvalidField, "two missions named \"" + m.name + "\"", "--mission");
-      }
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
-}
-
 void run_campaign_command(const CampaignArguments& a) {
   const auto start = std::chrono::steady_clock::now();
   const CampaignProcesses processes;
@@ -75,7 +60,7 @@ void run_campaign_command(const CampaignArguments& a) {
   o.seed = a.seed;
   o.threads = a.threads;
   o.max_duration_s = a.max_duration_s;
-  const std::vector<campaign::NamedMission> missions = load_missions(a.missions);
+  const std::vector<campaign::NamedMission> missions = load_named_missions(a.missions);
   std::vector<campaign::MissionCampaign> mine;
   try {
     // The bar is rank 0's share: the others' are the same size.

@@ -39,6 +39,21 @@ void write_document(const std::string& text, const std::string& out_path) {
   if (!(file << text)) throw Error(ErrorCode::kInvalidField, "cannot write the file", "--out");
 }
 
+std::vector<campaign::NamedMission> load_named_missions(const std::vector<std::string>& paths) {
+  std::vector<campaign::NamedMission> out;
+  for (const std::string& path : paths) {
+    campaign::NamedMission m{std::filesystem::path(path).stem().string(),
+                             protocol::read_mission_file(path)};
+    for (const auto& other : out) {
+      if (other.name == m.name) {
+        throw Error(ErrorCode::kInvalidField, "two missions named \"" + m.name + "\"", "--mission");
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 protocol::Vessel load_vessel(const std::string& ref) {
   return protocol::parse_vessel(protocol::default_vessel_resolver(".")(ref));
 }

@@ -3,12 +3,14 @@
 // command-line overrides of the mission's planner options.
 #pragma once
 
+#include "waverley/campaign/campaign.hpp"
 #include "waverley/protocol/mission.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace waverley::cli {
 
@@ -28,6 +30,10 @@ struct MissionArguments {
 // Writes a finished JSON document to `out_path`, or to stdout when it is empty; throws
 // Error(kInvalidField, "--out") when the file cannot be written.
 void write_document(const std::string& text, const std::string& out_path);
+
+// Mission files for the campaign commands, each named by its file's stem (the reports' key);
+// two files with one stem are refused, naming --mission.
+std::vector<campaign::NamedMission> load_named_missions(const std::vector<std::string>& paths);
 
 // A vessel from a preset name ("waverley-asv") or a JSON file.
 protocol::Vessel load_vessel(const std::string& ref);

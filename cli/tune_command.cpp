@@ -3,6 +3,7 @@
 // stranded rate, on fixed seeds, then the defaults and the tuned point flown again on fresh
 // seeds; writes a planner block a mission can include (campaign/README.md, "Threshold tuning").
 #include "commands.hpp"
+#include "mission_loading.hpp"
 #include "waverley/campaign/campaign.hpp"
 #include "waverley/campaign/tune.hpp"
 #include "waverley/protocol/error.hpp"
@@ -10,7 +11,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -28,21 +28,6 @@ struct TuneArguments {
   int threads = 0;
   std::string out;
 };
-
-std::vector<campaign::NamedMission> load_tune_missions(const std::vector<std::string>& paths) {
-  std::vector<campaign::NamedMission> out;
-  for (const std::string& path : paths) {
-    campaign::NamedMission m{std::filesystem::path(path).stem().string(),
-                             protocol::read_mission_file(path)};
-    for (const auto& other : out) {
-      if (other.name == m.name) {
-        throw Error(ErrorCode::kInvalidField, "two missions named \"" + m.name + "\"", "--mission");
-      }
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
-}
 
 nlohmann::json parameters_json(const campaign::TuneParameters& p,
                                const std::vector<campaign::TuneParameter>& tuned) {
@@ -78,7 +63,7 @@ void run_tune_command(const TuneArguments& a) {
   const auto start_time = std::chrono::steady_clock::now();
   const std::vector<campaign::TuneParameter> tuned =
       campaign::parse_tune_parameters(a.params, "--params");
-  const std::vector<campaign::NamedMission> missions = load_tune_missions(a.missions);
+  const std::vector<campaign::NamedMission> missions = load_named_missions(a.missions);
   campaign::TuneOptions options;
   options.max_stranded_rate = a.max_stranded;
   options.max_evaluations = a.max_evaluations;

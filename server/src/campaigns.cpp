@@ -8,6 +8,7 @@
 #include "waverley/server/error_json.hpp"
 #include "waverley/server/json_text.hpp"
 
+#include "random_id.hpp"
 #include "sqlite.hpp"
 
 #include <cctype>
@@ -22,16 +23,6 @@ namespace {
 using nlohmann::json;
 using protocol::JsonReader;
 using protocol::ObjectReader;
-
-std::string new_campaign_id() {
-  // 128 random bits, as mission ids: knowing one id says nothing about others.
-  static std::mutex mutex;
-  static std::random_device device;
-  std::lock_guard lock(mutex);
-  std::ostringstream out;
-  for (int i = 0; i < 4; ++i) out << std::hex << std::setw(8) << std::setfill('0') << device();
-  return out.str();
-}
 
 bool campaign_finished(const std::string& status) { return status == "done" || status == "failed"; }
 
@@ -202,7 +193,7 @@ nlohmann::json CampaignService::create(const std::string& body) {
                         {"seed", seed},
                         {"max_duration_s", max_duration_s}};
   CampaignRecord record;
-  record.id = new_campaign_id();
+  record.id = random_id();
   record.info = json_text(json{{"missions", names}, {"policies", policies}, {"runs", runs}});
   record.status = "queued";
   record.runs_total = static_cast<std::int64_t>(count) * runs;

@@ -120,4 +120,9 @@ void add_command_routes(ServerContext& ctx);    // routes_commands.cpp (operator
 void add_ops_routes(ServerContext& ctx);        // routes_ops.cpp (healthz, metrics, openapi)
 void add_campaign_routes(ServerContext& ctx);   // routes_campaigns.cpp (outcome campaigns)
 
+// The ?wait=S of a long poll (GET /v1/missions/{id}, /v1/campaigns/{id}): 0 when absent,
+// at most 60 s so that a client cannot pin a worker; kInvalidField naming ?wait unless a
+// number >= 0.
+std::chrono::milliseconds long_poll_wait(const httplib::Request& req);
+
 }  // namespace waverley::server

@@ -7,6 +7,7 @@
 #include "waverley/server/error_json.hpp"
 
 #include "array_counts.hpp"
+#include "random_id.hpp"
 #include "waverley/server/json_text.hpp"
 
 #include <algorithm>
@@ -16,16 +17,6 @@
 
 namespace waverley::server {
 namespace {
-
-std::string new_mission_id() {
-  // 128 random bits: ids are not guessable, so knowing one id says nothing about others.
-  static std::mutex mutex;
-  static std::random_device device;
-  std::lock_guard lock(mutex);
-  std::ostringstream out;
-  for (int i = 0; i < 4; ++i) out << std::hex << std::setw(8) << std::setfill('0') << device();
-  return out.str();
-}
 
 std::int64_t unix_now() {
   return std::chrono::duration_cast<std::chrono::seconds>(
@@ -177,7 +168,7 @@ std::string MissionService::create(const std::string& body) {
                std::find(presets.begin(), presets.end(), v.vessel_ref) == presets.end();
       });
   if (names_profile) stored = inline_stored_vessels(parse_body_json(body), stored_vessels_).dump();
-  MissionRecord m{new_mission_id(), stored, "queued", "", unix_now()};
+  MissionRecord m{random_id(), stored, "queued", "", unix_now()};
   store_.insert_mission(m);
   if (!enqueue(m.id, stored)) {
     // Marked failed rather than deleted: the id never reached the client, but a row that

@@ -10,24 +10,6 @@
 namespace waverley::server {
 namespace {
 
-// Bounds ?wait as the mission status does, so that a client cannot pin an HTTP thread.
-constexpr double kCampaignMaxWaitSeconds = 60.0;
-
-std::chrono::milliseconds campaign_wait(const httplib::Request& req) {
-  if (!req.has_param("wait")) return {};
-  const std::string text = req.get_param_value("wait");
-  double wait_s = 0.0;
-  try {
-    std::size_t used = 0;
-    wait_s = std::stod(text, &used);
-    if (used != text.size() || !std::isfinite(wait_s) || wait_s < 0) throw std::exception();
-  } catch (const std::exception&) {
-    throw Error(ErrorCode::kInvalidField, "wait: expected a number of seconds >= 0", "?wait");
-  }
-  return std::chrono::milliseconds(
-      static_cast<long>(std::min(wait_s, kCampaignMaxWaitSeconds) * 1000.0));
-}
-
 void send_output(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
                  const std::string& name, const char* type) {
   const std::string id = req.matches[1];
@@ -54,7 +36,7 @@ void add_campaign_routes(ServerContext& ctx) {
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               if (!ctx.require_operator(req, res)) return;
               const std::string id = req.matches[1];
-              const auto status = ctx.campaigns.status(id, campaign_wait(req));
+              const auto status = ctx.campaigns.status(id, long_poll_wait(req));
               if (!status) throw Error(ErrorCode::kNotFound, "no campaign " + id);
               send_json(res, 200, *status);
             });

@@ -7,26 +7,6 @@
 #include <cmath>
 
 namespace waverley::server {
-namespace {
-
-// Bounds ?wait so that a client cannot pin an HTTP thread indefinitely.
-constexpr double kMaxWaitSeconds = 60.0;
-
-double wait_seconds(const httplib::Request& req) {
-  if (!req.has_param("wait")) return 0.0;
-  const std::string text = req.get_param_value("wait");
-  double wait_s = 0.0;
-  try {
-    std::size_t used = 0;
-    wait_s = std::stod(text, &used);
-    if (used != text.size() || !std::isfinite(wait_s) || wait_s < 0) throw std::exception();
-  } catch (const std::exception&) {
-    throw Error(ErrorCode::kInvalidField, "wait: expected a number of seconds >= 0", "?wait");
-  }
-  return std::min(wait_s, kMaxWaitSeconds);
-}
-
-}  // namespace
 
 void add_mission_routes(ServerContext& ctx) {
   ctx.route("/v1/missions", "POST", [&ctx](const httplib::Request& req, httplib::Response& res) {
@@ -36,25 +16,25 @@ void add_mission_routes(ServerContext& ctx) {
     send_json(res, 201, {{"id", id}, {"status", "queued"}});
   });
 
-  ctx.route(
-      "/v1/missions/{id}", "GET", [&ctx](const httplib::Request& req, httplib::Response& res) {
-        if (!ctx.require_operator(req, res)) return;
-        const std::string id = req.matches[1];
-        const auto wait = std::chrono::milliseconds(static_cast<long>(wait_seconds(req) * 1000.0));
-        const auto status = ctx.missions.status(id, wait);
-        if (!status) throw Error(ErrorCode::kNotFound, "no mission " + id);
-        nlohmann::json body = {{"id", id},
-                               {"status", status->record.status},
-                               {"progress", status->progress},
-                               {"created", status->record.created},
-                               {"error", nullptr},
-                               {"plan_version", nullptr}};
-        if (!status->record.error.empty()) {
-          body["error"] = nlohmann::json::parse(status->record.error)["error"];
-        }
-        if (status->plan_version) body["plan_version"] = *status->plan_version;
-        send_json(res, 200, body);
-      });
+  ctx.route("/v1/missions/{id}", "GET",
+            [&ctx](const httplib::Request& req, httplib::Response& res) {
+              if (!ctx.require_operator(req, res)) return;
+              const std::string id = req.matches[1];
+              const auto wait = long_poll_wait(req);
+              const auto status = ctx.missions.status(id, wait);
+              if (!status) throw Error(ErrorCode::kNotFound, "no mission " + id);
+              nlohmann::json body = {{"id", id},
+                                     {"status", status->record.status},
+                                     {"progress", status->progress},
+                                     {"created", status->record.created},
+                                     {"error", nullptr},
+                                     {"plan_version", nullptr}};
+              if (!status->record.error.empty()) {
+                body["error"] = nlohmann::json::parse(status->record.error)["error"];
+              }
+              if (status->plan_version) body["plan_version"] = *status->plan_version;
+              send_json(res, 200, body);
+            });
 
   ctx.route("/v1/missions/{id}/plan", "GET",
             [&ctx](const httplib::Request& req, httplib::Response& res) {

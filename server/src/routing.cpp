@@ -6,7 +6,9 @@
 #include "waverley/server/error_json.hpp"
 #include "waverley/server/json_text.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -139,6 +141,21 @@ void ServerContext::reject(const std::string& method, ErrorCode code, const std:
   metrics.record_request(method.empty() ? "-" : method, kRejected, res.status, 0.0);
   log((method.empty() ? "-" : method) + " - " + std::to_string(res.status) + ' ' +
       std::string(error_code_name(code)) + ": " + message + '\n');
+}
+
+std::chrono::milliseconds long_poll_wait(const httplib::Request& req) {
+  constexpr double kMaxWaitSeconds = 60.0;
+  if (!req.has_param("wait")) return {};
+  const std::string text = req.get_param_value("wait");
+  double wait_s = 0.0;
+  try {
+    std::size_t used = 0;
+    wait_s = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(wait_s) || wait_s < 0) throw std::exception();
+  } catch (const std::exception&) {
+    throw Error(ErrorCode::kInvalidField, "wait: expected a number of seconds >= 0", "?wait");
+  }
+  return std::chrono::milliseconds(static_cast<long>(std::min(wait_s, kMaxWaitSeconds) * 1000.0));
 }
 
 }  // namespace waverley::server

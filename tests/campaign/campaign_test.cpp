@@ -29,7 +29,7 @@ protocol::Mission close_mission() {
 
 CampaignOptions small_campaign(int threads) {
   CampaignOptions o;
-  o.runs = 3;
+  o.runs = 2;  // hindsight plans per run: the suite's cost, above all under the sanitizers
   o.seed = 42;
   o.threads = threads;
   return o;
@@ -54,9 +54,9 @@ std::vector<MissionCampaign>* Campaign::result_ = nullptr;
 TEST_F(Campaign, EveryPolicyFliesTheSameTruthInARun) {
   const MissionCampaign& c = result_->front();
   const std::size_t policies = small_campaign(2).policies.size();
-  ASSERT_EQ(c.runs.size(), 3 * policies);
+  ASSERT_EQ(c.runs.size(), 2 * policies);
   std::set<std::uint64_t> seeds;
-  for (std::size_t run = 0; run < 3; ++run) {
+  for (std::size_t run = 0; run < 2; ++run) {
     const RunRecord& first = c.runs[run * policies];
     seeds.insert(first.plant_seed);
     for (std::size_t p = 0; p < policies; ++p) {
@@ -69,7 +69,7 @@ TEST_F(Campaign, EveryPolicyFliesTheSameTruthInARun) {
       EXPECT_EQ(r.true_current_mps, first.true_current_mps);
     }
   }
-  EXPECT_EQ(seeds.size(), 3u);  // and each run its own
+  EXPECT_EQ(seeds.size(), 2u);  // and each run its own
   // The truth's weather is a draw about the forecast (3 m/s from 270 degrees).
   for (const RunRecord& r : c.runs) {
     EXPECT_GT(r.true_wind_mps, 1.0);
@@ -218,7 +218,7 @@ TEST_F(Campaign, OutputsParse) {
   ASSERT_EQ(policies.size(), 4u);
   for (const nlohmann::json& p : policies) {
     SCOPED_TRACE(p["policy"].get<std::string>());
-    EXPECT_EQ(p["runs"], 3);
+    EXPECT_EQ(p["runs"], 2);
     const double mean = p["reward"]["mean"];
     EXPECT_LE(p["reward"]["ci95"][0].get<double>(), mean);
     EXPECT_GE(p["reward"]["ci95"][1].get<double>(), mean);
@@ -240,7 +240,7 @@ TEST_F(Campaign, OutputsParse) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
     EXPECT_EQ(line.rfind("close,", 0), 0u) << line;
   }
-  EXPECT_EQ(rows, 12);
+  EXPECT_EQ(rows, 8);
   for (const char* name : {"close-reward.svg", "close-stranded.svg"}) {
     std::ifstream svg(dir / name);
     std::stringstream text;

@@ -12,7 +12,7 @@ namespace waverley::cli::testing {
 namespace {
 
 std::string campaign_args(const std::filesystem::path& out,
-                          const std::string& policies = "fixed-margin,hindsight") {
+                          const std::string& policies = "fixed-margin") {
   return std::string("campaign --mission ") + WAVERLEY_SOURCE_DIR +
          "/examples/missions/waverley-close.geojson --runs 3 --seed 9 --threads 1 --policies " +
          policies + " --out " + out.string();
@@ -43,21 +43,23 @@ TEST(CampaignCommand, BadInputNamesTheOption) {
 }
 
 // One process's outputs on disk; then mpirun from Debian's OpenMPI (scripts/install-deps.sh
-// installs it): two ranks split the 3 runs 2 + 1 and write the same outputs byte for byte.
+// installs it): two ranks split the 3 runs 2 + 1 and write the same outputs byte for byte. The
+// cheapest policy keeps it short (hindsight's merge is checked in tests/campaign).
 TEST(CampaignCommand, WritesItsOutputsAndTwoMpiRanksWriteTheSame) {
   const auto one = scratch("single"), two = scratch("mpi");
   const CommandRun single = run(campaign_args(one));
   ASSERT_EQ(single.status, 0) << single.err;
-  EXPECT_NE(single.out.find("waverley-close  hindsight: reward"), std::string::npos) << single.out;
+  EXPECT_NE(single.out.find("waverley-close  fixed-margin: reward"), std::string::npos)
+      << single.out;
   for (const char* file : {"runs.csv", "summary.json", "timings.json", "waverley-close-reward.svg",
                            "waverley-close-stranded.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(one / file)) << file;
   }
   const nlohmann::json timings = nlohmann::json::parse(slurp((one / "timings.json").string()));
   EXPECT_EQ(timings["processes"], 1);
-  EXPECT_EQ(timings["flights"], 6);
+  EXPECT_EQ(timings["flights"], 3);
   EXPECT_GT(timings["simulated_s_per_core_s"].get<double>(), 1.0);
-  EXPECT_GT(slurp((one / "runs.csv").string()).size(), 500u);
+  EXPECT_GT(slurp((one / "runs.csv").string()).size(), 300u);
 
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
   // Root in CI containers needs OpenMPI's consent. Under AddressSanitizer, OpenMPI's plugins

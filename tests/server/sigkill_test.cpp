@@ -3,7 +3,7 @@
 // database file serves what it answered. CyclesUnderLoad restarts it again and again on the same
 // file (each cycle: start, wait until what the start re-queued is planned, one replan, then
 // 0.2-0.8 s of clients posting missions into a queue of 1 kept full, telemetry and replans, then
-// SIGKILL); WAVERLEY_SIGKILL_CYCLES sets the number of cycles, 10 by default (4 under
+// SIGKILL); WAVERLEY_SIGKILL_CYCLES sets the number of cycles, 10 by default (3 under
 // AddressSanitizer; bench/loadtest/sigkill_cycles.sh runs 100 and prints the counts).
 #include "test_server.hpp"
 
@@ -207,7 +207,7 @@ void warm_up_replan(int port, const std::string& ready_id, const nlohmann::json&
 // A cycle costs about 7 s under AddressSanitizer against 1.5 s in Release; CI runs both builds,
 // so the sanitizer build runs fewer (bench/loadtest/sigkill_cycles.sh runs 100).
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kDefaultCycles = 4;
+constexpr int kDefaultCycles = 3;
 #else
 constexpr int kDefaultCycles = 10;
 #endif
