@@ -25,42 +25,23 @@ struct CampaignArguments {
   std::uint64_t seed = 1;
   int threads = 0;
   double max_duration_s = 7200.0;
+  double battery_margin = -1.0;
   std::string out;
 };
-
-campaign::WeatherCase weather_case(const std::string& text) {
-  campaign::WeatherCase w;
-  if (text == "forecast") return w;
-  if (text == "drift") {
-    w.kind = campaign::WeatherKind::kDrift;
-    return w;
-  }
-  // Anything else is a weather file: an environment block, or a mission-like document with one.
-  const nlohmann::json doc = protocol::read_json_file(text);
-  w.kind = campaign::WeatherKind::kFile;
-  w.file = text;
-  try {
-    w.environment = doc.contains("environment")
-                        ? protocol::parse_environment(doc.at("environment"), "/environment")
-                        : protocol::parse_environment(doc);
-  } catch (const Error& e) {
-    throw Error(e.code(), "in weather file \"" + text + "\": " + std::string(e.what()),
-                "--weather");
-  }
-  return w;
-}
 
 void run_campaign_command(const CampaignArguments& a) {
   const auto start = std::chrono::steady_clock::now();
   const CampaignProcesses processes;
   campaign::CampaignOptions o;
   o.runs = a.runs;
-  o.weather = weather_case(a.weather);
+  o.weather = campaign_weather(a.weather);
   o.policies = campaign::parse_policies(a.policies, "--policies");
   o.seed = a.seed;
   o.threads = a.threads;
   o.max_duration_s = a.max_duration_s;
+  o.battery_margin = a.battery_margin;
   const std::vector<campaign::NamedMission> missions = load_named_missions(a.missions);
+  check_battery_margin(missions, o);
   std::vector<campaign::MissionCampaign> mine;
   try {
     // The bar is rank 0's share: the others' are the same size.
@@ -108,11 +89,7 @@ void add_campaign_command(CLI::App& app) {
   c->add_option("--runs", args->runs, "Runs per mission")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  c->add_option("--weather", args->weather,
-                "The real weather: forecast (a draw of the forecast's uncertainty), drift (2 m/s "
-                "more wind from 45 degrees further round, then drawn) or a weather file (an "
-                "environment block as in a mission)")
-      ->capture_default_str();
+  add_weather_option(*c, args->weather);
   c->add_option("--policies", args->policies,
                 "Comma-separated policies: fixed-margin (today's practice), paper, waverley, "
                 "hindsight (planned knowing the truth)")
@@ -126,6 +103,7 @@ void add_campaign_command(CLI::App& app) {
                 "Mission time limit in seconds; a vehicle still out then is stranded")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  add_battery_margin_option(*c, args->battery_margin);
   c->add_option("--out", args->out, "Output directory (created)")->required();
 }
 

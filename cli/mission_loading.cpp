@@ -79,4 +79,55 @@ protocol::Mission MissionArguments::load() const {
   return mission;
 }
 
+campaign::WeatherCase campaign_weather(const std::string& text) {
+  campaign::WeatherCase w;
+  if (text == "forecast") return w;
+  if (text == "drift") {
+    w.kind = campaign::WeatherKind::kDrift;
+    return w;
+  }
+  // Anything else is a weather file: an environment block, or a mission-like document with one.
+  const nlohmann::json doc = protocol::read_json_file(text);
+  w.kind = campaign::WeatherKind::kFile;
+  w.file = text;
+  try {
+    w.environment = doc.contains("environment")
+                        ? protocol::parse_environment(doc.at("environment"), "/environment")
+                        : protocol::parse_environment(doc);
+  } catch (const Error& e) {
+    throw Error(e.code(), "in weather file \"" + text + "\": " + std::string(e.what()),
+                "--weather");
+  }
+  return w;
+}
+
+void add_weather_option(CLI::App& command, std::string& weather) {
+  command
+      .add_option("--weather", weather,
+                  "The real weather: forecast (a draw of the forecast's uncertainty), drift (2 "
+                  "m/s more wind from 45 degrees further round, then drawn) or a weather file (an "
+                  "environment block as in a mission)")
+      ->capture_default_str();
+}
+
+void add_battery_margin_option(CLI::App& command, double& margin) {
+  command
+      .add_option("--battery-margin", margin,
+                  "Launch every vehicle with (1 + M) x its budget in the battery (its "
+                  "state_of_charge set so): a campaign near the battery whatever charge the "
+                  "missions give; negative: the missions' own charge")
+      ->capture_default_str();
+}
+
+void check_battery_margin(const std::vector<campaign::NamedMission>& missions,
+                          const campaign::CampaignOptions& options) {
+  for (const campaign::NamedMission& m : missions) {
+    try {
+      campaign::launched_mission(m.mission, options);
+    } catch (const Error& e) {
+      throw Error(e.code(), m.name + ": " + e.message(), "--battery-margin");
+    }
+  }
+}
+
 }  // namespace waverley::cli

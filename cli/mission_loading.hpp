@@ -35,6 +35,17 @@ void write_document(const std::string& text, const std::string& out_path);
 // two files with one stem are refused, naming --mission.
 std::vector<campaign::NamedMission> load_named_missions(const std::vector<std::string>& paths);
 
+// The campaign commands' --weather: "forecast", "drift" or a weather file (an environment block,
+// or a document with one); a bad file throws Error naming --weather.
+campaign::WeatherCase campaign_weather(const std::string& text);
+void add_weather_option(CLI::App& command, std::string& weather);
+// The campaign commands' --battery-margin (CampaignOptions::battery_margin; < 0: the missions'
+// own charge), and its check against every mission's batteries before anything is flown (Error
+// naming --battery-margin).
+void add_battery_margin_option(CLI::App& command, double& margin);
+void check_battery_margin(const std::vector<campaign::NamedMission>& missions,
+                          const campaign::CampaignOptions& options);
+
 // A vessel from a preset name ("waverley-asv") or a JSON file.
 protocol::Vessel load_vessel(const std::string& ref);
 

@@ -26,6 +26,8 @@ struct TuneArguments {
   int validation_runs = 0;
   int max_evaluations = 30;
   int threads = 0;
+  std::string weather = "forecast";
+  double battery_margin = -1.0;
   std::string out;
 };
 
@@ -77,6 +79,9 @@ void run_tune_command(const TuneArguments& a) {
   tuning.runs = a.runs;
   tuning.seed = a.seed;
   tuning.threads = a.threads;
+  tuning.weather = campaign_weather(a.weather);
+  tuning.battery_margin = a.battery_margin;
+  check_battery_margin(missions, tuning);
   // Fresh runs: a different campaign seed draws different truths (truth.hpp hashes it).
   campaign::CampaignOptions validation = tuning;
   validation.seed = a.seed + 1;
@@ -229,6 +234,8 @@ void add_tune_command(CLI::App& app) {
   c->add_option("--threads", args->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  add_weather_option(*c, args->weather);
+  add_battery_margin_option(*c, args->battery_margin);
   c->add_option("--out", args->out, "Output JSON file: {\"planner\": {...}, \"tuning\": {...}}")
       ->required();
 }

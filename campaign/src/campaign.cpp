@@ -3,6 +3,7 @@
 #include "waverley/core/threads.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/mission_sim/simulate.hpp"
+#include "waverley/protocol/error.hpp"
 #include "waverley/protocol/invalid.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 namespace waverley::campaign {
@@ -124,11 +126,30 @@ bool CampaignOptions::IsValid(std::string* error) const {
   if (!(std::isfinite(max_duration_s) && max_duration_s > 0.0)) {
     return invalid(error, "max_duration_s must be > 0");
   }
+  if (!std::isfinite(battery_margin)) return invalid(error, "battery_margin must be finite");
   if (first_run < 0 || first_run > runs) return invalid(error, "first_run must be in [0, runs]");
   if (run_count < -1 || (run_count >= 0 && first_run + run_count > runs)) {
     return invalid(error, "run_count must be -1 or within runs - first_run");
   }
   return weather.IsValid(error);
+}
+
+protocol::Mission launched_mission(const protocol::Mission& mission,
+                                   const CampaignOptions& options) {
+  protocol::Mission m = mission;
+  if (options.battery_margin < 0.0) return m;
+  for (protocol::Vehicle& v : m.vehicles) {
+    const double charge = (1.0 + options.battery_margin) * v.budget_j;
+    const double full = v.vessel.battery.capacity_j;
+    if (charge > full) {
+      std::ostringstream msg;
+      msg << "vehicle \"" << v.id << "\": a battery margin of " << options.battery_margin
+          << " needs " << charge << " J in the battery, more than its full " << full << " J";
+      throw Error(ErrorCode::kInvalidField, msg.str(), "/battery_margin");
+    }
+    v.state_of_charge = charge / full;
+  }
+  return m;
 }
 
 std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missions,
@@ -145,17 +166,27 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
   const auto cancelled = [&options] { return options.cancel && options.cancel->load(); };
 
   std::vector<MissionCampaign> out;
-  for (const NamedMission& named : missions) {
+  for (const NamedMission& given : missions) {
     if (cancelled()) return {};
+    const NamedMission named{given.name, launched_mission(given.mission, options)};
     MissionCampaign mc;
     mc.name = named.name;
     // The plans made once, on every thread; hindsight's slot stays empty.
     std::vector<std::optional<PreparedPolicy>> shared(policies);
+    std::optional<PreparedPolicy> waverley;  // hindsight's basis
     for (std::size_t p = 0; p < policies; ++p) {
       if (options.policies[p] != Policy::kHindsight) {
         shared[p] = prepare_policy(options.policies[p], named.mission, nullptr, threads);
+        if (options.policies[p] == Policy::kWaverley) waverley = shared[p];
       }
     }
+    const bool plans_hindsight = std::find(options.policies.begin(), options.policies.end(),
+                                           Policy::kHindsight) != options.policies.end();
+    if (plans_hindsight && !waverley) {
+      waverley = prepare_policy(Policy::kWaverley, named.mission, nullptr, threads);
+    }
+    const planner::PlanBasis basis =
+        plans_hindsight ? hindsight_basis(*waverley) : planner::PlanBasis{};
     mc.runs.resize(static_cast<std::size_t>(count) * policies);
     std::vector<double> hindsight_planning_s(static_cast<std::size_t>(count), 0.0);
     std::atomic<bool> skipped{false};
@@ -171,7 +202,7 @@ std::vector<MissionCampaign> run_campaign(const std::vector<NamedMission>& missi
       for (std::size_t p = 0; p < policies; ++p) {
         std::optional<PreparedPolicy> own;
         if (!shared[p]) {
-          own = prepare_policy(options.policies[p], named.mission, &truth, 1);
+          own = prepare_policy(options.policies[p], named.mission, &truth, 1, basis);
           hindsight_planning_s[i] = own->planning_s;
         }
         const PreparedPolicy& prepared = shared[p] ? *shared[p] : *own;

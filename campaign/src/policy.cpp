@@ -17,12 +17,21 @@ constexpr double kPaperDeltaB = 0.5, kPaperDeltaP = 0.85, kPaperDeltaT = -1.0;
 // Planning with nothing uncertain needs no more draws than this (they differ only in gusts and
 // navigation noise in flight mode, and not at all in paper mode).
 constexpr int kKnownWorldSamples = 16;
+// Route flights (flight mode) of a plan made once per mission, and of one made every run.
 constexpr int kKnownWorldRouteFlights = 8;
+constexpr int kHindsightRouteFlights = 2;
+// Hindsight's planning effort, every run: tasks tried in the budget its flights leave (the
+// mission default is 3), and the solver's stagnation stop from waverley's routes (its automatic
+// one is 10,000 iterations for a mission of this size). On 12 runs of the medium mission these
+// planned the reward of 4 flights, 3 tries and the automatic stop, in a third of the time
+// (docs/performance.md, "Outcome campaigns").
+constexpr int kHindsightFillAttempts = 2;
+constexpr std::int64_t kHindsightStagnation = 3000;
 
-void known_world_sampling(protocol::PlannerOptions& planner) {
+void known_world_sampling(protocol::PlannerOptions& planner, int route_flights) {
   planner.samples = kKnownWorldSamples;
   planner.scenarios = kKnownWorldSamples;
-  planner.route_scenarios = kKnownWorldRouteFlights;
+  planner.route_scenarios = route_flights;
 }
 
 }  // namespace
@@ -61,7 +70,7 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
       m.planner.mode = protocol::TrajectoryMode::kPaper;
       m.planner.risk.mode = protocol::RiskMode::kExpected;
       m.planner.delta_b = m.planner.delta_p = m.planner.delta_t = -1.0;
-      known_world_sampling(m.planner);
+      known_world_sampling(m.planner, kKnownWorldRouteFlights);
       m.environment = energy::known_environment(protocol::Environment{});  // calm water
       for (protocol::Vehicle& v : m.vehicles) {
         v.vessel = energy::known_vessel(v.vessel, energy::nominal_sample_model(v.vessel, {}));
@@ -76,7 +85,8 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
         throw Error(ErrorCode::kInternal, "the hindsight policy plans with a run's truth");
       }
       m.environment = truth->weather;
-      known_world_sampling(m.planner);
+      known_world_sampling(m.planner, kHindsightRouteFlights);
+      m.planner.fill_attempts = std::min(m.planner.fill_attempts, kHindsightFillAttempts);
       for (std::size_t k = 0; k < m.vehicles.size(); ++k) {
         protocol::Vehicle& v = m.vehicles[k];
         simulation::PlantOptions plant;
@@ -109,17 +119,33 @@ agent::AgentOptions policy_agent(Policy policy, const protocol::Vehicle& vehicle
 }
 
 PreparedPolicy prepare_policy(Policy policy, const protocol::Mission& mission,
-                              const RunTruth* truth, int planner_threads) {
+                              const RunTruth* truth, int planner_threads,
+                              const planner::PlanBasis& basis) {
   const auto start = std::chrono::steady_clock::now();
   protocol::Mission m = policy_mission(policy, mission, truth);
   m.planner.threads = planner_threads;
   PreparedPolicy out;
   out.policy = policy;
-  out.planned = planner::plan_mission_with_state(m);
+  out.planned = planner::plan_mission_with_state(m, {}, basis);
   m.planner.threads = 1;
   out.mission = std::make_shared<const protocol::Mission>(std::move(m));
   out.planning_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+planner::PlanBasis hindsight_basis(const PreparedPolicy& waverley) {
+  planner::PlanBasis basis;
+  basis.stagnation_iterations = kHindsightStagnation;
+  const protocol::Mission& mission = *waverley.mission;
+  for (std::size_t k = 0; k < mission.vehicles.size(); ++k) {
+    basis.calibrations.push_back(planner::flight_calibration(*waverley.planned.state, k));
+    std::vector<std::string> route;
+    for (const planner::VehiclePlan& v : waverley.planned.plan.vehicles) {
+      if (v.vehicle == mission.vehicles[k].id) route = v.tasks;
+    }
+    basis.initial_routes.push_back(std::move(route));
+  }
+  return basis;
 }
 
 }  // namespace waverley::campaign

@@ -266,6 +266,8 @@ json summary_json(const std::vector<MissionCampaign>& missions, const CampaignOp
               {"weather", weather},
               {"policies", policies},
               {"max_duration_s", options.max_duration_s},
+              {"battery_margin",
+               options.battery_margin >= 0.0 ? json(options.battery_margin) : json(nullptr)},
               {"missions", json::array()}};
   for (const MissionCampaign& m : missions) {
     const std::vector<PolicySummary> summaries = summarise(m);

@@ -58,9 +58,15 @@ Vector3 HullModel::damping_force(const Vector3& nu) const {
           -(nv * v + nr * r + nrr * std::abs(r) * r)};
 }
 
-Vector3 current_in_body(double current_east, double current_north, double psi) {
-  const double c = std::cos(psi), s = std::sin(psi);
+namespace {
+// The earth-frame current in the body frame at heading (cos psi, sin psi).
+Vector3 rotate_current(double current_east, double current_north, double c, double s) {
   return {c * current_east + s * current_north, -s * current_east + c * current_north, 0.0};
+}
+}  // namespace
+
+Vector3 current_in_body(double current_east, double current_north, double psi) {
+  return rotate_current(current_east, current_north, std::cos(psi), std::sin(psi));
 }
 
 namespace {
@@ -82,27 +88,58 @@ Vector3 required_force_body_current(const HullModel& hull, const Vector3& nu, co
   return hull.inertia_force(nu_r_dot) + hull.coriolis_force(nu_r) + hull.damping_force(nu_r);
 }
 
+namespace {
+
+struct Heading {
+  double c, s;  // cos psi, sin psi
+};
+
+// The heading psi from psi0's: within an RK4 step psi moves by r dt / 2 or r dt (below 0.01 rad
+// at the plant's step for any yaw rate a hull reaches), where the angle-addition formula with
+// Taylor series of the increment is exact to double precision and several times cheaper than a
+// sincos call (the physics' largest cost).
+Heading heading_at(const Heading& h0, double psi0, double psi) {
+  constexpr double kSeriesMaxRad = 0.05;  // next terms below 1e-17 relative
+  const double d = psi - psi0;
+  if (std::abs(d) > kSeriesMaxRad) return {std::cos(psi), std::sin(psi)};
+  const double d2 = d * d;
+  const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+  const double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+  return {h0.c * cd - h0.s * sd, h0.s * cd + h0.c * sd};
+}
+
+StateDerivative derivative_at(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,
+                              const VesselState& state, const Heading& h, const Vector3& tau,
+                              const Vector3& tau_wind, double current_east, double current_north) {
+  const Vector3 nu_c = rotate_current(current_east, current_north, h.c, h.s);
+  const Vector3 nu_r = state.nu - nu_c;
+  const Vector3 nu_r_dot =
+      mass_inverse * (tau + tau_wind - hull.coriolis_force(nu_r) - hull.damping_force(nu_r));
+  StateDerivative d;
+  d.eta_dot = {h.c * state.nu[0] - h.s * state.nu[1], h.s * state.nu[0] + h.c * state.nu[1],
+               state.nu[2]};
+  d.nu_dot = nu_r_dot + current_rate(nu_c, state.nu[2]);
+  return d;
+}
+
+}  // namespace
+
 StateDerivative state_derivative(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,
                                  const VesselState& state, const Vector3& tau,
                                  const Vector3& tau_wind, double current_east,
                                  double current_north) {
-  const double psi = state.eta[2];
-  const Vector3 nu_c = current_in_body(current_east, current_north, psi);
-  const Vector3 nu_r = state.nu - nu_c;
-  const Vector3 nu_r_dot =
-      mass_inverse * (tau + tau_wind - hull.coriolis_force(nu_r) - hull.damping_force(nu_r));
-  const double c = std::cos(psi), s = std::sin(psi);
-  StateDerivative d;
-  d.eta_dot = {c * state.nu[0] - s * state.nu[1], s * state.nu[0] + c * state.nu[1], state.nu[2]};
-  d.nu_dot = nu_r_dot + current_rate(nu_c, state.nu[2]);
-  return d;
+  const Heading h{std::cos(state.eta[2]), std::sin(state.eta[2])};
+  return derivative_at(hull, mass_inverse, state, h, tau, tau_wind, current_east, current_north);
 }
 
 VesselState rk4_step(const HullModel& hull, const Eigen::Matrix3d& mass_inverse,
                      const VesselState& s0, const Vector3& tau, const Vector3& tau_wind,
                      double current_east, double current_north, double dt) {
+  const double psi0 = s0.eta[2];
+  const Heading h0{std::cos(psi0), std::sin(psi0)};
   auto f = [&](const VesselState& s) {
-    return state_derivative(hull, mass_inverse, s, tau, tau_wind, current_east, current_north);
+    return derivative_at(hull, mass_inverse, s, heading_at(h0, psi0, s.eta[2]), tau, tau_wind,
+                         current_east, current_north);
   };
   auto advance = [](const VesselState& s, const StateDerivative& d, double h) {
     return VesselState{s.eta + h * d.eta_dot, s.nu + h * d.nu_dot};

@@ -34,7 +34,8 @@ double arrival_turn_j(std::vector<double> arrivals, double q) {
 // enough for the turn and the speed ramp to be over.
 constexpr double kApproachM = 25.0;
 constexpr double kLegM = 25.0;
-constexpr int kHeadings = 4;  // absolute headings the tables average over (wind and current)
+constexpr int kHeadings = 4;         // absolute headings the tables average over (wind and current)
+constexpr double kSameNodeM = 0.01;  // a reused calibration's node is at the same place
 
 Eigen::Vector2d at(protocol::LocalPoint p) { return {p.east_m, p.north_m}; }
 Eigen::Vector2d unit(double psi) { return {std::cos(psi), std::sin(psi)}; }
@@ -157,56 +158,93 @@ double TurnCosts::from_rest_mean_j() const {
   return sum / (kAngles - 1);
 }
 
-energy::ScenarioMatrix build_flight_matrix(
-    const std::vector<energy::MatrixNode>& nodes, const std::vector<bool>& at_rest,
-    const protocol::Vessel& vessel, const protocol::Environment& environment,
-    const energy::TrajectoryOptions& paper, const energy::ScenarioMatrixOptions& matrix,
-    const TurnCosts& turns, const FlightMatrixOptions& options,
-    const energy::ProgressCallback& progress) {
+std::size_t FlightCalibration::node_index(const energy::MatrixNode& node) const {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const energy::MatrixNode& c = nodes[i];
+    if (c.id == node.id && c.hold_s == node.hold_s &&
+        (at(c.position) - at(node.position)).norm() <= kSameNodeM) {
+      return i;
+    }
+  }
+  throw std::invalid_argument("flight calibration: no node \"" + node.id + "\" there");
+}
+
+FlightCalibration calibrate_flights(const std::vector<energy::MatrixNode>& nodes,
+                                    const std::vector<bool>& at_rest,
+                                    const protocol::Vessel& vessel,
+                                    const protocol::Environment& environment,
+                                    const energy::TrajectoryOptions& paper,
+                                    const FlightMatrixOptions& options) {
   if (at_rest.size() != nodes.size()) {
-    throw std::invalid_argument("build_flight_matrix: one at_rest flag per node");
+    throw std::invalid_argument("calibrate_flights: one at_rest flag per node");
   }
   if (paper.mode != protocol::TrajectoryMode::kPaper) {
-    throw std::invalid_argument("build_flight_matrix: the base matrix is paper mode");
+    throw std::invalid_argument("calibrate_flights: the base legs are paper mode");
   }
   const protocol::Vessel flown = at_speed(vessel, paper.speed_mps);
   const int threads = core::resolve_threads(options.threads);
   const FlightOptions flight = with_navigation(options.flight, flown);
-  energy::ScenarioMatrix m =
-      energy::build_scenario_matrix(nodes, vessel, environment, paper, matrix, progress);
-  const int n = m.size();
+  FlightCalibration out;
+  out.nodes = nodes;
+  out.navigation = flight.navigation_error;
+  out.turns = TurnCosts(flown, environment, flight, threads);
+  const std::size_t n = nodes.size();
+  out.leg_factors.assign(n * n, 1.0);
   const simulation::WorldSpec world = nominal_world(flown, environment);
   const energy::LegEnergyModel paper_model(vessel);
   const energy::SampleModel nominal = energy::nominal_sample_model(vessel, environment);
-
-  std::vector<double> factor(static_cast<std::size_t>(n) * n, 1.0);
-  energy::parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t i) {
+  energy::parallel_for(n, threads, [&](std::size_t i) {
     const Eigen::Vector2d from = at(nodes[i].position);
-    for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) {
+    for (std::size_t j = 0; j < n; ++j) {
       const Eigen::Vector2d to = at(nodes[j].position);
       if (i == j || (to - from).norm() == 0.0) continue;
       const double psi = std::atan2(to.y() - from.y(), to.x() - from.x());
       const energy::VesselState start =
           at_rest[i] ? at_rest_facing(from, to) : cruising(from, psi, paper.speed_mps);
-      const double flown_j = leg_energy(flown, world, start, {to, nodes[j].hold_s}, flight,
-                                        static_cast<std::uint64_t>(i * n + j));
+      const double flown_j =
+          leg_energy(flown, world, start, {to, nodes[j].hold_s}, flight, i * n + j);
       // The turn at i, over arrivals from every other node (none where the vehicle is launched
       // facing its first task: home and starts are left from rest, facing j).
       double turn_j = 0.0;
       if (!at_rest[i] || nodes[i].hold_s > 0.0) {
         std::vector<double> arrivals;
-        for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+        for (std::size_t k = 0; k < n; ++k) {
           if (k == i || k == j) continue;
           const double theta = turn_angle(at(nodes[k].position), from, to);
-          arrivals.push_back(at_rest[i] ? turns.from_rest_j(theta) : turns.at_speed_j(theta));
+          arrivals.push_back(at_rest[i] ? out.turns.from_rest_j(theta)
+                                        : out.turns.at_speed_j(theta));
         }
         turn_j = arrival_turn_j(arrivals, options.arrival_turn_quantile);
       }
       const double paper_j =
           paper_model.energy_j(nominal, energy::leg_with_hold(nodes[i], nodes[j], paper));
-      if (paper_j > 0.0) factor[i * n + j] = std::max(0.0, flown_j + turn_j) / paper_j;
+      if (paper_j > 0.0) out.leg_factors[i * n + j] = std::max(0.0, flown_j + turn_j) / paper_j;
     }
   });
+  return out;
+}
+
+energy::ScenarioMatrix build_flight_matrix(const std::vector<energy::MatrixNode>& nodes,
+                                           const protocol::Vessel& vessel,
+                                           const protocol::Environment& environment,
+                                           const energy::TrajectoryOptions& paper,
+                                           const energy::ScenarioMatrixOptions& matrix,
+                                           const FlightCalibration& calibration,
+                                           const energy::ProgressCallback& progress) {
+  if (paper.mode != protocol::TrajectoryMode::kPaper) {
+    throw std::invalid_argument("build_flight_matrix: the base matrix is paper mode");
+  }
+  std::vector<std::size_t> index(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) index[i] = calibration.node_index(nodes[i]);
+  energy::ScenarioMatrix m =
+      energy::build_scenario_matrix(nodes, vessel, environment, paper, matrix, progress);
+  const std::size_t n = nodes.size(), calibrated = calibration.nodes.size();
+  std::vector<double> factor(n * n, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      factor[i * n + j] = calibration.leg_factors[index[i] * calibrated + index[j]];
+    }
+  }
   m.scale_legs(factor);
   return m;
 }
@@ -214,10 +252,12 @@ energy::ScenarioMatrix build_flight_matrix(
 void scale_row_to_flights(energy::LegRow& row, protocol::LocalPoint from,
                           const std::vector<energy::MatrixNode>& nodes,
                           const protocol::Vessel& vessel, const protocol::Environment& environment,
-                          const energy::TrajectoryOptions& paper, const TurnCosts& turns,
-                          const FlightOptions& flight_options) {
+                          const energy::TrajectoryOptions& paper,
+                          const FlightCalibration& calibration) {
   const protocol::Vessel flown = at_speed(vessel, paper.speed_mps);
-  const FlightOptions flight = with_navigation(flight_options, flown);
+  FlightOptions flight;
+  flight.navigation_error = calibration.navigation;
+  flight = with_navigation(flight, flown);
   const simulation::WorldSpec world = nominal_world(flown, environment);
   const energy::LegEnergyModel paper_model(vessel);
   const energy::SampleModel nominal = energy::nominal_sample_model(vessel, environment);
@@ -230,7 +270,7 @@ void scale_row_to_flights(energy::LegRow& row, protocol::LocalPoint from,
     const double paper_j =
         paper_model.energy_j(nominal, energy::leg_with_hold(origin, nodes[j], paper));
     if (!(paper_j > 0.0)) continue;
-    const double f = std::max(0.0, flown_j + turns.from_rest_mean_j()) / paper_j;
+    const double f = std::max(0.0, flown_j + calibration.turns.from_rest_mean_j()) / paper_j;
     row.mean_j[j] *= f;
     row.std_j[j] *= f;
     float* s = row.scenarios_j.data() + j * static_cast<std::size_t>(row.scenarios);

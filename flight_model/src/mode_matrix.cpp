@@ -10,7 +10,8 @@ namespace waverley::flight {
 ModeMatrix build_mode_matrix(const std::vector<energy::MatrixNode>& nodes,
                              const std::vector<bool>& at_rest, const protocol::Vehicle& vehicle,
                              const protocol::Mission& mission,
-                             const energy::ProgressCallback& progress) {
+                             const energy::ProgressCallback& progress,
+                             std::shared_ptr<const FlightCalibration> calibration) {
   ModeMatrix out;
   out.trajectory =
       energy::TrajectoryOptions::from(vehicle.vessel, vehicle.speed_mps(), mission.planner);
@@ -20,12 +21,15 @@ ModeMatrix build_mode_matrix(const std::vector<energy::MatrixNode>& nodes,
                                                out.trajectory, matrix, progress);
     return out;
   }
-  FlightMatrixOptions flight;
-  flight.threads = mission.planner.threads;
-  out.turns.emplace(at_speed(vehicle.vessel, vehicle.speed_mps()), mission.environment,
-                    flight.flight, mission.planner.threads);
-  out.matrix = build_flight_matrix(nodes, at_rest, vehicle.vessel, mission.environment,
-                                   out.trajectory, matrix, *out.turns, flight, progress);
+  if (!calibration) {
+    FlightMatrixOptions flight;
+    flight.threads = mission.planner.threads;
+    calibration = std::make_shared<const FlightCalibration>(calibrate_flights(
+        nodes, at_rest, vehicle.vessel, mission.environment, out.trajectory, flight));
+  }
+  out.matrix = build_flight_matrix(nodes, vehicle.vessel, mission.environment, out.trajectory,
+                                   matrix, *calibration, progress);
+  out.calibration = std::move(calibration);
   return out;
 }
 

@@ -21,6 +21,9 @@ constexpr std::uint64_t kNavigationStreams = 0x4e41'0000'0000ULL;
 bool RouteEvaluationOptions::IsValid(std::string* why) const {
   if (scenarios < 1 || scenarios > 100000) return invalid(why, "scenarios must be in [1, 100000]");
   if (threads < 0) return invalid(why, "threads must be >= 0 (0: all hardware threads)");
+  if (!(state_of_charge > 0.0 && state_of_charge <= 1.0)) {
+    return invalid(why, "state_of_charge must be in (0, 1]");
+  }
   std::string flight_why;
   if (!flight.IsValid(&flight_why)) return invalid(why, "flight: " + flight_why);
   return true;
@@ -45,8 +48,9 @@ RouteEvaluation evaluate_route(const protocol::Vessel& vessel,
     FlightOptions f = flight;
     f.navigation_seed = options.seed;
     f.navigation_stream = kNavigationStreams + s;
-    const FlightResult r =
-        fly_route(vessel, scenario_world(vessel, environment, options.seed, s), start, stops, f);
+    simulation::WorldSpec world = scenario_world(vessel, environment, options.seed, s);
+    world.battery.initial_state_of_charge = options.state_of_charge;
+    const FlightResult r = fly_route(vessel, world, start, stops, f);
     for (std::size_t k = 0; k < r.legs.size(); ++k) {
       if (r.legs[k].finished) out.leg_j[k][s] = r.legs[k].energy_j;
     }

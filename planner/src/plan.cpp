@@ -65,7 +65,8 @@ std::vector<int> ordered_route(const solver::Problem& p, int start, int task_end
 std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
                                               const std::vector<std::size_t>& vehicles,
                                               const std::vector<std::size_t>& tasks,
-                                              const PlanProgress& progress) {
+                                              const PlanProgress& progress,
+                                              const PlanBasis& basis = {}) {
   auto state = std::make_shared<GroupState>();
   GroupState& g = *state;
   g.vehicles = vehicles;
@@ -98,10 +99,13 @@ std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
   for (int i = 1; i < g.first_start; ++i) {
     at_rest[static_cast<std::size_t>(i)] = nodes[static_cast<std::size_t>(i)].hold_s > 0.0;
   }
-  flight::ModeMatrix built = flight::build_mode_matrix(nodes, at_rest, lead, mission, progress);
+  const std::size_t lead_index = vehicles.front();
+  flight::ModeMatrix built = flight::build_mode_matrix(
+      nodes, at_rest, lead, mission, progress,
+      lead_index < basis.calibrations.size() ? basis.calibrations[lead_index] : nullptr);
   g.matrix = std::move(built.matrix);
   g.trajectory = built.trajectory;
-  g.turns = std::move(built.turns);
+  g.calibration = std::move(built.calibration);
   const energy::ScenarioMatrix& m = g.matrix;
 
   const int n = m.size();
@@ -139,10 +143,26 @@ std::shared_ptr<GroupState> build_group_state(const protocol::Mission& mission,
   return state;
 }
 
+// The basis's routes of the group's vehicles as the solver's warm start: each route's tasks
+// that are in the group, as nodes.
+std::vector<std::vector<int>> initial_routes(const GroupState& g, const PlanBasis& basis) {
+  std::vector<std::vector<int>> out;
+  for (const std::size_t v : g.vehicles) {
+    out.emplace_back();
+    if (v >= basis.initial_routes.size()) continue;
+    for (const std::string& task : basis.initial_routes[v]) {
+      const int node = g.node_of_task(task);
+      if (node >= 0) out.back().push_back(node);
+    }
+  }
+  const bool any = std::any_of(out.begin(), out.end(), [](const auto& r) { return !r.empty(); });
+  return any ? out : std::vector<std::vector<int>>{};
+}
+
 // The solver's routes for the group (or the mission's order for an ordered survey); sets the
 // status and the solve time.
 std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, const GroupState& g,
-                                           GroupResult& out) {
+                                           const PlanBasis& basis, GroupResult& out) {
   const solver::Problem& problem = g.problem;
   const auto solve_start = std::chrono::steady_clock::now();
   std::vector<std::vector<int>> routes;
@@ -157,6 +177,8 @@ std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, con
     options.seed = mission.planner.seed;
     options.threads = mission.planner.threads;
     options.risk = detail::risk_options(mission.planner.risk);
+    options.initial_routes = initial_routes(g, basis);
+    options.stagnation_iterations = basis.stagnation_iterations;
     solver::SolveResult result;
     try {
       result = solver::Solve(problem, options);
@@ -170,15 +192,23 @@ std::vector<std::vector<int>> solve_routes(const protocol::Mission& mission, con
   return routes;
 }
 
+double route_reward(const solver::Problem& problem, const std::vector<int>& route) {
+  double reward = 0.0;
+  for (const int node : route) reward += problem.rewards[static_cast<std::size_t>(node)];
+  return reward;
+}
+
 // Flight mode: every route flown in every scenario and repaired where the flights break the
-// budget or the risk bound; then the budget the flights leave unused is offered to the tasks on
-// no route (not to an ordered survey, whose order is the operator's).
+// budget or the risk bound. A basis route that promises more reward than the solver's is flown
+// and repaired too, and kept when it still carries more (the matrix can misprice what the flights
+// show fits). Then the budget the flights leave unused is offered to the tasks on no route (not
+// to an ordered survey, whose order is the operator's).
 struct FlownRoutes {
   std::vector<std::optional<flight::RouteEvaluation>> flights;
   std::vector<int> dropped;
 };
 FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
-                       std::vector<std::vector<int>>& routes) {
+                       const PlanBasis& basis, std::vector<std::vector<int>>& routes) {
   FlownRoutes out{std::vector<std::optional<flight::RouteEvaluation>>(g.vehicles.size()),
                   std::vector<int>(g.vehicles.size(), 0)};
   if (g.mode != protocol::TrajectoryMode::kFlight) return out;
@@ -187,7 +217,8 @@ FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
   // Vehicle k's route as flown: from its start, at the mission's start.
   const auto group_route = [&](std::size_t k) {
     return detail::GroupRoute{routes[k],
-                              g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true};
+                              g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true,
+                              mission.vehicles[g.vehicles[k]].state_of_charge};
   };
   for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
     if (routes[k].size() < 2) continue;
@@ -198,6 +229,35 @@ FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
     routes[k] = route.nodes;
   }
   if (mission.ordered) return out;
+  const std::vector<std::vector<int>> candidates = initial_routes(g, basis);
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (candidates[k].empty() ||
+        route_reward(problem, candidates[k]) <= route_reward(problem, routes[k])) {
+      continue;
+    }
+    const bool taken = std::any_of(candidates[k].begin(), candidates[k].end(), [&](int node) {
+      for (std::size_t other = 0; other < routes.size(); ++other) {
+        if (other != k && std::count(routes[other].begin(), routes[other].end(), node) > 0) {
+          return true;
+        }
+      }
+      return false;
+    });
+    if (taken) continue;
+    detail::GroupRoute route = group_route(k);
+    route.nodes = {g.start_node[k]};
+    route.nodes.insert(route.nodes.end(), candidates[k].begin(), candidates[k].end());
+    route.nodes.push_back(0);
+    int dropped = 0;
+    flight::RouteEvaluation flown =
+        detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
+                               problem.vehicles[k].budget, matrix_cost, &dropped);
+    if (route_reward(problem, route.nodes) > route_reward(problem, routes[k])) {
+      routes[k] = route.nodes;
+      out.flights[k] = std::move(flown);
+      out.dropped[k] = dropped;
+    }
+  }
   std::vector<int> unrouted;
   for (int node = 1; node < g.first_start; ++node) {
     const bool routed = std::any_of(routes.begin(), routes.end(), [&](const auto& r) {
@@ -215,16 +275,17 @@ FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
   return out;
 }
 
-GroupResult solve_group(const protocol::Mission& mission, const GroupState& g) {
+GroupResult solve_group(const protocol::Mission& mission, const GroupState& g,
+                        const PlanBasis& basis) {
   const energy::ScenarioMatrix& m = g.matrix;
   GroupResult out;
   out.timings.matrix_s = m.timings().total_s;
   out.samples = m.samples();
   out.scenarios = m.scenarios();
   out.rejected = m.normality().fraction_rejected;
-  std::vector<std::vector<int>> routes = solve_routes(mission, g, out);
+  std::vector<std::vector<int>> routes = solve_routes(mission, g, basis, out);
   const auto routes_start = std::chrono::steady_clock::now();
-  const FlownRoutes flown = fly_routes(mission, g, routes);
+  const FlownRoutes flown = fly_routes(mission, g, basis, routes);
   out.timings.routes_s = detail::seconds_since(routes_start);
 
   const detail::RouteLegs legs{g};
@@ -313,7 +374,7 @@ std::shared_ptr<PlanState> build_plan_state(const protocol::Mission& mission,
 }
 
 PlannedMission plan_mission_with_state(const protocol::Mission& mission,
-                                       const PlanProgress& progress) {
+                                       const PlanProgress& progress, const PlanBasis& basis) {
   PlannedMission out;
   out.state = plan_state_layout(mission);
   PlanState& state = *out.state;
@@ -329,8 +390,8 @@ PlannedMission plan_mission_with_state(const protocol::Mission& mission,
       // Sequential: each vehicle plans on what the ones before it left.
       if (!visited[t]) tasks.push_back(t);
     }
-    state.groups[g] = build_group_state(mission, state.group_vehicles[g], tasks, progress);
-    GroupResult r = solve_group(mission, *state.groups[g]);
+    state.groups[g] = build_group_state(mission, state.group_vehicles[g], tasks, progress, basis);
+    GroupResult r = solve_group(mission, *state.groups[g], basis);
     for (std::size_t t : r.visited_tasks) visited[t] = true;
     // Groups that end differently make a plan that is feasible, no more.
     plan.status = g == 0 || plan.status == r.status ? r.status : protocol::SolveStatus::kFeasible;
@@ -416,5 +477,12 @@ protocol::SolveStatus plan_status(solver::SolveStatus status) {
 }
 
 }  // namespace detail
+
+std::shared_ptr<const flight::FlightCalibration> flight_calibration(const PlanState& state,
+                                                                    std::size_t vehicle) {
+  if (vehicle >= state.group_of_vehicle.size()) return nullptr;
+  const auto& group = state.groups[static_cast<std::size_t>(state.group_of_vehicle[vehicle])];
+  return group ? group->calibration : nullptr;
+}
 
 }  // namespace waverley::planner

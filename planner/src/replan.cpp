@@ -90,10 +90,10 @@ RouteStart route_start(const protocol::Mission& mission, const GroupState& g, st
     return start;
   }
   start.row = g.rows->row(location.local);
-  if (g.turns) {
+  if (g.calibration) {
     flight::scale_row_to_flights(start.row, location.local, g.nodes,
                                  mission.vehicles[g.vehicles[k]].vessel, mission.environment,
-                                 g.trajectory, *g.turns, {});
+                                 g.trajectory, *g.calibration);
   }
   out.row_samples = start.row.samples;
   out.row_s = start.row.seconds;
@@ -202,6 +202,12 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     detail::GroupRoute flying{route, from.node == solver::ReplanProblem::kLocation
                                          ? location.local
                                          : g.nodes[static_cast<std::size_t>(from.node)].position};
+    // What the launch charge leaves after the energy used (a floor keeps a battery the report
+    // says is spent a battery the flights can start from).
+    constexpr double kMinStateOfCharge = 0.01;
+    flying.state_of_charge = std::clamp(
+        (spec.launch_energy_j() - request.energy_consumed_j) / spec.vessel.battery.capacity_j,
+        kMinStateOfCharge, 1.0);
     const detail::LegCost cost = [&](int a, int b) { return legs.mean(a, b); };
     flown = detail::fly_and_repair(mission, spec, g, flying, out.budget_j, cost, &dropped);
     route = flying.nodes;

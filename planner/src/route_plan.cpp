@@ -130,6 +130,8 @@ flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Ve
   options.seed = mission.planner.seed;
   options.threads = mission.planner.threads;
   options.flight.navigation_from_start = route.mission_start;
+  options.state_of_charge = route.state_of_charge;
+  if (g.calibration) options.flight.navigation_error = g.calibration->navigation;
   const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
   const energy::VesselState start =
       flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);
@@ -223,16 +225,20 @@ void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double b
   for (std::size_t k = 0; k < legs; ++k) {
     PlannedLeg& leg = plan.legs[k];
     const flight::SampleSummary s = flight::summarise(e.leg_j[k]);
+    leg.scenarios_j = e.leg_j[k];
+    // A leg no flight finished (a battery the report says is spent) keeps the matrix's figures.
+    if (s.count == 0) continue;
     leg.mean_j = s.mean;
     leg.std_j = s.std;
     leg.p05_j = s.p05;
     leg.p50_j = s.p50;
     leg.p95_j = s.p95;
-    leg.scenarios_j = e.leg_j[k];
   }
   const FlownRisk r = flown_risk(e, budget);
-  plan.energy_mean_j = r.route.mean;
-  plan.energy_std_j = r.route.std;
+  if (r.route.count > 0) {
+    plan.energy_mean_j = r.route.mean;
+    plan.energy_std_j = r.route.std;
+  }
   std::vector<double> all = e.route_j;  // the unfinished flights at +infinity, in the quantiles
   std::sort(all.begin(), all.end());
   plan.energy_p05_j = flight::quantile_sorted(all, 0.05);

@@ -18,8 +18,9 @@ namespace waverley::planner::detail {
 // solver::ReplanProblem::kLocation for a replan's location `from`), home (0) last.
 struct GroupRoute {
   std::vector<int> nodes;
-  protocol::LocalPoint from;   // where the first node is
-  bool mission_start = false;  // flown from the mission's start (not a replan's location)
+  protocol::LocalPoint from;     // where the first node is
+  bool mission_start = false;    // flown from the mission's start (not a replan's location)
+  double state_of_charge = 1.0;  // the battery's at `from`
 };
 
 // Flies the route in `scenarios` worlds of the mission (the vehicle's vessel at its speed),

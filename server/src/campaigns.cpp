@@ -81,6 +81,7 @@ ParsedCampaign from_stored(const json& request) {
   }
   p.options.seed = request.at("seed").get<std::uint64_t>();
   p.options.max_duration_s = request.at("max_duration_s").get<double>();
+  p.options.battery_margin = request.value("battery_margin", -1.0);
   p.options.weather = weather_case(JsonReader(request.at("weather"), "/weather"));
   return p;
 }
@@ -116,6 +117,7 @@ nlohmann::json CampaignService::create(const std::string& body) {
     over_limit("/missions", "mission count", static_cast<double>(settings_.max_missions));
   }
   json stored_missions = json::array();
+  std::vector<protocol::Mission> parsed_missions;  // for the checks of the options below
   json names = json::array();
   std::set<std::string> taken;
   for (std::size_t i = 0; i < count; ++i) {
@@ -131,14 +133,16 @@ nlohmann::json CampaignService::create(const std::string& body) {
         throw Error(ErrorCode::kNotFound, "no mission " + id, ref.field_path("mission_id"));
       // The stored body already has its vessel profiles inlined (MissionService::create).
       json document = parse_body_json(record->body);
-      const protocol::Mission parsed = parse_mission_document(document, stored_vessels_);
+      protocol::Mission parsed = parse_mission_document(document, stored_vessels_);
       raw_name = parsed.name.empty() ? id : parsed.name;
+      parsed_missions.push_back(std::move(parsed));
       entry = {{"mission_id", id}, {"mission", std::move(document)}};
     } else {
       try {
-        const protocol::Mission parsed =
+        protocol::Mission parsed =
             parse_limited_mission(m.json().dump(), settings_.mission_limits, stored_vessels_);
         raw_name = parsed.name;
+        parsed_missions.push_back(std::move(parsed));
       } catch (const Error& e) {
         // The mission's own pointer, under this element's.
         throw Error(e.code(), e.message(), m.path() + e.field());
@@ -184,14 +188,20 @@ nlohmann::json CampaignService::create(const std::string& body) {
   if (auto s = r.optional("seed")) seed = s->unsigned_integer();
   const double max_duration_s =
       r.number_or("max_duration_s", 7200.0, protocol::Bound::open_closed(0.0, 86400.0));
+  const double battery_margin =
+      r.number_or("battery_margin", -1.0, protocol::Bound::non_negative());
   r.finish();
+  campaign::CampaignOptions launch;
+  launch.battery_margin = battery_margin;
+  for (const protocol::Mission& m : parsed_missions) campaign::launched_mission(m, launch);
 
   const json request = {{"missions", std::move(stored_missions)},
                         {"runs", runs},
                         {"weather", weather},
                         {"policies", policies},
                         {"seed", seed},
-                        {"max_duration_s", max_duration_s}};
+                        {"max_duration_s", max_duration_s},
+                        {"battery_margin", battery_margin}};
   CampaignRecord record;
   record.id = random_id();
   record.info = json_text(json{{"missions", names}, {"policies", policies}, {"runs", runs}});

@@ -112,5 +112,69 @@ TEST(Ekf, PredictionFollowsTheKinematics) {
   EXPECT_GT(ekf.covariance()(0, 0), 25.0);
 }
 
+// A full covariance with correlations, and a state turning while it slips sideways.
+EkfCovariance correlated_covariance() {
+  Eigen::Matrix<double, 6, 6> A;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) A(i, j) = std::sin(1.0 + 3.0 * i + 7.0 * j);
+  }
+  return A * A.transpose() + 0.1 * EkfCovariance::Identity();
+}
+EkfState turning_state() {
+  EkfState s;
+  s << 3.0, -2.0, 0.7, 0.9, -0.1, 0.2;
+  return s;
+}
+
+TEST(Ekf, PredictionPropagatesTheCovarianceAsTheTextbookJacobianDoes) {
+  Ekf ekf;
+  const EkfState s0 = turning_state();
+  const EkfCovariance P0 = correlated_covariance();
+  ekf.set(s0, P0);
+  const double dt = 0.05;
+  ekf.predict(dt, {0.1, -0.05});
+  const double psi = s0(2), u = s0(3), v = s0(4), r = s0(5);
+  const double c = std::cos(psi), s = std::sin(psi);
+  EkfCovariance F = EkfCovariance::Identity();
+  F(0, 2) = (-u * s - v * c) * dt, F(0, 3) = c * dt, F(0, 4) = -s * dt;
+  F(1, 2) = (u * c - v * s) * dt, F(1, 3) = s * dt, F(1, 4) = c * dt;
+  F(2, 5) = dt, F(3, 4) = r * dt, F(3, 5) = v * dt, F(4, 3) = -r * dt, F(4, 5) = -u * dt;
+  const EkfOptions o;
+  EkfState q;
+  q << o.position_noise_m * o.position_noise_m, o.position_noise_m * o.position_noise_m,
+      o.heading_noise_rad * o.heading_noise_rad, o.accel_noise_mps2 * o.accel_noise_mps2,
+      o.accel_noise_mps2 * o.accel_noise_mps2, o.yaw_accel_noise_rps2 * o.yaw_accel_noise_rps2;
+  EkfCovariance expected = F * P0 * F.transpose();
+  expected.diagonal() += q * dt;
+  EXPECT_LT((ekf.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Ekf, UpdatesAreTheJosephForm) {
+  const EkfState s0 = turning_state();
+  const EkfCovariance P0 = correlated_covariance();
+  const auto joseph = [&](const Eigen::MatrixXd& H, const Eigen::MatrixXd& R) {
+    const Eigen::MatrixXd S = H * P0 * H.transpose() + R;
+    const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
+    const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(6, 6) - K * H;
+    return Eigen::MatrixXd(I_KH * P0 * I_KH.transpose() + K * R * K.transpose());
+  };
+  Ekf ekf;
+  ekf.set(s0, P0);
+  ekf.update_position({4.0, -1.0}, 1.5);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, 6);
+  H(0, 0) = H(1, 1) = 1.0;
+  EXPECT_LT(
+      (ekf.covariance() - joseph(H, 2.25 * Eigen::MatrixXd::Identity(2, 2))).cwiseAbs().maxCoeff(),
+      1e-12);
+  ekf.set(s0, P0);
+  ekf.update_heading(0.8, 0.035);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(1, 6);
+  h(0, 2) = 1.0;
+  EXPECT_LT((ekf.covariance() - joseph(h, Eigen::MatrixXd::Constant(1, 1, 0.035 * 0.035)))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+}
+
 }  // namespace
 }  // namespace waverley::agent

@@ -2,6 +2,7 @@
 // run (common random numbers), the records do not depend on the threads that flew them, the
 // policies are built as documented, and the outputs parse.
 #include "waverley/campaign/campaign.hpp"
+#include "waverley/campaign/policy.hpp"
 #include "waverley/campaign/records_json.hpp"
 #include "waverley/campaign/report.hpp"
 #include "waverley/protocol/error.hpp"
@@ -167,6 +168,39 @@ TEST(CampaignPolicies, HindsightPlansWithThePlantsOwnTruth) {
   EXPECT_EQ(h.environment.wind_speed_mps, truth.weather.wind_speed_mps);
   EXPECT_EQ(h.environment.wind_speed_sigma, 0.0);
   EXPECT_THROW(policy_mission(Policy::kHindsight, m, nullptr), Error);
+}
+
+// Hindsight plans each run from waverley's plan of the mission: its calibration per vehicle and
+// its routes, with a shorter solver stop.
+TEST(CampaignPolicies, HindsightStartsFromWaverleysPlan) {
+  protocol::Mission m = close_mission();
+  m.planner.samples = m.planner.scenarios = 200;
+  m.planner.route_scenarios = 4;
+  const PreparedPolicy waverley = prepare_policy(Policy::kWaverley, m, nullptr, 2);
+  const planner::PlanBasis basis = hindsight_basis(waverley);
+  ASSERT_EQ(basis.calibrations.size(), 1u);
+  EXPECT_EQ(basis.calibrations[0], planner::flight_calibration(*waverley.planned.state, 0));
+  ASSERT_NE(basis.calibrations[0], nullptr);
+  ASSERT_EQ(basis.initial_routes.size(), 1u);
+  EXPECT_EQ(basis.initial_routes[0], waverley.planned.plan.vehicles[0].tasks);
+  EXPECT_GT(basis.stagnation_iterations, 0);
+}
+
+TEST(CampaignPolicies, BatteryMarginSetsTheLaunchCharge) {
+  const protocol::Mission m = close_mission();
+  const double budget = m.vehicles[0].budget_j;
+  CampaignOptions o;
+  EXPECT_EQ(launched_mission(m, o).vehicles[0].state_of_charge, m.vehicles[0].state_of_charge);
+  o.battery_margin = 0.1;
+  EXPECT_NEAR(launched_mission(m, o).vehicles[0].launch_energy_j(), 1.1 * budget, 1e-6 * budget);
+  o.battery_margin = m.vehicles[0].vessel.battery.capacity_j / budget;  // past a full battery
+  try {
+    launched_mission(m, o);
+    FAIL() << "a charge above a full battery was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "/battery_margin");
+    EXPECT_NE(std::string(e.what()).find("asv-1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CampaignPolicies, DriftIsOutsideTheForecast) {

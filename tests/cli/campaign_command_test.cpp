@@ -26,7 +26,8 @@ std::filesystem::path scratch(const std::string& name) {
 TEST(CampaignCommand, HelpListsTheOptions) {
   const CommandRun help = run("campaign --help");
   EXPECT_EQ(help.status, 0);
-  for (const char* option : {"--mission", "--runs", "--weather", "--policies", "--seed", "--out"}) {
+  for (const char* option :
+       {"--mission", "--runs", "--weather", "--policies", "--seed", "--battery-margin", "--out"}) {
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
   }
 }
@@ -39,6 +40,11 @@ TEST(CampaignCommand, BadInputNamesTheOption) {
   const CommandRun weather = run(campaign_args(scratch("bad")) + " --weather no-such-file.json");
   EXPECT_NE(weather.status, 0);
   EXPECT_NE(weather.err.find("no-such-file.json"), std::string::npos) << weather.err;
+  // The close mission's budget is 21.6 kJ of a 302 kJ battery: 20 budgets do not fit.
+  const CommandRun margin = run(campaign_args(scratch("bad")) + " --battery-margin 20");
+  EXPECT_EQ(margin.status, 2);
+  EXPECT_NE(margin.err.find("--battery-margin"), std::string::npos) << margin.err;
+  EXPECT_NE(margin.err.find("waverley-close"), std::string::npos) << margin.err;
   EXPECT_FALSE(std::filesystem::exists(scratch("bad")));
 }
 

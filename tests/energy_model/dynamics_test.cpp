@@ -77,6 +77,38 @@ TEST_P(Dynamics, Rk4IsFourthOrder) {
   EXPECT_LT(e1 / e2, 24.0);
 }
 
+// rk4_step takes the stages' headings from the step's first by angle addition: the classical
+// scheme built from state_derivative (its own cos and sin at every stage) must give the same
+// state, at a slow turn and at one fast enough to leave the series (0.05 rad per step).
+TEST_P(Dynamics, Rk4MatchesTheClassicalSchemeOnStateDerivative) {
+  const Eigen::Matrix3d minv = hull_.mass_matrix().inverse();
+  const Vector3 tau(0.6 * resistance(1.0), 0.2 * resistance(1.0), 0.05 * resistance(1.0));
+  const Vector3 wind(0.3, -0.2, 0.05);
+  for (const double r : {0.1, 4.0}) {
+    for (const double dt : {1.0 / 120.0, 0.05}) {
+      VesselState s0;
+      s0.eta = {1.0, 2.0, 3.1};  // steps across the +-pi seam
+      s0.nu = {0.8, 0.15, r};
+      const auto f = [&](const VesselState& s) {
+        return state_derivative(hull_, minv, s, tau, wind, 0.1, -0.05);
+      };
+      const auto advance = [](const VesselState& s, const StateDerivative& d, double h) {
+        return VesselState{s.eta + h * d.eta_dot, s.nu + h * d.nu_dot};
+      };
+      const StateDerivative k1 = f(s0), k2 = f(advance(s0, k1, 0.5 * dt)),
+                            k3 = f(advance(s0, k2, 0.5 * dt)), k4 = f(advance(s0, k3, dt));
+      VesselState expected;
+      expected.eta =
+          s0.eta + dt / 6.0 * (k1.eta_dot + 2.0 * k2.eta_dot + 2.0 * k3.eta_dot + k4.eta_dot);
+      expected.nu = s0.nu + dt / 6.0 * (k1.nu_dot + 2.0 * k2.nu_dot + 2.0 * k3.nu_dot + k4.nu_dot);
+      expected.eta[2] = wrap_angle(expected.eta[2]);
+      const VesselState got = rk4_step(hull_, minv, s0, tau, wind, 0.1, -0.05, dt);
+      EXPECT_LT((got.eta - expected.eta).cwiseAbs().maxCoeff(), 1e-14) << r << " " << dt;
+      EXPECT_LT((got.nu - expected.nu).cwiseAbs().maxCoeff(), 1e-14) << r << " " << dt;
+    }
+  }
+}
+
 // Port/starboard symmetric hull: mirroring sway and yaw inputs mirrors the motion.
 TEST_P(Dynamics, MirrorSymmetricInSwayAndYaw) {
   const Eigen::Matrix3d minv = hull_.mass_matrix().inverse();

@@ -51,6 +51,30 @@ TEST(RouteEvaluation, RouteIsThePerScenarioSumOfItsLegs) {
   EXPECT_NE(e.route_j[0], e.route_j[1]);
 }
 
+// A battery at part charge sags further under load, so the ESCs' current limit cuts thrust
+// sooner: the same route, in the same worlds, is flown slower and for less energy than on a full
+// battery (what the medium mission at 17 % charge showed against a plan flown full).
+TEST(RouteEvaluation, FliesFromTheChargeItIsGiven) {
+  const protocol::Vessel vessel = asv();
+  const std::vector<RouteStop> stops = zigzag();
+  const energy::VesselState launch = at_rest_facing({0.0, 0.0}, stops[0].position_m);
+  RouteEvaluationOptions o;
+  o.scenarios = 2;
+  const RouteEvaluation full = evaluate_route(vessel, breezy(), launch, stops, o);
+  o.state_of_charge = 0.2;
+  const RouteEvaluation low = evaluate_route(vessel, breezy(), launch, stops, o);
+  ASSERT_EQ(full.incomplete, 0);
+  ASSERT_EQ(low.incomplete, 0);
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_GT(low.duration_s[s], full.duration_s[s]) << "scenario " << s;
+    EXPECT_LT(low.route_j[s], full.route_j[s]) << "scenario " << s;
+  }
+  o.state_of_charge = 0.0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("state_of_charge"), std::string::npos) << why;
+}
+
 TEST(RouteEvaluation, EachLegIsItsFlightFromTheIncomingState) {
   // Without gusts or navigation error a flight is deterministic, so restarting it at a leg's
   // start state reproduces the leg, up to what the vessel state does not carry: the restart has

@@ -3,6 +3,7 @@
 #include "planner_test_support.hpp"
 #include "waverley/flight_model/route_evaluation.hpp"
 #include "waverley/planner/plan.hpp"
+#include "waverley/planner/replan.hpp"
 #include "waverley/protocol/mission_io.hpp"
 
 #include <gtest/gtest.h>
@@ -123,6 +124,63 @@ TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
   double mean = 0.0;
   for (double x : e.route_j) mean += x / e.scenarios;
   EXPECT_LE(mean, v.budget_j);
+}
+
+protocol::Mission medium_mission() {
+  protocol::MissionParseOptions parse;
+  parse.resolve_vessel =
+      protocol::default_vessel_resolver(WAVERLEY_SOURCE_DIR "/examples/missions");
+  protocol::Mission m = protocol::parse_mission(
+      protocol::read_json_file(WAVERLEY_SOURCE_DIR "/examples/missions/waverley-medium.geojson"),
+      parse);
+  m.planner.samples = 2000;
+  m.planner.scenarios = 500;
+  m.planner.route_scenarios = 16;
+  m.planner.threads = 2;
+  return m;
+}
+
+// Planned on its own calibration, a mission gets the matrix and the plan that measuring gave:
+// the basis only saves flying the legs, turns and navigation error again.
+TEST(FlightPlan, APlanOnItsOwnCalibrationIsThePlan) {
+  protocol::Mission m = test::spiral_mission("basis", 8, 30000.0, 1, 3);
+  m.planner.route_scenarios = 8;
+  m.planner.threads = 2;
+  const PlannedMission measured = plan_mission_with_state(m);
+  PlanBasis basis;
+  basis.calibrations = {flight_calibration(*measured.state, 0)};
+  ASSERT_NE(basis.calibrations[0], nullptr);
+  const PlannedMission reused = plan_mission_with_state(m, {}, basis);
+  const energy::ScenarioMatrix& a = measured.state->groups[0]->matrix;
+  const energy::ScenarioMatrix& b = reused.state->groups[0]->matrix;
+  ASSERT_EQ(a.size(), b.size());
+  for (int i = 0; i < a.size(); ++i) {
+    for (int j = 0; j < a.size(); ++j) EXPECT_EQ(a.mean(i, j), b.mean(i, j)) << i << "->" << j;
+  }
+  EXPECT_EQ(reused.plan.vehicles[0].tasks, measured.plan.vehicles[0].tasks);
+  EXPECT_EQ(reused.plan.vehicles[0].energy_mean_j, measured.plan.vehicles[0].energy_mean_j);
+  EXPECT_EQ(flight_calibration(*reused.state, 0), basis.calibrations[0]);
+  // A calibration of other nodes is refused, not misapplied.
+  PlanBasis other;
+  other.calibrations = {flight_calibration(*plan_mission_with_state(medium_mission()).state, 0)};
+  EXPECT_THROW(plan_mission_with_state(m, {}, other), std::invalid_argument);
+}
+
+// The fill adds tasks the matrix prices out but the flights show fit. A plan started from such a
+// route keeps it (flown, it still fits) although its solver, on the matrix, cannot.
+TEST(FlightPlan, ABasisRouteTheFlightsFitIsKeptWhereTheMatrixRefusesIt) {
+  protocol::Mission m = medium_mission();
+  const PlannedMission filled = plan_mission_with_state(m);
+  m.planner.fill_attempts = 0;
+  const Plan kept = plan_mission(m);
+  ASSERT_GT(filled.plan.reward, kept.reward);
+  PlanBasis basis;
+  basis.calibrations = {flight_calibration(*filled.state, 0)};
+  basis.initial_routes = {filled.plan.vehicles[0].tasks};
+  basis.stagnation_iterations = 200;
+  const Plan from_basis = plan_mission_with_state(m, {}, basis).plan;
+  EXPECT_GE(from_basis.reward, filled.plan.reward);
+  EXPECT_LE(from_basis.vehicles[0].energy_mean_j, from_basis.vehicles[0].budget_j);
 }
 
 }  // namespace

@@ -185,6 +185,10 @@ TEST(CampaignApi, RefusesBadBodiesNamingTheField) {
   EXPECT_EQ(campaign_refusal_field(cli, with("runs", 6), 413), "/runs");  // over the cap of 5
   EXPECT_EQ(campaign_refusal_field(cli, with("weather", "stormy"), 400), "/weather");
   EXPECT_EQ(campaign_refusal_field(cli, with("seed", -1), 400), "/seed");
+  EXPECT_EQ(campaign_refusal_field(cli, with("battery_margin", -0.1), 400), "/battery_margin");
+  // Within the bound but more than the battery holds: the close mission's budget is a fourteenth
+  // of a full battery.
+  EXPECT_EQ(campaign_refusal_field(cli, with("battery_margin", 14), 400), "/battery_margin");
   // An environment block is parsed as a mission's, under /weather.
   EXPECT_EQ(campaign_refusal_field(cli, with("weather", {{"wind", {{"speed_mps", -1}}}}), 400),
             "/weather/wind/speed_mps");

@@ -46,18 +46,23 @@ void Ekf::predict(double dt, const Eigen::Vector2d& accel_body) {
   const double psi = s_(2), u = s_(3), v = s_(4), r = s_(5);
   const double c = std::cos(psi), s = std::sin(psi);
 
-  EkfCovariance F = EkfCovariance::Identity();
-  F(0, 2) = (-u * s - v * c) * dt;
-  F(0, 3) = c * dt;
-  F(0, 4) = -s * dt;
-  F(1, 2) = (u * c - v * s) * dt;
-  F(1, 3) = s * dt;
-  F(1, 4) = c * dt;
-  F(2, 5) = dt;
-  F(3, 4) = r * dt;
-  F(3, 5) = v * dt;
-  F(4, 3) = -r * dt;
-  F(4, 5) = -u * dt;
+  // The Jacobian is F = I + G with these entries of G. F P F^T is taken as row then column
+  // operations on P: the dense 6x6 triple product was the agent loop's largest cost.
+  struct Entry {
+    int i, j;
+    double g;
+  };
+  const Entry G[] = {{0, 2, (-u * s - v * c) * dt},
+                     {0, 3, c * dt},
+                     {0, 4, -s * dt},
+                     {1, 2, (u * c - v * s) * dt},
+                     {1, 3, s * dt},
+                     {1, 4, c * dt},
+                     {2, 5, dt},
+                     {3, 4, r * dt},
+                     {3, 5, v * dt},
+                     {4, 3, -r * dt},
+                     {4, 5, -u * dt}};
 
   s_(0) += (u * c - v * s) * dt;
   s_(1) += (u * s + v * c) * dt;
@@ -68,7 +73,10 @@ void Ekf::predict(double dt, const Eigen::Vector2d& accel_body) {
   const double qp = options_.position_noise_m, qh = options_.heading_noise_rad;
   const double qa = options_.accel_noise_mps2, qr = options_.yaw_accel_noise_rps2;
   const EkfState q(qp * qp, qp * qp, qh * qh, qa * qa, qa * qa, qr * qr);
-  P_ = F * P_ * F.transpose();
+  EkfCovariance FP = P_;
+  for (const Entry& e : G) FP.row(e.i) += e.g * P_.row(e.j);
+  P_ = FP;
+  for (const Entry& e : G) P_.col(e.i) += e.g * FP.col(e.j);
   P_.diagonal() += q * dt;
   P_ = 0.5 * (P_ + P_.transpose());
 }
@@ -76,13 +84,16 @@ void Ekf::predict(double dt, const Eigen::Vector2d& accel_body) {
 template <int M>
 double Ekf::update(const Eigen::Matrix<double, M, 6>& H, const Eigen::Matrix<double, M, 1>& y,
                    const Eigen::Matrix<double, M, M>& R) {
-  const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + R;
+  const Eigen::Matrix<double, M, 6> HP = H * P_;
+  const Eigen::Matrix<double, M, M> S = HP * H.transpose() + R;
   const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(S);
-  const Eigen::Matrix<double, 6, M> K = ldlt.solve(H * P_).transpose();
+  const Eigen::Matrix<double, 6, M> K = ldlt.solve(HP).transpose();
   s_ += K * y;
   s_(2) = wrap_angle(s_(2));
-  const EkfCovariance I_KH = EkfCovariance::Identity() - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  // Joseph form (I - KH) P (I - KH)^T + K R K^T, multiplied out into products of the M-row
+  // factors: P - K HP - (K HP)^T + K S K^T (S = H P H^T + R), equal for any gain K.
+  const EkfCovariance KHP = K * HP;
+  P_ += K * S * K.transpose() - KHP - KHP.transpose();
   P_ = 0.5 * (P_ + P_.transpose());
   return y.dot(ldlt.solve(y));
 }

@@ -25,6 +25,11 @@ struct CampaignOptions {
   std::uint64_t seed = 1;          // the campaign's: run r's truth is a function of (seed, r)
   int threads = 0;                 // 0: every hardware thread
   double max_duration_s = 7200.0;  // agent time; a vehicle still out then is stranded
+  // >= 0: every vehicle launches with (1 + battery_margin) x its budget in the battery (its
+  // state_of_charge set so, run_campaign throws Error naming /battery_margin when that is more
+  // than a full battery), a campaign near the battery whatever charge the missions give; < 0:
+  // the missions' own state of charge.
+  double battery_margin = -1.0;
   // The runs this process flies, [first_run, first_run + run_count) of 0 .. runs - 1; a count
   // of -1 means all from first_run (a share of the campaign, e.g. one MPI rank's).
   int first_run = 0;
@@ -36,6 +41,10 @@ struct CampaignOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// The mission as the campaign flies it: its vehicles' charge set by options.battery_margin.
+protocol::Mission launched_mission(const protocol::Mission& mission,
+                                   const CampaignOptions& options);
 
 struct NamedMission {
   std::string name;  // reports' key (the file's stem)

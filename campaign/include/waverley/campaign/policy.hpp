@@ -10,7 +10,10 @@
 //   waverley      the product at its defaults (flight mode, scenario survival, the mission's
 //                 planner settings).
 //   hindsight     an upper bound: planned with the run's true vessel and weather (flight mode,
-//                 nothing uncertain but gusts and sensor noise), flown like waverley.
+//                 nothing uncertain but gusts and sensor noise), flown like waverley. It plans
+//                 on waverley's plan (hindsight_basis): the legs are the truth's own paper legs
+//                 scaled by the flight calibration waverley measured, the search starts from
+//                 waverley's routes, and its routes are flown in the truth before they are sent.
 // Planning is once per mission and policy, except hindsight's, which needs the run's truth.
 #pragma once
 
@@ -59,8 +62,13 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
 agent::AgentOptions policy_agent(Policy policy, const protocol::Vehicle& vehicle);
 
 // Plans the mission for `policy` (hindsight: for the run whose truth is given) on
-// `planner_threads` threads.
+// `planner_threads` threads, from `basis` when given.
 PreparedPolicy prepare_policy(Policy policy, const protocol::Mission& mission,
-                              const RunTruth* truth, int planner_threads);
+                              const RunTruth* truth, int planner_threads,
+                              const planner::PlanBasis& basis = {});
+
+// What hindsight plans every run from: the waverley policy's plan of the mission (its flight
+// calibration per vehicle and its routes).
+planner::PlanBasis hindsight_basis(const PreparedPolicy& waverley);
 
 }  // namespace waverley::campaign

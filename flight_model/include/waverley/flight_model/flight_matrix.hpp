@@ -56,24 +56,51 @@ struct FlightMatrixOptions {
   double arrival_turn_quantile = 0.25;
 };
 
-// `vessel` is flown with its cruise speed set to paper.speed_mps (the vehicle's); `turns` must
-// be measured for that vessel and weather. `at_rest[i]`: node i is left from rest (home,
-// starts, holds).
-energy::ScenarioMatrix build_flight_matrix(
-    const std::vector<energy::MatrixNode>& nodes, const std::vector<bool>& at_rest,
-    const protocol::Vessel& vessel, const protocol::Environment& environment,
-    const energy::TrajectoryOptions& paper, const energy::ScenarioMatrixOptions& matrix,
-    const TurnCosts& turns, const FlightMatrixOptions& options = {},
-    const energy::ProgressCallback& progress = {});
+// What flight-mode planning measures by flying, for one vessel in one weather: per leg, the
+// factor from its paper-mode energy (the identified vessel in the mean weather) to its flown
+// energy with the turn at its start; the turn costs; the navigation error the pilot flies with.
+// A world near the one measured (a draw of the same vessel, the weather of one run: a campaign's
+// hindsight) can be planned on it without flying the legs again: its own paper legs scaled by
+// these factors. Its routes are still flown in its own world (route_evaluation.hpp), which prices
+// what the factors carry over wrongly.
+struct FlightCalibration {
+  std::vector<energy::MatrixNode> nodes;  // the legs' ends (matched by id when reused)
+  std::vector<double> leg_factors;        // nodes.size()^2, row-major (from, to)
+  TurnCosts turns;
+  const NavigationErrorModel* navigation = nullptr;  // kept for the process
+  // The index of the node with this id at this position and hold; throws std::invalid_argument
+  // when there is none (the calibration is of other nodes).
+  std::size_t node_index(const energy::MatrixNode& node) const;
+};
+
+// `vessel` is flown with its cruise speed set to paper.speed_mps (the vehicle's), in the
+// environment's mean weather. `at_rest[i]`: node i is left from rest (home, starts, holds).
+FlightCalibration calibrate_flights(const std::vector<energy::MatrixNode>& nodes,
+                                    const std::vector<bool>& at_rest,
+                                    const protocol::Vessel& vessel,
+                                    const protocol::Environment& environment,
+                                    const energy::TrajectoryOptions& paper,
+                                    const FlightMatrixOptions& options = {});
+
+// The paper-mode matrix of `vessel` in `environment`, each leg scaled by its factor in
+// `calibration` (measured for this vessel and weather, or for a world near them).
+energy::ScenarioMatrix build_flight_matrix(const std::vector<energy::MatrixNode>& nodes,
+                                           const protocol::Vessel& vessel,
+                                           const protocol::Environment& environment,
+                                           const energy::TrajectoryOptions& paper,
+                                           const energy::ScenarioMatrixOptions& matrix,
+                                           const FlightCalibration& calibration,
+                                           const energy::ProgressCallback& progress = {});
 // The vessel as the vehicle flies it: its cruise speed set to the vehicle's.
 protocol::Vessel at_speed(protocol::Vessel vessel, double cruise_speed_mps);
 
 // A replan row in flight mode: the paper row from `from` scaled to the legs flown from rest at
 // `from` (heading unknown: the mean turn from rest added).
+// The legs are flown with the calibration's navigation error and priced with its turns.
 void scale_row_to_flights(energy::LegRow& row, protocol::LocalPoint from,
                           const std::vector<energy::MatrixNode>& nodes,
                           const protocol::Vessel& vessel, const protocol::Environment& environment,
-                          const energy::TrajectoryOptions& paper, const TurnCosts& turns,
-                          const FlightOptions& flight);
+                          const energy::TrajectoryOptions& paper,
+                          const FlightCalibration& calibration);
 
 }  // namespace waverley::flight

@@ -24,6 +24,9 @@ struct RouteEvaluationOptions {
   std::uint64_t seed = 1;  // the matrix's seed: scenario s is its draw s
   int threads = 0;         // 0: hardware concurrency
   FlightOptions flight;    // navigation_error null: the vessel's measured one
+  // The battery's state of charge where the route starts, (0, 1]: a partly charged battery sags
+  // further, and the ESCs' current limit then cuts thrust sooner.
+  double state_of_charge = 1.0;
 
   bool IsValid(std::string* why) const;
 };

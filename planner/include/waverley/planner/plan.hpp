@@ -6,7 +6,14 @@
 #include "waverley/protocol/mission.hpp"
 #include "waverley/protocol/plan.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
+
+namespace waverley::flight {
+struct FlightCalibration;  // flight_model/flight_matrix.hpp
+}
 
 namespace waverley::planner {
 
@@ -31,8 +38,27 @@ struct PlannedMission {
   Plan plan;
   std::shared_ptr<PlanState> state;
 };
+//
+// `basis`: what a plan of a world near this one leaves to start from (a campaign's hindsight
+// plans each run's true world on the forecast's plan).
+struct PlanBasis {
+  // Flight mode, per mission vehicle: the calibration to scale the legs by instead of flying
+  // them again (flight_calibration() of the basis's state); null or absent: measured.
+  std::vector<std::shared_ptr<const flight::FlightCalibration>> calibrations;
+  // Per mission vehicle, a route (task ids) the solver's search starts from.
+  std::vector<std::vector<std::string>> initial_routes;
+  // The solver's stop after this many iterations without improvement; 0: its automatic one. A
+  // search started from a near world's routes needs less than one from nothing.
+  std::int64_t stagnation_iterations = 0;
+};
 PlannedMission plan_mission_with_state(const protocol::Mission& mission,
-                                       const PlanProgress& progress = {});
+                                       const PlanProgress& progress = {},
+                                       const PlanBasis& basis = {});
+
+// Flight mode: the calibration the legs of mission.vehicles[vehicle]'s group were scaled by
+// (null in the other modes, or when the group is not built).
+std::shared_ptr<const flight::FlightCalibration> flight_calibration(const PlanState& state,
+                                                                    std::size_t vehicle);
 
 using protocol::to_json;  // the plan document's writers
 

@@ -31,10 +31,11 @@ struct GroupState {
   std::vector<int> start_node;    // per vehicle of the group
   int first_start = 0;
   // The legs' model. In flight mode `trajectory` is the paper-mode base the matrix is scaled
-  // from (flight_model/flight_matrix.hpp), and `turns` the turn costs measured for the vessel.
+  // from (flight_model/flight_matrix.hpp), and `calibration` what it was scaled by: measured for
+  // the lead vessel, or a basis's (PlanBasis).
   protocol::TrajectoryMode mode = protocol::TrajectoryMode::kFlight;
   energy::TrajectoryOptions trajectory;
-  std::optional<flight::TurnCosts> turns;
+  std::shared_ptr<const flight::FlightCalibration> calibration;
   energy::ScenarioMatrixOptions matrix_options;
   energy::ScenarioMatrix matrix;
   solver::Problem problem;  // leg means as costs, the matrix's scenarios as risk samples
