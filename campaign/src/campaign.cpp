@@ -37,7 +37,6 @@ void add_flight(RunRecord& r, const mission_sim::MissionSimResult& flight,
   if (s.stranded) ++r.vehicles_stranded;
   r.stranded = r.vehicles_stranded > 0;
   r.returned_home = r.returned_home && s.returned_home;
-  r.skips += event_count(s, "task_skipped");
   r.replans_requested += event_count(s, "replan_requested");
   r.replans_received += s.replans;
   r.replans_failed += event_count(s, "replan_failed");

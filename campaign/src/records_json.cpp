@@ -26,7 +26,7 @@ json record_json(const RunRecord& r) {
           {"flags", {r.over_budget, r.stranded, r.returned_home}},
           {"vehicles", {r.vehicles, r.vehicles_stranded}},
           {"recourse",
-           {r.skips, r.replans_requested, r.replans_received, r.replans_failed, r.returns_home,
+           {r.replans_requested, r.replans_received, r.replans_failed, r.returns_home,
             r.emergencies, r.low_voltage_returns}},
           {"min_state_of_charge", r.min_state_of_charge},
           {"duration_s", r.duration_s}};
@@ -55,13 +55,12 @@ RunRecord record_from(const json& j) {
   r.vehicles = j.at("vehicles").at(0);
   r.vehicles_stranded = j.at("vehicles").at(1);
   const json& c = j.at("recourse");
-  r.skips = c.at(0);
-  r.replans_requested = c.at(1);
-  r.replans_received = c.at(2);
-  r.replans_failed = c.at(3);
-  r.returns_home = c.at(4);
-  r.emergencies = c.at(5);
-  r.low_voltage_returns = c.at(6);
+  r.replans_requested = c.at(0);
+  r.replans_received = c.at(1);
+  r.replans_failed = c.at(2);
+  r.returns_home = c.at(3);
+  r.emergencies = c.at(4);
+  r.low_voltage_returns = c.at(5);
   r.min_state_of_charge = j.at("min_state_of_charge");
   r.duration_s = j.at("duration_s");
   return r;

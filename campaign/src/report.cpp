@@ -1,5 +1,7 @@
 #include "waverley/campaign/report.hpp"
 
+#include "waverley/campaign/plots.hpp"
+
 #include "waverley/protocol/error.hpp"
 
 #include <algorithm>
@@ -13,14 +15,6 @@ namespace waverley::campaign {
 namespace {
 
 using nlohmann::json;
-
-std::vector<const RunRecord*> runs_of(const MissionCampaign& c, Policy policy) {
-  std::vector<const RunRecord*> out;
-  for (const RunRecord& r : c.runs) {
-    if (r.policy == policy) out.push_back(&r);
-  }
-  return out;
-}
 
 std::vector<double> rewards(const std::vector<const RunRecord*>& runs) {
   std::vector<double> out;
@@ -61,8 +55,7 @@ json policy_json(const PolicySummary& s, const PolicyPlanSummary& plan) {
       {"energy_planned_mean_j", s.energy_planned_mean_j},
       {"energy_used_mean_j", s.energy_used_mean_j},
       {"recourse_mean",
-       {{"skips", s.skips_mean},
-        {"replans_requested", s.replans_requested_mean},
+       {{"replans_requested", s.replans_requested_mean},
         {"replans_received", s.replans_received_mean},
         {"replans_failed", s.replans_failed_mean},
         {"returns_home", s.returns_home_mean},
@@ -87,79 +80,6 @@ std::string csv_number(double x) {
   return s.str();
 }
 
-// ---- SVG -------------------------------------------------------------------------------------
-
-// One colour per policy, in kPolicyNames order (colour-blind safe: Okabe-Ito).
-const char* policy_colour(Policy p) {
-  switch (p) {
-    case Policy::kFixedMargin:
-      return "#E69F00";
-    case Policy::kPaper:
-      return "#56B4E9";
-    case Policy::kWaverley:
-      return "#009E73";
-    case Policy::kHindsight:
-      return "#999999";
-  }
-  return "#000000";
-}
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << x;
-  return s.str();
-}
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-class Svg {
- public:
-  Svg(int width, int height) {
-    out_ << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-         << height << "\" viewBox=\"0 0 " << width << ' ' << height
-         << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-         << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  }
-  void text(double x, double y, const std::string& s, const char* anchor = "start", int size = 11) {
-    out_ << "<text x=\"" << fixed(x, 1) << "\" y=\"" << fixed(y, 1) << "\" text-anchor=\"" << anchor
-         << "\" font-size=\"" << size << "\">" << escape(s) << "</text>\n";
-  }
-  void line(double x1, double y1, double x2, double y2, const char* colour, double width = 1.0) {
-    out_ << "<line x1=\"" << fixed(x1, 1) << "\" y1=\"" << fixed(y1, 1) << "\" x2=\""
-         << fixed(x2, 1) << "\" y2=\"" << fixed(y2, 1) << "\" stroke=\"" << colour
-         << "\" stroke-width=\"" << width << "\"/>\n";
-  }
-  void rect(double x, double y, double w, double h, const char* colour) {
-    out_ << "<rect x=\"" << fixed(x, 1) << "\" y=\"" << fixed(y, 1) << "\" width=\"" << fixed(w, 1)
-         << "\" height=\"" << fixed(h, 1) << "\" fill=\"" << colour << "\"/>\n";
-  }
-  void circle(double x, double y, double r, const char* colour) {
-    out_ << "<circle cx=\"" << fixed(x, 1) << "\" cy=\"" << fixed(y, 1) << "\" r=\"" << r
-         << "\" fill=\"" << colour << "\"/>\n";
-  }
-  std::string finish() {
-    out_ << "</svg>\n";
-    return out_.str();
-  }
-
- private:
-  std::ostringstream out_;
-};
-
 void write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream file(path, std::ios::binary);
   if (!(file << text) || !file.flush()) {
@@ -168,6 +88,14 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
 }
 
 }  // namespace
+
+std::vector<const RunRecord*> runs_of(const MissionCampaign& c, Policy policy) {
+  std::vector<const RunRecord*> out;
+  for (const RunRecord& r : c.runs) {
+    if (r.policy == policy) out.push_back(&r);
+  }
+  return out;
+}
 
 std::vector<PolicySummary> summarise(const MissionCampaign& campaign) {
   std::vector<Policy> order;
@@ -209,7 +137,6 @@ std::vector<PolicySummary> summarise(const MissionCampaign& campaign) {
     s.tasks_skipped_mean = mean_of(runs, [](const RunRecord& r) { return r.tasks_skipped; });
     s.energy_planned_mean_j = mean_of(runs, [](const RunRecord& r) { return r.energy_planned_j; });
     s.energy_used_mean_j = mean_of(runs, [](const RunRecord& r) { return r.energy_used_j; });
-    s.skips_mean = mean_of(runs, [](const RunRecord& r) { return r.skips; });
     s.replans_requested_mean =
         mean_of(runs, [](const RunRecord& r) { return r.replans_requested; });
     s.replans_received_mean = mean_of(runs, [](const RunRecord& r) { return r.replans_received; });
@@ -229,7 +156,6 @@ void write_runs_csv(std::ostream& out, const std::vector<MissionCampaign>& missi
   out << "mission,run,policy,plant_seed,true_wind_mps,true_wind_from_deg,true_current_mps,"
          "true_current_to_deg,reward,reward_planned,tasks_done,tasks_skipped,energy_planned_j,"
          "energy_used_j,budget_j,over_budget,stranded,returned_home,vehicles,vehicles_stranded,"
-         "skips,"
          "replans_requested,replans_received,replans_failed,returns_home,low_voltage_returns,"
          "emergencies,"
          "min_state_of_charge,duration_s\n";
@@ -243,10 +169,9 @@ void write_runs_csv(std::ostream& out, const std::vector<MissionCampaign>& missi
           << csv_number(r.energy_used_j) << ',' << csv_number(r.budget_j) << ','
           << (r.over_budget ? 1 : 0) << ',' << (r.stranded ? 1 : 0) << ','
           << (r.returned_home ? 1 : 0) << ',' << r.vehicles << ',' << r.vehicles_stranded << ','
-          << r.skips << ',' << r.replans_requested << ',' << r.replans_received << ','
-          << r.replans_failed << ',' << r.returns_home << ',' << r.low_voltage_returns << ','
-          << r.emergencies << ',' << csv_number(r.min_state_of_charge) << ','
-          << csv_number(r.duration_s) << '\n';
+          << r.replans_requested << ',' << r.replans_received << ',' << r.replans_failed << ','
+          << r.returns_home << ',' << r.low_voltage_returns << ',' << r.emergencies << ','
+          << csv_number(r.min_state_of_charge) << ',' << csv_number(r.duration_s) << '\n';
     }
   }
 }
@@ -278,79 +203,6 @@ json summary_json(const std::vector<MissionCampaign>& missions, const CampaignOp
     out["missions"].push_back(std::move(entry));
   }
   return out;
-}
-
-std::string reward_distribution_svg(const MissionCampaign& campaign) {
-  const std::vector<PolicySummary> summaries = summarise(campaign);
-  constexpr int kWidth = 640, kRow = 80, kLeft = 110, kRight = 20, kTop = 30, kBins = 30;
-  const int height = kTop + kRow * static_cast<int>(summaries.size()) + 40;
-  double top = 1.0;
-  for (const RunRecord& r : campaign.runs) top = std::max(top, r.reward);
-  Svg svg(kWidth, height);
-  svg.text(kWidth / 2.0, 18, campaign.name + ": reward per run, by policy", "middle", 13);
-  const double plot_w = kWidth - kLeft - kRight;
-  auto x_of = [&](double reward) { return kLeft + plot_w * reward / top; };
-  for (std::size_t p = 0; p < summaries.size(); ++p) {
-    const PolicySummary& s = summaries[p];
-    const double y0 = kTop + kRow * static_cast<double>(p);
-    std::vector<int> counts(kBins, 0);
-    for (const RunRecord* r : runs_of(campaign, s.policy)) {
-      const int bin = std::min(kBins - 1, static_cast<int>(r->reward / top * kBins));
-      ++counts[static_cast<std::size_t>(std::max(0, bin))];
-    }
-    const int most = std::max(1, *std::max_element(counts.begin(), counts.end()));
-    for (int b = 0; b < kBins; ++b) {
-      const double h =
-          (kRow - 24) * counts[static_cast<std::size_t>(b)] / static_cast<double>(most);
-      svg.rect(kLeft + plot_w * b / kBins + 0.5, y0 + kRow - 14 - h, plot_w / kBins - 1.0, h,
-               policy_colour(s.policy));
-    }
-    svg.line(kLeft, y0 + kRow - 14, kLeft + plot_w, y0 + kRow - 14, "#333333");
-    svg.line(x_of(s.reward.mean), y0 + 6, x_of(s.reward.mean), y0 + kRow - 14, "#000000", 1.5);
-    svg.text(kLeft - 8, y0 + kRow / 2.0 - 4, std::string(to_string(s.policy)), "end");
-    svg.text(kLeft - 8, y0 + kRow / 2.0 + 10,
-             "mean " + fixed(s.reward.mean, 2) + " (n=" + std::to_string(s.runs) + ")", "end", 9);
-  }
-  const double axis = kTop + kRow * static_cast<double>(summaries.size());
-  for (int t = 0; t <= 4; ++t) {
-    const double v = top * t / 4.0;
-    svg.text(x_of(v), axis + 2, fixed(v, top >= 10 ? 0 : 1), "middle", 10);
-  }
-  svg.text(kLeft + plot_w / 2.0, axis + 22, "reward collected", "middle");
-  return svg.finish();
-}
-
-std::string stranded_vs_reward_svg(const MissionCampaign& campaign) {
-  const std::vector<PolicySummary> summaries = summarise(campaign);
-  constexpr int kWidth = 560, kHeight = 400, kLeft = 70, kRight = 30, kTop = 40, kBottom = 50;
-  double x_top = 0.01, y_top = 1.0;
-  for (const PolicySummary& s : summaries) {
-    x_top = std::max(x_top, s.stranded_wilson95.high * 1.1);
-    y_top = std::max(y_top, s.reward.ci95.high * 1.1);
-  }
-  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
-  auto x_of = [&](double rate) { return kLeft + plot_w * rate / x_top; };
-  auto y_of = [&](double reward) { return kTop + plot_h * (1.0 - reward / y_top); };
-  Svg svg(kWidth, kHeight);
-  svg.text(kWidth / 2.0, 20, campaign.name + ": stranded rate against mean reward", "middle", 13);
-  svg.line(kLeft, kTop + plot_h, kLeft + plot_w, kTop + plot_h, "#333333");
-  svg.line(kLeft, kTop, kLeft, kTop + plot_h, "#333333");
-  for (int t = 0; t <= 4; ++t) {
-    svg.text(x_of(x_top * t / 4.0), kTop + plot_h + 14, fixed(100.0 * x_top * t / 4.0, 2) + " %",
-             "middle", 10);
-    svg.text(kLeft - 6, y_of(y_top * t / 4.0) + 4, fixed(y_top * t / 4.0, 1), "end", 10);
-  }
-  svg.text(kLeft + plot_w / 2.0, kHeight - 12, "runs stranded (95 % Wilson interval)", "middle");
-  svg.text(16, kTop + plot_h / 2.0, "reward", "middle");
-  for (const PolicySummary& s : summaries) {
-    const char* colour = policy_colour(s.policy);
-    const double x = x_of(s.stranded_rate), y = y_of(s.reward.mean);
-    svg.line(x_of(s.stranded_wilson95.low), y, x_of(s.stranded_wilson95.high), y, colour, 2.0);
-    svg.line(x, y_of(s.reward.ci95.low), x, y_of(s.reward.ci95.high), colour, 2.0);
-    svg.circle(x, y, 4.5, colour);
-    svg.text(x + 8, y - 8, std::string(to_string(s.policy)));
-  }
-  return svg.finish();
 }
 
 json timings_json(const std::vector<MissionCampaign>& missions, const CampaignTimings& timings) {

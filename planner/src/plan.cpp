@@ -199,36 +199,28 @@ double route_reward(const solver::Problem& problem, const std::vector<int>& rout
 }
 
 // Flight mode: every route flown in every scenario and repaired where the flights break the
-// budget or the risk bound. A basis route that promises more reward than the solver's is flown
-// and repaired too, and kept when it still carries more (the matrix can misprice what the flights
-// show fits). Then the budget the flights leave unused is offered to the tasks on no route (not
-// to an ordered survey, whose order is the operator's).
+// budget or the risk bound; a basis route kept where, flown, it carries more (the matrix can
+// misprice what the flights show fits); then the budget the flights leave unused is offered to
+// the tasks on no route (not to an ordered survey, whose order is the operator's).
 struct FlownRoutes {
   std::vector<std::optional<flight::RouteEvaluation>> flights;
   std::vector<int> dropped;
 };
-FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
-                       const PlanBasis& basis, std::vector<std::vector<int>>& routes) {
-  FlownRoutes out{std::vector<std::optional<flight::RouteEvaluation>>(g.vehicles.size()),
-                  std::vector<int>(g.vehicles.size(), 0)};
-  if (g.mode != protocol::TrajectoryMode::kFlight) return out;
+
+// Vehicle k's route as flown at the mission's start: from its start, with its launch charge.
+detail::GroupRoute launch_route(const protocol::Mission& mission, const GroupState& g,
+                                std::size_t k, std::vector<int> nodes) {
+  return detail::GroupRoute{std::move(nodes),
+                            g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true,
+                            mission.vehicles[g.vehicles[k]].state_of_charge};
+}
+
+// Each basis route that promises more reward than its vehicle's flown one, and shares no task
+// with another vehicle's, is flown and repaired too, and kept when it still carries more.
+void keep_better_basis_routes(const protocol::Mission& mission, const GroupState& g,
+                              const PlanBasis& basis, const detail::LegCost& cost,
+                              std::vector<std::vector<int>>& routes, FlownRoutes& out) {
   const solver::Problem& problem = g.problem;
-  const detail::LegCost matrix_cost = [&](int a, int b) { return g.matrix.mean(a, b); };
-  // Vehicle k's route as flown: from its start, at the mission's start.
-  const auto group_route = [&](std::size_t k) {
-    return detail::GroupRoute{routes[k],
-                              g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true,
-                              mission.vehicles[g.vehicles[k]].state_of_charge};
-  };
-  for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
-    if (routes[k].size() < 2) continue;
-    detail::GroupRoute route = group_route(k);
-    out.flights[k] =
-        detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
-                               problem.vehicles[k].budget, matrix_cost, &out.dropped[k]);
-    routes[k] = route.nodes;
-  }
-  if (mission.ordered) return out;
   const std::vector<std::vector<int>> candidates = initial_routes(g, basis);
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (candidates[k].empty() ||
@@ -244,20 +236,39 @@ FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
       return false;
     });
     if (taken) continue;
-    detail::GroupRoute route = group_route(k);
-    route.nodes = {g.start_node[k]};
-    route.nodes.insert(route.nodes.end(), candidates[k].begin(), candidates[k].end());
-    route.nodes.push_back(0);
+    std::vector<int> nodes{g.start_node[k]};
+    nodes.insert(nodes.end(), candidates[k].begin(), candidates[k].end());
+    nodes.push_back(0);
+    detail::GroupRoute route = launch_route(mission, g, k, std::move(nodes));
     int dropped = 0;
     flight::RouteEvaluation flown =
         detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
-                               problem.vehicles[k].budget, matrix_cost, &dropped);
+                               problem.vehicles[k].budget, cost, &dropped);
     if (route_reward(problem, route.nodes) > route_reward(problem, routes[k])) {
       routes[k] = route.nodes;
       out.flights[k] = std::move(flown);
       out.dropped[k] = dropped;
     }
   }
+}
+
+FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
+                       const PlanBasis& basis, std::vector<std::vector<int>>& routes) {
+  FlownRoutes out{std::vector<std::optional<flight::RouteEvaluation>>(g.vehicles.size()),
+                  std::vector<int>(g.vehicles.size(), 0)};
+  if (g.mode != protocol::TrajectoryMode::kFlight) return out;
+  const solver::Problem& problem = g.problem;
+  const detail::LegCost matrix_cost = [&](int a, int b) { return g.matrix.mean(a, b); };
+  for (std::size_t k = 0; k < g.vehicles.size(); ++k) {
+    if (routes[k].size() < 2) continue;
+    detail::GroupRoute route = launch_route(mission, g, k, routes[k]);
+    out.flights[k] =
+        detail::fly_and_repair(mission, mission.vehicles[g.vehicles[k]], g, route,
+                               problem.vehicles[k].budget, matrix_cost, &out.dropped[k]);
+    routes[k] = route.nodes;
+  }
+  if (mission.ordered) return out;
+  keep_better_basis_routes(mission, g, basis, matrix_cost, routes, out);
   std::vector<int> unrouted;
   for (int node = 1; node < g.first_start; ++node) {
     const bool routed = std::any_of(routes.begin(), routes.end(), [&](const auto& r) {
@@ -267,7 +278,7 @@ FlownRoutes fly_routes(const protocol::Mission& mission, const GroupState& g,
   }
   for (std::size_t k = 0; k < g.vehicles.size() && !unrouted.empty(); ++k) {
     if (!out.flights[k]) continue;
-    detail::GroupRoute route = group_route(k);
+    detail::GroupRoute route = launch_route(mission, g, k, routes[k]);
     detail::fill_leftover(mission, mission.vehicles[g.vehicles[k]], g, route,
                           problem.vehicles[k].budget, matrix_cost, unrouted, *out.flights[k]);
     routes[k] = route.nodes;

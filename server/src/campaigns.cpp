@@ -1,6 +1,7 @@
 #include "campaigns.hpp"
 
 #include "waverley/campaign/campaign.hpp"
+#include "waverley/campaign/plots.hpp"
 #include "waverley/campaign/report.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/json_reader.hpp"

@@ -73,7 +73,7 @@ struct RunRecord {
   int vehicles = 0, vehicles_stranded = 0;
   // Recourse taken (events of the agent): tasks skipped by Alg. 1, replans asked, plans received,
   // replans that failed (shore out of range, refused), early returns home, emergency power saves.
-  int skips = 0, replans_requested = 0, replans_received = 0, replans_failed = 0;
+  int replans_requested = 0, replans_received = 0, replans_failed = 0;
   int returns_home = 0, emergencies = 0;
   int low_voltage_returns = 0;       // of the returns home, those the low-voltage failsafe ordered
   double min_state_of_charge = 1.0;  // of the real battery over the run

@@ -38,7 +38,7 @@ struct PolicySummary {
   std::optional<MeanEstimate> reward_minus_fixed_margin;
   double tasks_done_mean = 0.0, tasks_skipped_mean = 0.0;
   double energy_planned_mean_j = 0.0, energy_used_mean_j = 0.0;
-  double skips_mean = 0.0, replans_requested_mean = 0.0, replans_received_mean = 0.0;
+  double replans_requested_mean = 0.0, replans_received_mean = 0.0;
   double replans_failed_mean = 0.0, returns_home_mean = 0.0, low_voltage_returns_mean = 0.0;
   double emergencies_mean = 0.0;
   double min_state_of_charge = 1.0, min_state_of_charge_mean = 1.0;
@@ -46,14 +46,13 @@ struct PolicySummary {
 
 // Per policy, in the campaign's policy order.
 std::vector<PolicySummary> summarise(const MissionCampaign& campaign);
+// The policy's runs, in run order.
+std::vector<const RunRecord*> runs_of(const MissionCampaign& campaign, Policy policy);
 
 // The CSV header and rows (every mission); numbers with full precision.
 void write_runs_csv(std::ostream& out, const std::vector<MissionCampaign>& missions);
 nlohmann::json summary_json(const std::vector<MissionCampaign>& missions,
                             const CampaignOptions& options);
-
-std::string reward_distribution_svg(const MissionCampaign& campaign);
-std::string stranded_vs_reward_svg(const MissionCampaign& campaign);
 
 // How long the campaign took where it ran: not a result (runs.csv and summary.json are a
 // function of the missions and options alone; timings.json is apart so that they stay so).
