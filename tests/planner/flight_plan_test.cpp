@@ -96,9 +96,7 @@ TEST(FlightPlan, RepairedPlansMeetBudgetAndAlphaWhenFlown) {
   EXPECT_GT(repairs, 0);
 }
 
-TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
-  // The medium example planned without and with the fill (its flights leave room): the fill only
-  // adds tasks, and the filled route still fits its budget when flown.
+protocol::Mission medium_mission() {
   protocol::MissionParseOptions parse;
   parse.resolve_vessel =
       protocol::default_vessel_resolver(WAVERLEY_SOURCE_DIR "/examples/missions");
@@ -107,8 +105,16 @@ TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
       parse);
   m.planner.samples = 2000;
   m.planner.scenarios = 500;
-  m.planner.route_scenarios = 48;
+  m.planner.route_scenarios = 16;
   m.planner.threads = 2;
+  return m;
+}
+
+TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
+  // The medium example planned without and with the fill (its flights leave room): the fill only
+  // adds tasks, and the filled route still fits its budget when flown.
+  protocol::Mission m = medium_mission();
+  m.planner.route_scenarios = 48;
   m.planner.fill_attempts = 0;
   const Plan kept = plan_mission(m);
   m.planner.fill_attempts = 3;
@@ -124,20 +130,6 @@ TEST(FlightPlan, LeftoverBudgetGoesToTasksOnNoRoute) {
   double mean = 0.0;
   for (double x : e.route_j) mean += x / e.scenarios;
   EXPECT_LE(mean, v.budget_j);
-}
-
-protocol::Mission medium_mission() {
-  protocol::MissionParseOptions parse;
-  parse.resolve_vessel =
-      protocol::default_vessel_resolver(WAVERLEY_SOURCE_DIR "/examples/missions");
-  protocol::Mission m = protocol::parse_mission(
-      protocol::read_json_file(WAVERLEY_SOURCE_DIR "/examples/missions/waverley-medium.geojson"),
-      parse);
-  m.planner.samples = 2000;
-  m.planner.scenarios = 500;
-  m.planner.route_scenarios = 16;
-  m.planner.threads = 2;
-  return m;
 }
 
 // Planned on its own calibration, a mission gets the matrix and the plan that measuring gave:
