@@ -3,7 +3,7 @@ file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(waverley ${CLI_SOURCES})
 target_link_libraries(waverley PRIVATE waverley_protocol waverley_energy waverley_identification
                       waverley_optimisation waverley_solver waverley_planner waverley_mission_sim
-                      waverley_campaign CLI11::CLI11 Threads::Threads
+                      waverley_campaign waverley_forecast CLI11::CLI11 Threads::Threads
                       waverley_flags)
 # Campaigns scale out over MPI ranks (cli/campaign_mpi.hpp) when OpenMPI is installed; without it
 # they run threaded in one process.

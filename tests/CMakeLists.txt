@@ -47,6 +47,8 @@ endfunction()
 waverley_test_suite(protocol_tests protocol waverley_protocol)
 waverley_test_suite(core_tests core waverley_core)
 waverley_test_suite(agent_tests agent waverley_agent)
+waverley_test_suite(forecast_tests forecast waverley_forecast)
+set_source_files_properties(forecast/allocation_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 waverley_test_suite(simulation_tests simulation waverley_sim)
 # The rest need the shoreside libraries.
 if(WAVERLEY_BUILD_SHORESIDE)
@@ -55,7 +57,8 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
   waverley_test_suite(planner_tests planner waverley_planner
                       ONE_PROCESS PlanMission Replan FlightPlan)
-  waverley_test_suite(cli_tests cli waverley_protocol ONE_PROCESS IdentifyCommand)
+  waverley_test_suite(cli_tests cli waverley_protocol waverley_forecast
+                      ONE_PROCESS IdentifyCommand ForecastCommand)
   # The server tests (and the link and acceptance tests, through tests/server/test_server.hpp)
   # validate every answer against /openapi.json with valijson, header-only
   # (scripts/install-deps.sh installs libvalijson-dev). Its templates are slow to compile, so the

@@ -6,5 +6,6 @@ add_library(waverley_agent STATIC ${AGENT_SOURCES})
 target_include_directories(waverley_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(waverley_agent PUBLIC waverley_protocol waverley_energy Eigen3::Eigen
                       Threads::Threads PRIVATE waverley_flags)
+add_subdirectory(forecast)
 add_subdirectory(link)
 add_subdirectory(app)

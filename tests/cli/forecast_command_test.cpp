@@ -1,0 +1,115 @@
+// The real `waverley forecast train` on logs the real `waverley sim` wrote: a model file that
+// reads back with its predictors and provenance, whole logs held out for validation, and bad
+// input exiting 2 naming the option.
+#include "../support/temp_dir.hpp"
+#include "cli_test_support.hpp"
+#include "waverley/forecast/model_file.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+using waverley::cli::testing::CommandRun;
+using waverley::cli::testing::run;
+using waverley::testing::TempDir;
+
+namespace fs = std::filesystem;
+
+// Three simulated runs of the medium example (three seeds, gusty wind), made once.
+class ForecastCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    fs::create_directories(dir_->path());
+    std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) +
+                     "/examples/missions/waverley-medium.geojson");
+    nlohmann::json m = nlohmann::json::parse(in);
+    m["planner"] = {{"samples", 300}, {"scenarios", 100}};
+    std::ofstream(mission()) << m.dump();
+    for (int seed = 1; seed <= 3; ++seed) {
+      const CommandRun r =
+          run("sim --mission " + mission() + " --seed " + std::to_string(seed) +
+              " --wind 3,200,0.8 --quiet --out " + logs() + "/run" + std::to_string(seed));
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string mission() { return (dir_->path() / "mission.json").string(); }
+  static std::string logs() { return (dir_->path() / "logs").string(); }
+  static std::string path(const std::string& name) { return (dir_->path() / name).string(); }
+
+  static TempDir* dir_;
+};
+
+TempDir* ForecastCommand::dir_ = nullptr;
+
+TEST_F(ForecastCommand, HelpListsTheOptions) {
+  const CommandRun r = run("forecast train --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* option : {"--logs", "--model", "--out", "--epochs", "--validation-fraction"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option << "\n" << r.out;
+  }
+}
+
+TEST_F(ForecastCommand, TrainsAHybridAndHoldsOutAWholeLog) {
+  const std::string out = path("hybrid.json");
+  const CommandRun r = run("forecast train --logs " + logs() + " --model hybrid --out " + out +
+                           " --epochs 2 --latent 4 --hidden 6 --dense 4 --window 40 --feed-in 10"
+                           " --validation-fraction 0.3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const waverley::forecast::ForecastModel model = waverley::forecast::read_forecast_model(out);
+  EXPECT_EQ(model.forecaster, "hybrid");
+  ASSERT_EQ(model.predictors.size(), 2u);
+  const auto& motion = model.predictors.at("motion");
+  const auto& power = model.predictors.at("power");
+  ASSERT_TRUE(motion.predictor.network.has_value());
+  EXPECT_EQ(motion.predictor.network->shape().hidden, 6);
+  EXPECT_EQ(motion.outputs, (std::vector<std::string>{"u_next", "v_next", "r_next"}));
+  EXPECT_EQ(power.outputs, (std::vector<std::string>{"P_next"}));
+  // One of three logs held out, and it is not among those trained on.
+  ASSERT_EQ(model.provenance.validation_logs.size(), 1u);
+  EXPECT_EQ(model.provenance.logs.size(), 2u);
+  for (const std::string& log : model.provenance.logs) {
+    EXPECT_NE(log, model.provenance.validation_logs[0]);
+  }
+  EXPECT_GT(model.provenance.validation_steps, 0);
+  EXPECT_EQ(model.provenance.epochs, 4);  // two per predictor
+  EXPECT_NE(r.out.find("validation loss"), std::string::npos) << r.out;
+}
+
+TEST_F(ForecastCommand, FitsTheArxBaseline) {
+  const std::string out = path("arx.json");
+  const CommandRun r = run("forecast train --logs " + logs() + "/run1 " + logs() +
+                           "/run2 --model arx --lags 3 "
+                           "--out " +
+                           out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const waverley::forecast::ForecastModel model = waverley::forecast::read_forecast_model(out);
+  EXPECT_EQ(model.forecaster, "arx");
+  ASSERT_TRUE(model.predictors.at("power").predictor.arx.has_value());
+  EXPECT_EQ(model.predictors.at("power").predictor.arx->lags, 3);
+}
+
+TEST_F(ForecastCommand, BadInputNamesTheOption) {
+  const std::string out = path("never.json");
+  CommandRun r = run("forecast train --logs " + logs() + " --model residual --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+  r = run("forecast train --logs " + logs() + " --dropout 1.5 --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--dropout"), std::string::npos) << r.err;
+  r = run("forecast train --logs " + path("absent") + " --out " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--logs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
