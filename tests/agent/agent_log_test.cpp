@@ -56,6 +56,10 @@ LogRow sample_row() {
   r.s_b = 1.0;
   r.s_p = 0.875;
   r.s_t = 0.5;
+  r.from_x = 0.0;  // a transit's segment; no hold heading
+  r.from_y = 1.0;
+  r.target_x = 2.0;
+  r.target_y = 3.0;
   r.mode = "transit";
   r.task = "T1";
   return r;
@@ -66,8 +70,10 @@ TEST(AgentLog, TimeseriesHeaderHasOneDutyColumnPerThruster) {
   { AgentLog log((dir.path() / "run").string(), 3); }
   const auto rows = lines(dir.path() / "run" / "timeseries.csv");
   ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0],
-            "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,duty_2,V,I,P,E,S_b,S_p,S_t,mode,task");
+  EXPECT_EQ(
+      rows[0],
+      "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,duty_2,V,I,P,E,S_b,S_p,S_t,from_x,from_y,"
+      "target_x,target_y,target_psi,mode,task");
 }
 
 TEST(AgentLog, RowsWriteValuesInHeaderOrder) {
@@ -80,9 +86,11 @@ TEST(AgentLog, RowsWriteValuesInHeaderOrder) {
   const auto rows = lines(dir.path() / "timeseries.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0],
-            "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,V,I,P,E,S_b,S_p,S_t,mode,task");
-  EXPECT_EQ(rows[1],
-            "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,-0.25,12.5,4,50,75,1,0.875,0.5,transit,T1");
+            "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,V,I,P,E,S_b,S_p,S_t,from_x,from_y,"
+            "target_x,target_y,target_psi,mode,task");
+  EXPECT_EQ(
+      rows[1],
+      "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,-0.25,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,transit,T1");
 }
 
 TEST(AgentLog, NanSurvivalsAreEmptyFieldsAndMissingDutiesZero) {
@@ -100,7 +108,8 @@ TEST(AgentLog, NanSurvivalsAreEmptyFieldsAndMissingDutiesZero) {
   }
   const auto rows = lines(dir.path() / "timeseries.csv");
   ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[1], "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,0,12.5,4,50,75,0.75,,,returning_home,");
+  EXPECT_EQ(rows[1],
+            "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,0,12.5,4,50,75,0.75,,,0,1,2,3,,returning_home,");
 }
 
 TEST(AgentLog, TaskIdWithCommaOrQuoteIsQuoted) {
@@ -116,7 +125,8 @@ TEST(AgentLog, TaskIdWithCommaOrQuoteIsQuoted) {
   }
   const auto rows = lines(dir.path() / "timeseries.csv");
   ASSERT_EQ(rows.size(), 3u);
-  const std::string prefix = "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0,12.5,4,50,75,1,0.875,0.5,transit,";
+  const std::string prefix =
+      "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,transit,";
   EXPECT_EQ(rows[1], prefix + "\"buoy 3, north\"");
   EXPECT_EQ(rows[2], prefix + "\"the \"\"big\"\" one\"");
 }

@@ -143,7 +143,8 @@ std::string Agent::current_task_id() const {
 }
 
 AgentStatus Agent::status(double t_s) const {
-  return {t_s, activity(), current_task_id(), navigator_, monitor_, supervisor_, last_decision_};
+  return {t_s,      activity(),  current_task_id(), navigator_,
+          monitor_, supervisor_, last_decision_,    pilot_};
 }
 
 void Agent::tick(double t_s) {

@@ -1,5 +1,6 @@
 #include "waverley/agent/agent_log.hpp"
 
+#include "waverley/protocol/csv.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <cmath>
@@ -22,14 +23,6 @@ void number(std::ostream& out, double value) {
   if (std::isfinite(value)) out << value;
 }
 
-// RFC 4180: a field with a comma, quote or line break is quoted, quotes doubled.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 }  // namespace
 
 AgentLog::AgentLog(const std::string& directory, int thrusters)
@@ -45,7 +38,7 @@ AgentLog::AgentLog(const std::string& directory, int thrusters)
   events_ = open(dir / "events.jsonl");
   csv_ << "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n";
   for (int i = 0; i < thrusters_; ++i) csv_ << ",duty_" << i;
-  csv_ << ",V,I,P,E,S_b,S_p,S_t,mode,task\n";
+  csv_ << ",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,mode,task\n";
 }
 
 void AgentLog::row(const LogRow& r) {
@@ -57,10 +50,11 @@ void AgentLog::row(const LogRow& r) {
     number(csv_,
            static_cast<std::size_t>(i) < r.duty.size() ? r.duty[static_cast<std::size_t>(i)] : 0.0);
   }
-  for (double value : {r.voltage_v, r.current_a, r.power_w, r.energy_j, r.s_b, r.s_p, r.s_t}) {
+  for (double value : {r.voltage_v, r.current_a, r.power_w, r.energy_j, r.s_b, r.s_p, r.s_t,
+                       r.from_x, r.from_y, r.target_x, r.target_y, r.target_psi}) {
     number(csv_, value);
   }
-  csv_ << ',' << r.mode << ',' << csv_field(r.task) << '\n';
+  csv_ << ',' << r.mode << ',' << protocol::csv_field(r.task) << '\n';
 }
 
 void AgentLog::event(const nlohmann::json& event) {

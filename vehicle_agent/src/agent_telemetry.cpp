@@ -63,6 +63,24 @@ LogRow log_row(const AgentStatus& s, const ThrustCommand& command) {
   row.s_b = s.decision.s_b;
   row.s_p = s.decision.s_p;
   row.s_t = s.decision.s_t;
+  switch (s.pilot.manoeuvre()) {
+    case Manoeuvre::kTransit: {
+      const Eigen::Vector2d from = s.pilot.guidance().segment_start();
+      const Eigen::Vector2d to = s.pilot.guidance().segment_end();
+      row.from_x = from.x();
+      row.from_y = from.y();
+      row.target_x = to.x();
+      row.target_y = to.y();
+      break;
+    }
+    case Manoeuvre::kHold:
+      row.target_x = s.pilot.hold_pose().x();
+      row.target_y = s.pilot.hold_pose().y();
+      row.target_psi = s.pilot.hold_pose().z();
+      break;
+    case Manoeuvre::kStopped:
+      break;
+  }
   row.mode = to_string(s.activity);
   row.task = s.task;
   return row;

@@ -110,4 +110,15 @@ LosOutput LosGuidance::update(const Eigen::Vector2d& position, double psi, doubl
   return out;
 }
 
+Eigen::Vector2d LosGuidance::segment_start() const {
+  const int end = std::min<int>(active_, static_cast<int>(waypoints_.size()) - 1);
+  return end <= 0 ? start_ : waypoints_[static_cast<std::size_t>(end - 1)];
+}
+
+Eigen::Vector2d LosGuidance::segment_end() const {
+  if (waypoints_.empty()) return start_;
+  const int end = std::min<int>(active_, static_cast<int>(waypoints_.size()) - 1);
+  return waypoints_[static_cast<std::size_t>(end)];
+}
+
 }  // namespace waverley::agent

@@ -1,5 +1,6 @@
 #include "waverley/energy_model/vehicle_log.hpp"
 
+#include "waverley/protocol/csv.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <charconv>
@@ -12,32 +13,6 @@
 
 namespace waverley::energy {
 namespace {
-
-// One CSV line split into fields (RFC 4180 quoting: "a,b" and doubled quotes inside).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
 
 // The whole field as a finite number; nothing for an empty field.
 std::optional<double> parse_number(const std::string& field, bool* bad) {
@@ -81,7 +56,7 @@ VehicleLog read_vehicle_log(const std::string& directory, std::size_t thrusters)
   if (!std::getline(in, line)) {
     throw Error(ErrorCode::kParseError, log.path + " is empty: expected a header line");
   }
-  const std::vector<std::string> header = split_csv(line);
+  const std::vector<std::string> header = protocol::split_csv_line(line);
   std::map<std::string, std::size_t, std::less<>> column;
   for (std::size_t i = 0; i < header.size(); ++i) column.emplace(header[i], i);
   const auto need = [&](const std::string& name) {
@@ -105,7 +80,7 @@ VehicleLog read_vehicle_log(const std::string& directory, std::size_t thrusters)
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> fields = split_csv(line);
+    const std::vector<std::string> fields = protocol::split_csv_line(line);
     const auto where = [&](const std::string& name) {
       return log.path + " line " + std::to_string(number) + ", column \"" + name + "\"";
     };

@@ -1,5 +1,6 @@
 #include "waverley/forecast/log_table.hpp"
 
+#include "waverley/protocol/csv.hpp"
 #include "waverley/protocol/error.hpp"
 
 #include <charconv>
@@ -12,32 +13,6 @@ namespace {
 // The text columns agent_log.cpp writes; every other column is a number.
 bool is_text_column(std::string_view name) { return name == "mode" || name == "task"; }
 
-// One RFC 4180 line: fields split on commas, quoted fields unquoted ("" is a quote).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
 }  // namespace
 
 LogTable LogTable::read(const std::string& csv_path) {
@@ -49,7 +24,7 @@ LogTable LogTable::read(const std::string& csv_path) {
   if (!std::getline(in, line)) {
     throw Error(ErrorCode::kParseError, "the log \"" + csv_path + "\" has no header line");
   }
-  table.names_ = split_csv(line);
+  table.names_ = protocol::split_csv_line(line);
   const std::size_t width = table.names_.size();
   table.numbers_.resize(width);
   table.texts_.resize(width);
@@ -58,7 +33,7 @@ LogTable LogTable::read(const std::string& csv_path) {
   while (std::getline(in, line)) {
     ++line_number;
     if (line.empty()) continue;
-    const std::vector<std::string> fields = split_csv(line);
+    const std::vector<std::string> fields = protocol::split_csv_line(line);
     const auto where = [&] { return "\"" + csv_path + "\" line " + std::to_string(line_number); };
     if (fields.size() != width) {
       throw Error(ErrorCode::kParseError, where() + ": " + std::to_string(fields.size()) +

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct LogRow {
   std::vector<double> duty;                                                // per thruster
   double voltage_v = 0.0, current_a = 0.0, power_w = 0.0, energy_j = 0.0;  // E_b
   double s_b = 0.0, s_p = 0.0, s_t = 0.0;                                  // NaN written as empty
+  // The pilot's manoeuvre: a transit's segment (from -> target) or a hold's pose (target and
+  // heading); NaN where it has none. A forecaster evaluated on the log flies copies of the
+  // controllers towards it.
+  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  double from_x = kNone, from_y = kNone, target_x = kNone, target_y = kNone, target_psi = kNone;
   std::string mode;
   std::string task;
 };

@@ -9,6 +9,7 @@
 #include "waverley/agent/allocation.hpp"
 #include "waverley/agent/energy_monitor.hpp"
 #include "waverley/agent/navigator.hpp"
+#include "waverley/agent/pilot.hpp"
 #include "waverley/agent/shore_link.hpp"
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/protocol/events.hpp"
@@ -34,6 +35,7 @@ struct AgentStatus {
   const EnergyMonitor& energy;
   const Supervisor& supervisor;
   const SupervisorDecision& decision;  // the last supervisor tick's
+  const Pilot& pilot;
 };
 
 // t is agent time plus epoch_s (see AgentOptions::telemetry_epoch_s); no events.

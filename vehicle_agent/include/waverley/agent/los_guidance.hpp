@@ -64,6 +64,10 @@ class LosGuidance {
   bool reaches_at(const Eigen::Vector2d& position) const;
 
   int active_waypoint() const { return finished() ? -1 : active_; }
+  // The active segment: from its start (the path's start, or the waypoint before) to the
+  // active waypoint; once finished, the last segment.
+  Eigen::Vector2d segment_start() const;
+  Eigen::Vector2d segment_end() const;
   bool finished() const { return active_ >= static_cast<int>(waypoints_.size()); }
   const LosOptions& options() const { return options_; }
 
