@@ -33,6 +33,17 @@ Eigen::MatrixXd columns_at(const LogTable& log, const std::vector<std::string>& 
 
 }  // namespace
 
+std::vector<std::string> motion_inputs() {
+  return {"u", "v", "r", "sin_psi", "cos_psi", "tau_x", "tau_y", "tau_n"};
+}
+std::vector<std::string> motion_outputs() { return {"u_next", "v_next", "r_next"}; }
+std::vector<std::string> power_inputs(int thrusters) {
+  std::vector<std::string> names = {"P"};
+  for (int i = 0; i < thrusters; ++i) names.push_back("duty_" + std::to_string(i) + "_next");
+  return names;
+}
+std::vector<std::string> power_outputs() { return {"P_next"}; }
+
 std::vector<std::size_t> rows_at_step(const LogTable& log, double step_s) {
   const std::vector<double>& t = log.column("t");
   std::vector<std::size_t> rows;
@@ -53,9 +64,8 @@ TrainingPairs power_pairs(const LogTable& log, double step_s) {
   const std::vector<std::size_t> rows = rows_at_step(log, step_s);
   const std::vector<std::string> duties = log.names_with_prefix("duty_");
   TrainingPairs pairs;
-  pairs.inputs = {"P"};
-  for (const std::string& d : duties) pairs.inputs.push_back(d + "_next");
-  pairs.outputs = {"P_next"};
+  pairs.inputs = power_inputs(static_cast<int>(duties.size()));
+  pairs.outputs = power_outputs();
   if (rows.size() < 2) return pairs;
   const std::vector<std::size_t> now(rows.begin(), rows.end() - 1);
   const std::vector<std::size_t> next(rows.begin() + 1, rows.end());
@@ -74,8 +84,8 @@ TrainingPairs motion_pairs(const LogTable& log, double step_s) {
   const std::vector<std::string>& mode = log.text("mode");
   const std::vector<double>& psi = log.column("psi");
   TrainingPairs pairs;
-  pairs.inputs = {"u", "v", "r", "sin_psi", "cos_psi", "tau_x", "tau_y", "tau_n"};
-  pairs.outputs = {"u_next", "v_next", "r_next"};
+  pairs.inputs = motion_inputs();
+  pairs.outputs = motion_outputs();
   const std::vector<std::string> state = {"u", "v", "r"};
   const std::vector<std::string> tau = {"tau_x", "tau_y", "tau_n"};
   const auto flush = [&](std::vector<std::size_t>& run) {

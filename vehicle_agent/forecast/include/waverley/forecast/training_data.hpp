@@ -21,6 +21,14 @@ struct TrainingPairs {
   std::vector<Sequence> sequences;
 };
 
+// The predictors' feature names, as the pairs below and a forecaster flying the predictors
+// both use them: motion [u, v, r, sin_psi, cos_psi, tau_x, tau_y, tau_n] -> [u, v, r]_next,
+// power [P, duty_0_next, ...] -> [P_next].
+std::vector<std::string> motion_inputs();
+std::vector<std::string> motion_outputs();
+std::vector<std::string> power_inputs(int thrusters);
+std::vector<std::string> power_outputs();
+
 // Row indices one step_s apart (the first row, then each first row at least step_s after the
 // last kept one). Throws waverley::Error when consecutive rows are further apart than 1.5 steps.
 std::vector<std::size_t> rows_at_step(const LogTable& log, double step_s);

@@ -1,0 +1,59 @@
+// The physics forecaster: the planner's own model flown ahead from the EKF's state. The hull's
+// 3-DOF dynamics (energy_model, RK4) under the pilot copy's achieved thrust and an online
+// estimate of the disturbance (wind and current as one load), and the power of the thruster
+// curves times an online estimate of their scale, plus the hotel load.
+//
+// Disturbance: at each observation the load the hull model cannot explain,
+// M nu_dot + C(nu) nu + D(nu) nu - tau (nu_dot by finite difference of the EKF's nu), is
+// low-passed in the earth frame (the wind keeps its direction while the vessel turns) with
+// `disturbance_time_constant_s`. Power: P = hotel + s P_curves, s the ratio of the low-passed
+// measured thruster power (P - hotel) to the low-passed curve power, within [0.5, 2].
+#pragma once
+
+#include "waverley/agent/energy_forecaster.hpp"
+#include "waverley/energy_model/dynamics.hpp"
+#include "waverley/protocol/vessel.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+
+namespace waverley::agent {
+
+struct PhysicsForecasterOptions {
+  double step_s = 0.1;  // > 0
+  // Low-pass of the disturbance estimate: long against the EKF's noise, short against gusts'
+  // drift (8 s integral time scale): 5 s.
+  double disturbance_time_constant_s = 5.0;  // > 0
+  double power_time_constant_s = 20.0;       // > 0, the curves' scale estimate
+  bool IsValid(std::string* error) const;
+};
+
+class PhysicsForecaster final : public EnergyForecaster {
+ public:
+  // Throws std::invalid_argument for invalid options.
+  PhysicsForecaster(const protocol::Vessel& vessel, PhysicsForecasterOptions options = {});
+
+  std::string_view name() const override { return "physics"; }
+  double step_s() const override { return options_.step_s; }
+  void reset() override;
+  void observe(const ForecastObservation& now) override;
+  void forecast(Pilot pilot, int steps, EnergyForecast& out) override;
+
+  // The estimates (for telemetry and tests): earth-frame disturbance force [east, north] and
+  // body yaw moment, and the curves' power scale.
+  Eigen::Vector3d disturbance() const { return disturbance_earth_; }
+  double power_scale() const;
+
+ private:
+  PhysicsForecasterOptions options_;
+  energy::HullModel hull_;
+  Eigen::Matrix3d mass_inverse_;
+  double hotel_w_;
+  std::optional<ForecastObservation> last_;
+  Eigen::Vector3d disturbance_earth_ = Eigen::Vector3d::Zero();
+  double measured_thrust_power_w_ = 0.0, curve_power_w_ = 0.0;  // low-passed
+};
+
+}  // namespace waverley::agent
