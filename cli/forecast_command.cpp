@@ -1,12 +1,22 @@
-// `waverley forecast train`: the onboard forecaster's predictors trained from agent logs (issue
-// 13, part 3), split into training and validation by mission, written as a model file
-// (vehicle_agent/forecast/README.md).
+// `waverley forecast train` and `waverley forecast eval` (issue 13, part 3): the onboard
+// forecaster's predictors trained from agent logs, split into training and validation by
+// mission, written as a model file (vehicle_agent/forecast/README.md); and forecasters evaluated
+// on held-out logs against what the vehicle then drew, with the paper's reliable horizon.
 #include "commands.hpp"
+#include "mission_loading.hpp"
 #include "progress.hpp"
+#include "waverley/agent/forecast_evaluation.hpp"
+#include "waverley/agent/learned_forecaster.hpp"
+#include "waverley/agent/physics_forecaster.hpp"
+#include "waverley/core/svg.hpp"
 #include "waverley/forecast/forecaster_training.hpp"
 #include "waverley/protocol/error.hpp"
+#include "waverley/protocol/json_text.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -125,11 +135,192 @@ void add_train(CLI::App& forecast_app) {
       ->capture_default_str();
 }
 
+struct ForecastEvalArguments {
+  std::vector<std::string> models;
+  std::vector<std::string> logs;
+  std::string vessel = "waverley-asv";
+  std::string out;
+  agent::ForecastEvaluationOptions options;
+};
+
+nlohmann::ordered_json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json reliable_json(const std::optional<forecast::ReliableHorizon>& r) {
+  if (!r) return nullptr;
+  return {{"crossed", r->crossed}, {"horizon_s", r->horizon_s}};
+}
+
+nlohmann::ordered_json figures_json(const agent::ForecasterFigures& f) {
+  nlohmann::ordered_json horizons = nlohmann::ordered_json::array();
+  for (const agent::HorizonFigures& h : f.horizons) {
+    horizons.push_back({{"horizon_s", h.horizon_s},
+                        {"samples", h.samples},
+                        {"bias_j", number_or_null(h.bias_j)},
+                        {"rmse_j", number_or_null(h.rmse_j)},
+                        {"band95_j", {number_or_null(h.band_low_j), number_or_null(h.band_high_j)}},
+                        {"relative_rmse", number_or_null(h.relative_rmse)},
+                        {"skill_vs_persistence", number_or_null(h.skill_vs_persistence)},
+                        {"skill_vs_physics", number_or_null(h.skill_vs_physics)},
+                        {"sigma_band_95", number_or_null(h.sigma_band_95)},
+                        {"sigma_band_50", number_or_null(h.sigma_band_50)}});
+  }
+  return {{"forecaster", f.forecaster},
+          {"reliable_horizon_95", reliable_json(f.reliable_95)},
+          {"reliable_horizon_50", reliable_json(f.reliable_50)},
+          {"cpu_us_per_step", f.cpu_us_per_step},
+          {"horizons", horizons}};
+}
+
+// RMSE of the energy forecast against the horizon, one line per forecaster.
+std::string error_vs_horizon_svg(const std::vector<agent::ForecasterFigures>& figures) {
+  static const char* colours[] = {"#999999", "#0072B2", "#009E73", "#D55E00", "#CC79A7", "#E69F00"};
+  constexpr int kWidth = 640, kHeight = 400, kLeft = 70, kRight = 150, kTop = 40, kBottom = 50;
+  double top = 1.0, last = 1.0;
+  for (const agent::ForecasterFigures& f : figures) {
+    for (const agent::HorizonFigures& h : f.horizons) {
+      if (std::isfinite(h.rmse_j)) top = std::max(top, h.rmse_j * 1.1);
+      last = std::max(last, h.horizon_s);
+    }
+  }
+  const double w = kWidth - kLeft - kRight, height = kHeight - kTop - kBottom;
+  const auto x_of = [&](double t) { return kLeft + w * t / last; };
+  const auto y_of = [&](double e) { return kTop + height * (1.0 - e / top); };
+  core::Svg svg(kWidth, kHeight);
+  svg.text(kLeft + w / 2.0, 20, "energy forecast error (RMSE) against horizon", "middle", 13);
+  svg.line(kLeft, kTop + height, kLeft + w, kTop + height, "#333333");
+  svg.line(kLeft, kTop, kLeft, kTop + height, "#333333");
+  for (int k = 0; k <= 4; ++k) {
+    svg.text(x_of(last * k / 4.0), kTop + height + 14, core::fixed(last * k / 4.0, 0), "middle");
+    svg.text(kLeft - 6, y_of(top * k / 4.0) + 4, core::fixed(top * k / 4.0, 0), "end");
+  }
+  svg.text(kLeft + w / 2.0, kHeight - 12, "horizon (s)", "middle");
+  svg.text(14, kTop - 10, "RMSE (J)");
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    const char* colour = colours[i % std::size(colours)];
+    std::vector<std::pair<double, double>> points;
+    for (const agent::HorizonFigures& h : figures[i].horizons) {
+      if (h.samples > 0) points.emplace_back(x_of(h.horizon_s), y_of(h.rmse_j));
+    }
+    svg.polyline(points, colour);
+    svg.line(kLeft + w + 12, kTop + 16.0 * i, kLeft + w + 32, kTop + 16.0 * i, colour, 2.0);
+    svg.text(kLeft + w + 36, kTop + 16.0 * i + 4, figures[i].forecaster);
+  }
+  return svg.finish();
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!(out << text)) {
+    throw Error(ErrorCode::kInvalidField, "cannot write \"" + path.string() + "\"", "--out");
+  }
+}
+
+void run_forecast_eval(const ForecastEvalArguments& a) {
+  std::string why;
+  if (!a.options.IsValid(&why)) throw Error(ErrorCode::kInvalidField, why, "--origin-every");
+  protocol::Vessel vessel;
+  try {
+    vessel = load_vessel(a.vessel);
+  } catch (const Error& e) {
+    throw Error(e.code(), e.message(), "--vessel");
+  }
+  const std::vector<std::string> logs = forecast::find_logs(a.logs);
+  std::vector<forecast::ForecastModel> models;
+  for (const std::string& path : a.models) {
+    try {
+      models.push_back(forecast::read_forecast_model(path));
+    } catch (const Error& e) {
+      throw Error(e.code(), path + ": " + e.what(), "--model");
+    }
+  }
+  const double step = models.empty() ? 0.1 : models.front().step_s;
+  agent::PersistenceForecaster persistence(step);
+  agent::PhysicsForecasterOptions physics_options;
+  physics_options.step_s = step;
+  agent::PhysicsForecaster physics(vessel, physics_options);
+  std::vector<std::unique_ptr<agent::LearnedForecaster>> learned;
+  std::vector<agent::EnergyForecaster*> forecasters = {&persistence, &physics};
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    try {
+      learned.push_back(std::make_unique<agent::LearnedForecaster>(
+          models[k], static_cast<int>(vessel.thrusters.size())));
+    } catch (const Error& e) {
+      throw Error(e.code(), a.models[k] + ": " + e.what() + " (vessel " + vessel.name + ")",
+                  "--model");
+    }
+    forecasters.push_back(learned.back().get());
+  }
+  std::filesystem::create_directories(a.out);
+
+  ProgressBar bar("evaluating");
+  const std::vector<agent::ForecasterEvaluation> evaluations = agent::evaluate_forecasters(
+      logs, vessel, forecasters, a.options,
+      [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+  const std::vector<agent::ForecasterFigures> figures = agent::summarise(evaluations);
+
+  nlohmann::ordered_json doc;
+  doc["logs"] = logs;
+  doc["models"] = a.models;
+  doc["vessel"] = vessel.name;
+  doc["step_s"] = step;
+  doc["origin_every_s"] = a.options.origin_every_s;
+  doc["feed_in_s"] = a.options.feed_in_s;
+  doc["forecasters"] = nlohmann::ordered_json::array();
+  for (const agent::ForecasterFigures& f : figures) doc["forecasters"].push_back(figures_json(f));
+  const std::filesystem::path out(a.out);
+  write_text(out / "forecast_eval.json", protocol::json_text(doc, 2) + "\n");
+  write_text(out / "error_vs_horizon.svg", error_vs_horizon_svg(figures));
+
+  std::cout << "forecast evaluation on " << logs.size() << " logs ("
+            << evaluations.front().forecasts << " origins)\n";
+  for (const agent::ForecasterFigures& f : figures) {
+    std::cout << "  " << f.forecaster << ":";
+    for (const agent::HorizonFigures& h : f.horizons) {
+      if (h.horizon_s == 10.0 || h.horizon_s == 30.0 || h.horizon_s == 60.0) {
+        std::cout << " RMSE@" << h.horizon_s << "s " << core::fixed(h.rmse_j, 1) << " J";
+      }
+    }
+    const auto horizon = [](const std::optional<forecast::ReliableHorizon>& r) {
+      if (!r) return std::string("n/a");
+      return (r->crossed ? "" : ">= ") + core::fixed(r->horizon_s, 1) + " s";
+    };
+    std::cout << "; reliable horizon 95 % " << horizon(f.reliable_95) << ", 50 % "
+              << horizon(f.reliable_50) << "; " << core::fixed(f.cpu_us_per_step, 2)
+              << " us/step\n";
+  }
+  std::cout << "report in " << (out / "forecast_eval.json").string() << "\n";
+}
+
+void add_eval(CLI::App& forecast_app) {
+  const auto [c, args] = add_command<ForecastEvalArguments>(
+      forecast_app, "eval",
+      "Evaluate forecasters on agent logs: persistence, the planner's physics and each --model, "
+      "against the energy the vehicle then drew (error against horizon, skill, the paper's "
+      "reliable horizon); writes forecast_eval.json and error_vs_horizon.svg into --out",
+      run_forecast_eval);
+  c->add_option("--model", args->models, "Model files (waverley forecast train) to evaluate");
+  c->add_option("--logs", args->logs,
+                "Log directories (each with timeseries.csv, or searched for them) or CSV files")
+      ->required();
+  c->add_option("--vessel", args->vessel, "The vessel that flew the logs (preset or file)")
+      ->capture_default_str();
+  c->add_option("--out", args->out, "Directory for the report")->required();
+  c->add_option("--origin-every", args->options.origin_every_s, "Seconds between forecast origins")
+      ->capture_default_str();
+  c->add_option("--feed-in", args->options.feed_in_s,
+                "Seconds of each log observed before its first origin")
+      ->capture_default_str();
+}
+
 void add_forecast_command(CLI::App& app) {
   CLI::App* forecast_app = app.add_subcommand(
-      "forecast", "The onboard energy forecaster: train its predictors from agent logs");
+      "forecast",
+      "The onboard energy forecaster: train its predictors from agent logs, evaluate forecasters");
   forecast_app->require_subcommand(1);
   add_train(*forecast_app);
+  add_eval(*forecast_app);
 }
 
 }  // namespace

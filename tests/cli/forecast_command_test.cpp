@@ -31,6 +31,14 @@ class ForecastCommand : public ::testing::Test {
     nlohmann::json m = nlohmann::json::parse(in);
     m["planner"] = {{"samples", 300}, {"scenarios", 100}};
     std::ofstream(mission()) << m.dump();
+    // And one in calm water with the nominal vessel and exact sensors: the planner's physics is
+    // then the plant's own.
+    nlohmann::json calm = m;
+    calm["environment"] = nlohmann::json::object();
+    std::ofstream(path("calm.json")) << calm.dump();
+    const CommandRun c = run("sim --mission " + path("calm.json") +
+                             " --nominal-plant --noiseless --quiet --out " + path("calm"));
+    ASSERT_EQ(c.status, 0) << c.err;
     for (int seed = 1; seed <= 3; ++seed) {
       const CommandRun r =
           run("sim --mission " + mission() + " --seed " + std::to_string(seed) +
@@ -110,6 +118,62 @@ TEST_F(ForecastCommand, BadInputNamesTheOption) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--logs"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+nlohmann::json horizon(const nlohmann::json& forecaster, double seconds) {
+  for (const auto& h : forecaster["horizons"]) {
+    if (h["horizon_s"] == seconds) return h;
+  }
+  return nullptr;
+}
+
+TEST_F(ForecastCommand, EvaluatesForecastersAgainstWhatTheVehicleDrew) {
+  const std::string model = path("eval_arx.json");
+  ASSERT_EQ(run("forecast train --logs " + logs() + " --model arx --out " + model).status, 0);
+  const std::string out = path("eval");
+  const CommandRun r = run("forecast eval --model " + model + " --logs " + logs() + "/run3 --out " +
+                           out + " --origin-every 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(std::ifstream(out + "/forecast_eval.json"));
+  ASSERT_EQ(report["forecasters"].size(), 3u);
+  EXPECT_EQ(report["forecasters"][0]["forecaster"], "persistence");
+  EXPECT_EQ(report["forecasters"][1]["forecaster"], "physics");
+  EXPECT_EQ(report["forecasters"][2]["forecaster"], "arx");
+  const auto& persistence = report["forecasters"][0];
+  const auto& physics = report["forecasters"][1];
+  for (const auto& f : report["forecasters"]) {
+    EXPECT_GT(horizon(f, 10.0)["samples"].get<int>(), 20) << f;
+    EXPECT_TRUE(f["reliable_horizon_95"].is_object()) << f;  // the logs carry their plans
+    EXPECT_GT(f["cpu_us_per_step"].get<double>(), 0.0);
+  }
+  // Over a gusty mission the manoeuvre-aware physics beats power held constant, by far.
+  EXPECT_LT(horizon(physics, 30.0)["rmse_j"].get<double>(),
+            0.5 * horizon(persistence, 30.0)["rmse_j"].get<double>());
+  EXPECT_GT(horizon(physics, 30.0)["skill_vs_persistence"].get<double>(), 0.5);
+  EXPECT_TRUE(fs::exists(out + "/error_vs_horizon.svg"));
+  EXPECT_NE(r.out.find("reliable horizon"), std::string::npos) << r.out;
+}
+
+TEST_F(ForecastCommand, PhysicsIsExactWhereThePlantIsTheModel) {
+  // Calm water, the nominal vessel, exact sensors: what is left is the thrusters' lag and the
+  // discretisation, a few per cent.
+  const std::string out = path("eval_calm");
+  const CommandRun r = run("forecast eval --logs " + path("calm") + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(std::ifstream(out + "/forecast_eval.json"));
+  const auto& physics = report["forecasters"][1];
+  for (double h : {1.0, 10.0, 30.0}) {
+    EXPECT_LT(horizon(physics, h)["relative_rmse"].get<double>(), 0.1) << h;
+  }
+  EXPECT_FALSE(physics["reliable_horizon_50"]["crossed"].get<bool>()) << physics;
+}
+
+TEST_F(ForecastCommand, EvalRefusesAModelOfAnotherVessel) {
+  const std::string model = path("eval_otter.json");
+  ASSERT_EQ(run("forecast train --logs " + logs() + " --model arx --out " + model).status, 0);
+  const CommandRun r = run("forecast eval --model " + model + " --vessel otter --logs " + logs() +
+                           " --out " + path("never"));
+  EXPECT_EQ(r.status, 2) << r.err;
 }
 
 }  // namespace

@@ -39,11 +39,6 @@ ReportOptions report_options(const AgentOptions& o) {
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
 // The vessel flown at the speed the plan was made for.
-protocol::Vessel at_plan_speed(protocol::Vessel vessel, const OnboardPlan& plan) {
-  if (plan.cruise_speed_mps > 0.0) vessel.control.cruise_speed_mps = plan.cruise_speed_mps;
-  return vessel;
-}
-
 std::vector<std::string> task_ids(const OnboardPlan& plan) {
   std::vector<std::string> ids;
   for (const OnboardTask& t : plan.tasks) ids.push_back(t.id);
@@ -122,6 +117,7 @@ Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document
       reporter_(link, log, protocol::LocalFrame(plan_.home_geo), report_options(options_)) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("agent options: " + error);
+  reporter_.log_plan(0.0, plan_document);
 }
 
 bool Agent::running() const {
@@ -375,6 +371,7 @@ void Agent::poll_replan(double t_s) {
 void Agent::plan_received(const nlohmann::json& document, double t_s) {
   OnboardPlan next = parse_onboard_plan(document);
   supervisor_.replan_received(to_supervisor_plan(next));
+  reporter_.log_plan(t_s, document);
   plan_ = std::move(next);
   ++replans_received_;
   monitor_.mark_plan_start();

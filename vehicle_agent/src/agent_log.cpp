@@ -36,6 +36,7 @@ AgentLog::AgentLog(const std::string& directory, int thrusters)
   const std::filesystem::path dir(directory);
   csv_ = open(dir / "timeseries.csv");
   events_ = open(dir / "events.jsonl");
+  plans_ = open(dir / "plans.jsonl");
   csv_ << "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n";
   for (int i = 0; i < thrusters_; ++i) csv_ << ",duty_" << i;
   csv_ << ",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,mode,task\n";
@@ -60,6 +61,12 @@ void AgentLog::row(const LogRow& r) {
 void AgentLog::event(const nlohmann::json& event) {
   events_ << event.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   csv_.flush();
+}
+
+void AgentLog::plan(double t_s, const nlohmann::json& document) {
+  plans_ << nlohmann::json{{"t", t_s}, {"plan", document}}.dump(
+                -1, ' ', false, nlohmann::json::error_handler_t::replace)
+         << std::endl;
 }
 
 void AgentLog::summary(const nlohmann::json& summary) {

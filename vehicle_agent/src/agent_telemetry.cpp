@@ -114,6 +114,10 @@ void AgentReporter::send_telemetry(const AgentStatus& status) {
   ++telemetry_samples_;
 }
 
+void AgentReporter::log_plan(double t_s, const nlohmann::json& document) {
+  if (log_) log_->plan(t_s, document);
+}
+
 bool AgentReporter::log_due(double t_s) const {
   return log_ != nullptr && !(t_s + 1e-9 < next_log_s_);
 }

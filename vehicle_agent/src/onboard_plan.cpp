@@ -71,4 +71,9 @@ SupervisorPlan to_supervisor_plan(const OnboardPlan& plan) {
   return s;
 }
 
+protocol::Vessel at_plan_speed(protocol::Vessel vessel, const OnboardPlan& plan) {
+  if (plan.cruise_speed_mps > 0.0) vessel.control.cruise_speed_mps = plan.cruise_speed_mps;
+  return vessel;
+}
+
 }  // namespace waverley::agent

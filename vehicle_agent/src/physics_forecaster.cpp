@@ -11,6 +11,15 @@
 namespace waverley::agent {
 namespace {
 
+// A step's largest duty change for the command to count as steady.
+constexpr double kSteadyDutyChange = 0.02;
+
+// The measured thruster power within a quarter (and 10 W) of the curves' at the command: the
+// thrust was what the command asked.
+bool delivered_power(double measured_w, double curve_w) {
+  return std::abs(measured_w - curve_w) < 0.25 * curve_w + 10.0;
+}
+
 // Body [X, Y, N] -> [east, north, N] at heading psi (and back with -psi).
 Eigen::Vector3d rotate(const Eigen::Vector3d& v, double psi) {
   const double c = std::cos(psi), s = std::sin(psi);
@@ -24,7 +33,6 @@ bool PhysicsForecasterOptions::IsValid(std::string* error) const {
   if (!(disturbance_time_constant_s > 0.0)) {
     return invalid(error, "disturbance_time_constant_s must be > 0");
   }
-  if (!(power_time_constant_s > 0.0)) return invalid(error, "power_time_constant_s must be > 0");
   return true;
 }
 
@@ -33,7 +41,9 @@ PhysicsForecaster::PhysicsForecaster(const protocol::Vessel& vessel,
     : options_(options),
       hull_(energy::HullModel::from(vessel.hull)),
       mass_inverse_(hull_.mass_matrix().inverse()),
-      hotel_w_(vessel.hotel.mean_w) {
+      hotel_w_(vessel.hotel.mean_w),
+      control_substeps_(std::max(1, static_cast<int>(std::lround(
+                                        options.step_s * std::max(vessel.control.rate_hz, 1.0))))) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("physics forecaster: " + error);
 }
@@ -41,21 +51,26 @@ PhysicsForecaster::PhysicsForecaster(const protocol::Vessel& vessel,
 void PhysicsForecaster::reset() {
   last_.reset();
   disturbance_earth_.setZero();
-  measured_thrust_power_w_ = curve_power_w_ = 0.0;
+  peak_thrust_power_w_ = 0.0;
 }
 
-double PhysicsForecaster::power_scale() const {
-  if (!(curve_power_w_ > 1e-3)) return 1.0;  // nothing measured under thrust yet
-  return std::clamp(measured_thrust_power_w_ / curve_power_w_, 0.5, 2.0);
+double PhysicsForecaster::thrust_power_w(double curve_power_w) const {
+  // Until the vehicle has drawn more than the curves ask, nothing says where its limit is.
+  return peak_thrust_power_w_ > 0.0 ? std::min(curve_power_w, peak_thrust_power_w_) : curve_power_w;
+}
+
+bool PhysicsForecaster::delivered(const ForecastObservation& o) const {
+  return o.duty.size() > 0 && delivered_power(o.power_w - hotel_w_, o.curve_power_w);
 }
 
 void PhysicsForecaster::observe(const ForecastObservation& now) {
   const double dt = options_.step_s;
-  const double power_gain = 1.0 - std::exp(-dt / options_.power_time_constant_s);
-  measured_thrust_power_w_ +=
-      power_gain * (std::max(0.0, now.power_w - hotel_w_) - measured_thrust_power_w_);
-  curve_power_w_ += power_gain * (now.curve_power_w - curve_power_w_);
-  if (last_) {
+  peak_thrust_power_w_ = std::max(peak_thrust_power_w_, now.power_w - hotel_w_);
+  // Only where the thrusters delivered what was commanded does the commanded tau stand for the
+  // real force: a command that moved (the thrusters' lag) or one the battery could not feed
+  // (the ESCs' current limit) would read as a disturbance that is not there.
+  if (last_ && delivered(*last_) && delivered(now) &&
+      (now.duty - last_->duty).cwiseAbs().maxCoeff() < kSteadyDutyChange) {
     // The load over the last step, under the command that was in force during it.
     const Eigen::Vector3d nu_dot = (now.nu - last_->nu) / dt;
     const Eigen::Vector3d nu_mid = 0.5 * (now.nu + last_->nu);
@@ -73,24 +88,35 @@ void PhysicsForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
   out.energy_j.clear();
   out.power_w.clear();
   if (!last_) return;
-  const double dt = options_.step_s;
-  const double scale = power_scale();
+  // The pilot copy runs at the vehicle's control rate, as the vehicle's own does (its gains are
+  // tuned for it); the forecast is reported at the forecaster's step.
+  const int substeps = control_substeps_;
+  const double dt = options_.step_s / substeps;
   energy::VesselState state{last_->eta, last_->nu};
   Eigen::Vector3d tau = last_->tau;
   double power = last_->power_w;
   double energy = 0.0;
   for (int k = 1; k <= steps; ++k) {
-    const Eigen::Vector3d load = rotate(disturbance_earth_, -state.eta.z());
-    state = energy::rk4_step(hull_, mass_inverse_, state, tau, load, 0.0, 0.0, dt);
-    state.eta.z() = energy::wrap_angle(state.eta.z());
-    const PilotStep step = pilot.step(state.eta, state.nu, dt);
-    const double next_power = hotel_w_ + scale * step.command.power_w;
-    energy += 0.5 * (power + next_power) * dt;
+    bool arrived = false;
+    for (int sub = 0; sub < substeps && !arrived; ++sub) {
+      const Eigen::Vector3d load = rotate(disturbance_earth_, -state.eta.z());
+      state = energy::rk4_step(hull_, mass_inverse_, state, tau, load, 0.0, 0.0, dt);
+      state.eta.z() = energy::wrap_angle(state.eta.z());
+      const PilotStep step = pilot.step(state.eta, state.nu, dt);
+      const double thrust_w = thrust_power_w(step.command.power_w);
+      const double next_power = hotel_w_ + thrust_w;
+      energy += 0.5 * (power + next_power) * dt;
+      power = next_power;
+      // Held to the power limit, the thrust falls with it (a propeller's power goes as thrust
+      // to the 3/2): the turn takes longer, as the vehicle's does.
+      tau = step.command.tau_achieved;
+      if (thrust_w < step.command.power_w)
+        tau *= std::pow(thrust_w / step.command.power_w, 2.0 / 3.0);
+      arrived = step.arrived;
+    }
     out.energy_j.push_back(energy);
-    out.power_w.push_back(next_power);
-    power = next_power;
-    tau = step.command.tau_achieved;
-    if (step.arrived) {
+    out.power_w.push_back(power);
+    if (arrived) {
       out.arrival_step = k;
       break;
     }

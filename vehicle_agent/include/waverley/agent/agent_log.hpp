@@ -1,5 +1,6 @@
 // The agent's logs in a directory: timeseries.csv (one row per logged tick, with a header),
-// events.jsonl (one JSON object per line, as they happen) and summary.json (at the end).
+// events.jsonl (one JSON object per line, as they happen), plans.jsonl (each plan flown, with
+// the time it started) and summary.json (at the end).
 // Written as the mission runs, flushed at each event, so that a log survives a crash of the
 // agent up to its last event.
 #pragma once
@@ -38,6 +39,9 @@ class AgentLog {
 
   void row(const LogRow& row);
   void event(const nlohmann::json& event);
+  // One line of plans.jsonl: {"t": t_s, "plan": the plan document} (the legs' energy beliefs
+  // that an evaluation of the log compares forecasts with).
+  void plan(double t_s, const nlohmann::json& document);
   void summary(const nlohmann::json& summary);
   const std::string& directory() const { return directory_; }
 
@@ -45,6 +49,7 @@ class AgentLog {
   std::string directory_;
   int thrusters_;
   std::ofstream csv_;
+  std::ofstream plans_;
   std::ofstream events_;
 };
 

@@ -65,6 +65,8 @@ class AgentReporter {
   // Queues the sample on the link, with up to kMaxEventsPerSample of the pending events (the
   // rest go with the next one).
   void send_telemetry(const AgentStatus& status);
+  // A plan the vehicle starts flying (the first, and each replan's), into the log's plans.jsonl.
+  void log_plan(double t_s, const nlohmann::json& document);
   bool log_due(double t_s) const;
   void write_log(const AgentStatus& status, const ThrustCommand& command);
 

@@ -5,6 +5,7 @@
 
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/protocol/geo.hpp"
+#include "waverley/protocol/vessel.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -60,5 +61,7 @@ Eigen::Vector3d launch_pose(const OnboardPlan& plan);
 
 // The supervisor's view of the plan: each task's leg is the leg into it; battery H_b.
 SupervisorPlan to_supervisor_plan(const OnboardPlan& plan);
+// The vessel as the plan flies it: its cruise speed set to the plan's (when the plan sets one).
+protocol::Vessel at_plan_speed(protocol::Vessel vessel, const OnboardPlan& plan);
 
 }  // namespace waverley::agent

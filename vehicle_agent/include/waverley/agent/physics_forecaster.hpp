@@ -1,13 +1,16 @@
 // The physics forecaster: the planner's own model flown ahead from the EKF's state. The hull's
 // 3-DOF dynamics (energy_model, RK4) under the pilot copy's achieved thrust and an online
-// estimate of the disturbance (wind and current as one load), and the power of the thruster
-// curves times an online estimate of their scale, plus the hotel load.
+// estimate of the disturbance (wind and current as one load), and the power of the vessel's
+// thruster curves at the copy's thrust (an identified vessel file brings its fitted curves), up
+// to the most the vehicle has been seen to draw, plus the hotel load.
 //
 // Disturbance: at each observation the load the hull model cannot explain,
 // M nu_dot + C(nu) nu + D(nu) nu - tau (nu_dot by finite difference of the EKF's nu), is
 // low-passed in the earth frame (the wind keeps its direction while the vessel turns) with
-// `disturbance_time_constant_s`. Power: P = hotel + s P_curves, s the ratio of the low-passed
-// measured thruster power (P - hotel) to the low-passed curve power, within [0.5, 2].
+// `disturbance_time_constant_s`, over steady commands the thrusters delivered (measured power
+// near the curves'): in a transient the commanded tau is not the force. Power limit: in a hard turn
+// the ESCs' current limit holds the battery at its supply floor and the thrusters get less than the
+// curves ask; the most thruster power observed so far stands in for that limit.
 #pragma once
 
 #include "waverley/agent/energy_forecaster.hpp"
@@ -26,7 +29,6 @@ struct PhysicsForecasterOptions {
   // Low-pass of the disturbance estimate: long against the EKF's noise, short against gusts'
   // drift (8 s integral time scale): 5 s.
   double disturbance_time_constant_s = 5.0;  // > 0
-  double power_time_constant_s = 20.0;       // > 0, the curves' scale estimate
   bool IsValid(std::string* error) const;
 };
 
@@ -41,19 +43,22 @@ class PhysicsForecaster final : public EnergyForecaster {
   void observe(const ForecastObservation& now) override;
   void forecast(Pilot pilot, int steps, EnergyForecast& out) override;
 
-  // The estimates (for telemetry and tests): earth-frame disturbance force [east, north] and
-  // body yaw moment, and the curves' power scale.
+  // The estimate (for telemetry and tests): earth-frame disturbance force [east, north] and
+  // body yaw moment.
   Eigen::Vector3d disturbance() const { return disturbance_earth_; }
-  double power_scale() const;
 
  private:
   PhysicsForecasterOptions options_;
   energy::HullModel hull_;
   Eigen::Matrix3d mass_inverse_;
   double hotel_w_;
+  int control_substeps_;  // pilot steps per forecaster step (the vehicle's control rate)
   std::optional<ForecastObservation> last_;
   Eigen::Vector3d disturbance_earth_ = Eigen::Vector3d::Zero();
-  double measured_thrust_power_w_ = 0.0, curve_power_w_ = 0.0;  // low-passed
+  double peak_thrust_power_w_ = 0.0;  // the most the thrusters were seen to draw
+
+  double thrust_power_w(double curve_power_w) const;
+  bool delivered(const ForecastObservation& o) const;
 };
 
 }  // namespace waverley::agent
