@@ -5,6 +5,7 @@
 #pragma once
 
 #include "waverley/core/random.hpp"
+#include "waverley/forecast/network.hpp"
 #include "waverley/forecast/sequence.hpp"
 
 #include <cstdint>
@@ -13,6 +14,16 @@ namespace waverley::forecast::test {
 
 inline constexpr double kA = 0.85;
 inline constexpr double kB = 0.4;
+
+inline NetworkShape shape_of(int inputs, int latent, int hidden, int dense, int outputs) {
+  NetworkShape s;
+  s.inputs = inputs;
+  s.latent = latent;
+  s.hidden = hidden;
+  s.dense = dense;
+  s.outputs = outputs;
+  return s;
+}
 
 inline Sequence linear_system(std::uint64_t seed, int steps) {
   core::Rng rng(seed);

@@ -1,4 +1,5 @@
 // The back-propagated gradient against central finite differences, parameter by parameter.
+#include "forecast_test_support.hpp"
 #include "waverley/core/random.hpp"
 #include "waverley/forecast/network.hpp"
 #include "waverley/forecast/window_gradient.hpp"
@@ -41,15 +42,7 @@ double worst_relative_error(const Network& network, const Window& w, const Eigen
   return worst;
 }
 
-NetworkShape gradient_shape() {
-  NetworkShape s;
-  s.inputs = 3;
-  s.latent = 4;
-  s.hidden = 5;
-  s.dense = 4;
-  s.outputs = 2;
-  return s;
-}
+NetworkShape gradient_shape() { return test::shape_of(3, 4, 5, 4, 2); }
 
 TEST(NetworkGradient, MatchesFiniteDifferences) {
   Network network(gradient_shape());

@@ -14,12 +14,7 @@ namespace {
 
 ForecastModel lstm_model() {
   const std::vector<Sequence> data = {test::linear_system(1, 100)};
-  NetworkShape shape;
-  shape.inputs = 2;
-  shape.latent = 3;
-  shape.hidden = 4;
-  shape.dense = 3;
-  shape.outputs = 1;
+  const NetworkShape shape = test::shape_of(2, 3, 4, 3, 1);
   ForecastModel m;
   m.forecaster = "hybrid";
   NamedPredictor& power = m.predictors["power"];

@@ -10,15 +10,7 @@
 namespace waverley::forecast {
 namespace {
 
-NetworkShape stepper_shape() {
-  NetworkShape s;
-  s.inputs = 2;
-  s.latent = 16;
-  s.hidden = 32;
-  s.dense = 16;
-  s.outputs = 1;
-  return s;
-}
+NetworkShape stepper_shape() { return test::shape_of(2, 16, 32, 16, 1); }
 
 TEST(NetworkStepper, GivesTheOutputsTrainingComputes) {
   Network network(stepper_shape());

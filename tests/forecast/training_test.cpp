@@ -31,15 +31,7 @@ double persistence_loss(const std::vector<Sequence>& normalised_sequences, int f
   return sum / count;
 }
 
-NetworkShape training_shape() {
-  NetworkShape s;
-  s.inputs = 2;
-  s.latent = 8;
-  s.hidden = 8;
-  s.dense = 8;
-  s.outputs = 1;
-  return s;
-}
+NetworkShape training_shape() { return test::shape_of(2, 8, 8, 8, 1); }
 
 TrainOptions quick_options() {
   TrainOptions o;
