@@ -26,6 +26,7 @@ struct CampaignArguments {
   int threads = 0;
   double max_duration_s = 7200.0;
   double battery_margin = -1.0;
+  std::string forecaster;
   std::string out;
 };
 
@@ -40,6 +41,7 @@ void run_campaign_command(const CampaignArguments& a) {
   o.threads = a.threads;
   o.max_duration_s = a.max_duration_s;
   o.battery_margin = a.battery_margin;
+  if (!a.forecaster.empty()) o.forecaster.emplace(a.forecaster);
   const std::vector<campaign::NamedMission> missions = load_named_missions(a.missions);
   check_battery_margin(missions, o);
   std::vector<campaign::MissionCampaign> mine;
@@ -104,6 +106,10 @@ void add_campaign_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   add_battery_margin_option(*c, args->battery_margin);
+  c->add_option("--forecaster", args->forecaster,
+                "The waverley policy's onboard forecaster for forecast-triggered recourse: "
+                "physics, persistence or a model file (default: none; the other policies fly "
+                "without). The same --seed without it flies the same truths");
   c->add_option("--out", args->out, "Output directory (created)")->required();
 }
 

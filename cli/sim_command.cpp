@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "mission_loading.hpp"
 #include "progress.hpp"
+#include "waverley/agent/forecast_arguments.hpp"
 #include "waverley/mission_sim/simulate.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/simulation/plant_arguments.hpp"
@@ -26,6 +27,7 @@ struct SimArguments {
   bool nominal_plant = false;
   bool noiseless = false;
   bool quiet = false;
+  agent::ForecastArguments forecast;
 };
 
 void run_sim(const SimArguments& a) {
@@ -50,6 +52,10 @@ void run_sim(const SimArguments& a) {
   if (!a.current.empty()) simulation::parse_current_argument(a.current, o.plant.weather);
   if (!a.heading_bias.empty()) {
     simulation::parse_heading_bias_argument(a.heading_bias, o.plant.sensors);
+  }
+  a.forecast.apply(o.agent);
+  if (const auto choice = a.forecast.choice()) {
+    o.forecaster = [choice = *choice](const protocol::Vessel& v) { return choice.make(v); };
   }
   o.run.speedup = a.speedup;
   o.run.max_duration_s = a.max_duration_s;
@@ -121,6 +127,7 @@ void add_sim_command(CLI::App& app) {
   c->add_flag("--nominal-plant", args->nominal_plant,
               "The plant uses the identified coefficients, not a draw from their uncertainty");
   c->add_flag("--noiseless", args->noiseless, "Sensors without noise");
+  args->forecast.add_to(*c);
   c->add_flag("--quiet", args->quiet, "No events on stderr");
   c->add_option("--out", args->out, "Directory for timeseries.csv, events.jsonl, summary.json");
 }

@@ -71,6 +71,10 @@ RunRecord fly_run(const NamedMission& real, const PreparedPolicy& prepared, cons
     o.plant_vessel =
         vehicle.vessel;  // the truth is drawn from the real vessel, whatever the belief
     o.run = {0.0, options.max_duration_s, nullptr};
+    if (options.forecaster && prepared.policy == Policy::kWaverley) {
+      const agent::ForecasterChoice& choice = *options.forecaster;
+      o.forecaster = [&choice](const protocol::Vessel& v) { return choice.make(v); };
+    }
     const mission_sim::MissionSimResult flight =
         mission_sim::fly_plan(prepared.mission, prepared.planned, o, [&](const nlohmann::json& e) {
           if (e.value("kind", "") == "return_home" && e.value("reason", "") == "low_voltage") {

@@ -92,6 +92,11 @@ MissionSimResult fly_plan(std::shared_ptr<const protocol::Mission> shared,
   agent::Agent onboard(vehicle->vessel, document, plant, link, options.agent,
                        log ? &*log : nullptr);
   if (events) onboard.set_event_sink(events);
+  std::unique_ptr<agent::EnergyForecaster> forecaster;
+  if (options.forecaster) {
+    forecaster = options.forecaster(vehicle->vessel);
+    onboard.set_forecaster(forecaster.get());
+  }
   const auto sim_start = std::chrono::steady_clock::now();
   result.mission_s = agent::run_agent(onboard, options.run);
   result.simulation_s = seconds_since(sim_start);

@@ -1,10 +1,12 @@
 // `waverley campaign` as operators run it: its outputs on disk, and under `mpirun -np 2` the
 // same outputs byte for byte as one process with the same seed (issue 12).
 #include "cli_test_support.hpp"
+#include "waverley/protocol/csv.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -26,8 +28,8 @@ std::filesystem::path scratch(const std::string& name) {
 TEST(CampaignCommand, HelpListsTheOptions) {
   const CommandRun help = run("campaign --help");
   EXPECT_EQ(help.status, 0);
-  for (const char* option :
-       {"--mission", "--runs", "--weather", "--policies", "--seed", "--battery-margin", "--out"}) {
+  for (const char* option : {"--mission", "--runs", "--weather", "--policies", "--seed",
+                             "--battery-margin", "--forecaster", "--out"}) {
     EXPECT_NE(help.out.find(option), std::string::npos) << option;
   }
 }
@@ -45,7 +47,36 @@ TEST(CampaignCommand, BadInputNamesTheOption) {
   EXPECT_EQ(margin.status, 2);
   EXPECT_NE(margin.err.find("--battery-margin"), std::string::npos) << margin.err;
   EXPECT_NE(margin.err.find("waverley-close"), std::string::npos) << margin.err;
+  const CommandRun forecaster =
+      run(campaign_args(scratch("bad")) + " --forecaster no-such-model.json");
+  EXPECT_EQ(forecaster.status, 2);
+  EXPECT_NE(forecaster.err.find("--forecaster"), std::string::npos) << forecaster.err;
   EXPECT_FALSE(std::filesystem::exists(scratch("bad")));
+}
+
+// The waverley policy with the physics forecaster flies the same truths as without it (the
+// same seed): the runs' truth columns agree.
+TEST(CampaignCommand, TheForecasterFliesTheSameTruths) {
+  const auto plain = scratch("plain"), forecast = scratch("forecast");
+  ASSERT_EQ(run(campaign_args(plain, "waverley")).status, 0);
+  const CommandRun r = run(campaign_args(forecast, "waverley") + " --forecaster physics");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto column = [](const std::filesystem::path& dir, const std::string& name) {
+    std::istringstream csv(slurp((dir / "runs.csv").string()));
+    std::string line;
+    std::getline(csv, line);
+    const std::vector<std::string> header = protocol::split_csv_line(line);
+    const auto index =
+        static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    std::vector<std::string> values;
+    while (std::getline(csv, line)) values.push_back(protocol::split_csv_line(line).at(index));
+    return values;
+  };
+  EXPECT_EQ(column(plain, "true_wind_mps"), column(forecast, "true_wind_mps"));
+  EXPECT_EQ(column(plain, "plant_seed"), column(forecast, "plant_seed"));
+  EXPECT_EQ(column(forecast, "true_wind_mps").size(), 3u);
+  std::filesystem::remove_all(plain);
+  std::filesystem::remove_all(forecast);
 }
 
 // One process's outputs on disk; then mpirun from Debian's OpenMPI (scripts/install-deps.sh

@@ -51,6 +51,7 @@ void AgentArguments::add_to(CLI::App& app) {
   app.add_flag("--gaussian-survival", gaussian_survival,
                "Survivals from the legs' Gaussians even when they carry scenario samples (the "
                "paper's policy)");
+  forecast.add_to(app);
   app.add_option("--max-duration", max_duration_s, "Mission time limit, agent seconds")
       ->check(CLI::PositiveNumber);
   app.add_option("--plan-timeout", plan_timeout_s, "Wall seconds to wait for the first plan")
@@ -107,6 +108,7 @@ AgentOptions AgentArguments::agent_options() const {
   o.low_voltage_v = low_voltage_v;
   o.low_voltage_timer_s = low_voltage_timer_s;
   if (gaussian_survival) o.use_scenarios = false;
+  forecast.apply(o);
   o.telemetry_epoch_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   return o;

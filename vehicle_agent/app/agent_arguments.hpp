@@ -4,6 +4,7 @@
 
 #include "waverley/agent/agent.hpp"
 #include "waverley/agent/agent_runner.hpp"
+#include "waverley/agent/forecast_arguments.hpp"
 #include "waverley/agent/http_link.hpp"
 #include "waverley/simulation/plant.hpp"
 
@@ -30,6 +31,7 @@ struct AgentArguments {
   double max_duration_s = 7200.0;
   double plan_timeout_s = 120.0;
   bool nominal_plant = false;
+  ForecastArguments forecast;
 
   void add_to(CLI::App& app);
   std::string bearer_token() const;  // --token, or the first line of --token-file

@@ -59,6 +59,11 @@ int run(const waverley::agent::AgentArguments& a) {
   if (!a.log_dir.empty()) log.emplace(a.log_dir, static_cast<int>(vessel.thrusters.size()));
   agent::Agent onboard(vessel, document, plant, link, a.agent_options(), log ? &*log : nullptr);
   onboard.set_event_sink(print);
+  std::unique_ptr<agent::EnergyForecaster> forecaster;
+  if (const auto choice = a.forecast.choice()) {
+    forecaster = choice->make(vessel);
+    onboard.set_forecaster(forecaster.get());
+  }
 
   agent::RunOptions run = a.run_options();
   run.stop_requested = &g_stop;

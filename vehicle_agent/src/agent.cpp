@@ -25,6 +25,9 @@ SupervisorOptions supervisor_options(const OnboardPlan& plan, const AgentOptions
   s.low_voltage_v = o.low_voltage_v.value_or(s.low_voltage_v);
   s.low_voltage_timer_s = o.low_voltage_timer_s.value_or(s.low_voltage_timer_s);
   s.use_scenarios = o.use_scenarios.value_or(s.use_scenarios);
+  s.forecast_delta_b = o.forecast_delta_b;
+  s.forecast_delta_p = o.forecast_delta_p;
+  s.forecast_delta_t = o.forecast_delta_t;
   return s;
 }
 
@@ -70,6 +73,17 @@ bool AgentOptions::IsValid(std::string* error) const {
     if (d && !(std::isfinite(*d) && *d <= 1.0)) {
       return invalid(error, "delta_b, delta_p, delta_t must be <= 1 (< 0 disables the check)");
     }
+  }
+  for (const auto& d : {forecast_delta_b, forecast_delta_p, forecast_delta_t}) {
+    if (d && !(std::isfinite(*d) && *d <= 1.0)) {
+      return invalid(error, "forecast thresholds must be <= 1 (< 0 disables the check)");
+    }
+  }
+  if (!(std::isfinite(forecast_horizon_s) && forecast_horizon_s > 0.0)) {
+    return invalid(error, "forecast_horizon_s must be > 0");
+  }
+  if (!(std::isfinite(forecast_period_s) && forecast_period_s > 0.0)) {
+    return invalid(error, "forecast_period_s must be > 0");
   }
   if (limit_voltage_v && !std::isfinite(*limit_voltage_v)) {
     return invalid(error, "limit_voltage_v must be finite");
@@ -154,6 +168,7 @@ void Agent::tick(double t_s) {
   } else {
     link_.set_position(position());
     apply_commands(t_s);
+    if (forecaster_ != nullptr) forecast(t_s);
     supervise(t_s);
     if (activity() == Activity::kHoldingForReplan) poll_replan(t_s);
   }
@@ -171,7 +186,45 @@ void Agent::tick(double t_s) {
     }
     io_.write(out);
   }
+  last_command_ = thrust;
   report(t_s, thrust);
+}
+
+void Agent::set_forecaster(EnergyForecaster* forecaster) {
+  forecaster_ = forecaster;
+  if (forecaster_ != nullptr) forecaster_->reset();
+  next_observation_s_ = next_forecast_s_ = t_;
+  forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+}
+
+void Agent::forecast(double t_s) {
+  constexpr double kSlack = 1e-9;  // float times
+  if (t_s + kSlack >= next_observation_s_) {
+    next_observation_s_ = t_s + forecaster_->step_s();
+    ForecastObservation o;
+    o.eta = navigator_.eta();
+    o.nu = navigator_.nu();
+    o.tau = last_command_.tau_achieved;
+    o.duty =
+        Eigen::Map<const Eigen::VectorXd>(last_command_.duty.data(), last_command_.duty.size());
+    o.power_w = monitor_.power_w();
+    o.curve_power_w = last_command_.power_w;
+    forecaster_->observe(o);
+  }
+  // Forecasts only where the plan is being flown: the checks they serve run only there.
+  const Activity a = activity();
+  const bool on_plan = a == Activity::kTransit || a == Activity::kHoldingTask;
+  if (!on_plan) {
+    forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  if (t_s + kSlack < next_forecast_s_) return;
+  next_forecast_s_ = t_s + options_.forecast_period_s;
+  const int steps = std::max(
+      1, static_cast<int>(std::lround(options_.forecast_horizon_s / forecaster_->step_s())));
+  forecaster_->forecast(pilot_, steps, forecast_);
+  forecast_energy_j_ = forecast_.energy_j.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                  : forecast_.energy_j.back();
 }
 
 void Agent::start(double t_s) {
@@ -269,6 +322,17 @@ void Agent::resume_plan() {
   }
 }
 
+nlohmann::json Agent::with_forecast(const SupervisorDecision& d, nlohmann::json fields,
+                                    const char* survival_key, double survival) const {
+  if (d.forecast_triggered) {
+    fields["forecast"] = true;
+    fields[survival_key] = survival;
+    fields["forecast_energy_j"] = forecast_energy_j_;
+    fields["forecast_horizon_s"] = forecast_.horizon_s();
+  }
+  return fields;
+}
+
 void Agent::supervise(double t_s) {
   SupervisorInput in;
   in.time_s = t_s;
@@ -278,6 +342,8 @@ void Agent::supervise(double t_s) {
   in.task_energy_j = monitor_.task_energy_j();
   in.distance_remaining_m = (target() - position()).norm();
   in.trajectory_length_m = (target() - leg_from_).norm();
+  in.forecast_energy_j =
+      forecaster_ != nullptr ? forecast_energy_j_ : std::numeric_limits<double>::quiet_NaN();
   const SupervisorDecision d = supervisor_.tick(in);
   last_decision_ = d;
   switch (d.recourse) {
@@ -296,13 +362,17 @@ void Agent::supervise(double t_s) {
               {"voltage_v", in.voltage_v},
               {"below_s", d.low_voltage_s}});
       } else {
-        emit(t_s, EventKind::kReturnHome, {{"reason", to_string(d.return_reason)}, {"s_b", d.s_b}});
+        emit(t_s, EventKind::kReturnHome,
+             with_forecast(d, {{"reason", to_string(d.return_reason)}, {"s_b", d.s_b}},
+                           "s_b_forecast", d.s_b_forecast));
       }
       start_leg();
       break;
     case Recourse::kReplan: {
       const double from_shore = (position() - options_.shore_station_m).norm();
-      emit(t_s, EventKind::kReplanRequested, {{"s_p", d.s_p}, {"from_shore_m", from_shore}});
+      emit(t_s, EventKind::kReplanRequested,
+           with_forecast(d, {{"s_p", d.s_p}, {"from_shore_m", from_shore}}, "s_p_forecast",
+                         d.s_p_forecast));
       if (options_.shore_range_m > 0.0 && from_shore > options_.shore_range_m) {
         fail_replan(t_s, {{"reason", "beyond shore range"}}, "shore unreachable");
         break;
@@ -314,10 +384,12 @@ void Agent::supervise(double t_s) {
     }
     case Recourse::kTaskSkip:
       emit(t_s, EventKind::kTaskSkipped,
-           {{"task", d.skipped_task},
-            {"s_t", d.s_t},
-            {"energy_budget_j", d.skip->energy_budget_j},
-            {"reward_counted", d.skip->reward_counted}});
+           with_forecast(d,
+                         {{"task", d.skipped_task},
+                          {"s_t", d.s_t},
+                          {"energy_budget_j", d.skip->energy_budget_j},
+                          {"reward_counted", d.skip->reward_counted}},
+                         "s_t_forecast", d.s_t_forecast));
       monitor_.mark_task_start();
       start_leg();
       break;

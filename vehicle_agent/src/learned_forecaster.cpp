@@ -30,7 +30,16 @@ const forecast::Predictor& role(const forecast::ForecastModel& model, const std:
 }  // namespace
 
 LearnedForecaster::LearnedForecaster(const forecast::ForecastModel& model, int thrusters)
-    : name_(model.forecaster),
+    : LearnedForecaster(model, thrusters, nullptr) {}
+
+LearnedForecaster::LearnedForecaster(std::shared_ptr<const forecast::ForecastModel> model,
+                                     int thrusters)
+    : LearnedForecaster(*model, thrusters, model) {}
+
+LearnedForecaster::LearnedForecaster(const forecast::ForecastModel& model, int thrusters,
+                                     std::shared_ptr<const forecast::ForecastModel> owned)
+    : owned_(std::move(owned)),
+      name_(model.forecaster),
       step_s_(model.step_s),
       motion_(role(model, "motion", forecast::motion_inputs(), forecast::motion_outputs())),
       power_(role(model, "power", forecast::power_inputs(thrusters), forecast::power_outputs())),

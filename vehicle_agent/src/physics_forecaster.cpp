@@ -69,7 +69,7 @@ void PhysicsForecaster::observe(const ForecastObservation& now) {
   // Only where the thrusters delivered what was commanded does the commanded tau stand for the
   // real force: a command that moved (the thrusters' lag) or one the battery could not feed
   // (the ESCs' current limit) would read as a disturbance that is not there.
-  if (last_ && delivered(*last_) && delivered(now) &&
+  if (last_ && delivered(*last_) && delivered(now) && now.duty.size() == last_->duty.size() &&
       (now.duty - last_->duty).cwiseAbs().maxCoeff() < kSteadyDutyChange) {
     // The load over the last step, under the command that was in force during it.
     const Eigen::Vector3d nu_dot = (now.nu - last_->nu) / dt;

@@ -61,7 +61,8 @@ bool SupervisorPlan::IsValid(std::string* error) const {
 }
 
 bool SupervisorOptions::IsValid(std::string* error) const {
-  for (double d : {delta_b, delta_p, delta_t}) {
+  for (double d : {delta_b, delta_p, delta_t, forecast_delta_b.value_or(0.0),
+                   forecast_delta_p.value_or(0.0), forecast_delta_t.value_or(0.0)}) {
     if (!std::isfinite(d) || d > 1.0) {
       return invalid(error, "thresholds must be finite and <= 1 (< 0 disables a check)");
     }
@@ -193,10 +194,28 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
   d.s_b = battery_survival(in.battery_energy_j);
   d.s_p = plan_survival(in.plan_energy_j);
   d.s_t = task_survival(in.task_energy_j);
+  const bool forecast = std::isfinite(in.forecast_energy_j);
+  const double ahead = forecast ? std::max(0.0, in.forecast_energy_j) : 0.0;
+  if (forecast) {
+    d.s_b_forecast = battery_survival(in.battery_energy_j + ahead);
+    d.s_p_forecast = plan_survival(in.plan_energy_j + ahead);
+    d.s_t_forecast = task_survival(in.task_energy_j + ahead);
+  }
   d.mode = mode_;
+  // Which check fires at a level: the measured one, else its forecast twin.
+  const auto fires = [&](double measured, double forecast_survival, double delta,
+                         double forecast_delta) {
+    if (below(measured, delta)) return true;
+    if (forecast && below(forecast_survival, forecast_delta)) {
+      d.forecast_triggered = true;
+      return true;
+    }
+    return false;
+  };
 
   // 2. Battery.
-  if (below(d.s_b, options_.delta_b)) {
+  if (fires(d.s_b, d.s_b_forecast, options_.delta_b,
+            options_.forecast_delta_b.value_or(options_.delta_b))) {
     mode_ = SupervisorMode::kReturningHome;
     d.recourse = Recourse::kReturnHome;
     d.return_reason = ReturnReason::kBattery;
@@ -206,16 +225,17 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
   // Nothing left to replan or skip on the leg home; nothing being flown under operator hold.
   if (on_home_leg() || operator_hold_) return d;
   // 3. Plan.
-  if (below(d.s_p, options_.delta_p)) {
+  if (fires(d.s_p, d.s_p_forecast, options_.delta_p,
+            options_.forecast_delta_p.value_or(options_.delta_p))) {
     mode_ = SupervisorMode::kHoldingForReplan;
     d.recourse = Recourse::kReplan;
     d.mode = mode_;
     return d;
   }
-  // 4. Task: Alg. 1 decides.
-  if (below(d.s_t, options_.delta_t)) {
+  // 4. Task: Alg. 1 decides, on the energy the check fired on.
+  if (fires(d.s_t, d.s_t_forecast, options_.delta_t, options_.forecast_delta_t.value_or(-1.0))) {
     TaskSkipInput skip;
-    skip.task_energy_j = in.task_energy_j;
+    skip.task_energy_j = in.task_energy_j + (d.forecast_triggered ? ahead : 0.0);
     skip.distance_remaining_m = in.distance_remaining_m;
     skip.trajectory_length_m = in.trajectory_length_m;
     skip.current_reward = plan_.tasks[current_].reward;

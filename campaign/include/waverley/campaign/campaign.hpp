@@ -5,6 +5,8 @@
 // not on the threads or the process that flew it, so that runs can be split over processes.
 #pragma once
 
+#include "waverley/agent/forecaster_choice.hpp"
+
 #include "waverley/campaign/policy.hpp"
 #include "waverley/campaign/truth.hpp"
 #include "waverley/protocol/mission.hpp"
@@ -12,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,10 @@ struct CampaignOptions {
   // than a full battery), a campaign near the battery whatever charge the missions give; < 0:
   // the missions' own state of charge.
   double battery_margin = -1.0;
+  // The waverley policy's onboard energy forecaster (forecast-triggered recourse, agent.hpp);
+  // the other policies fly without one. Empty: none. A campaign with and one without on the
+  // same seed fly the same truths: the difference is the forecaster's.
+  std::optional<agent::ForecasterChoice> forecaster;
   // The runs this process flies, [first_run, first_run + run_count) of 0 .. runs - 1; a count
   // of -1 means all from first_run (a share of the campaign, e.g. one MPI rank's).
   int first_run = 0;

@@ -36,6 +36,9 @@ struct MissionSimOptions {
   std::optional<protocol::Vessel> plant_vessel;
   agent::RunOptions run{0.0, 7200.0, nullptr};
   std::string log_dir;  // empty: no logs
+  // The energy forecaster the agent's forecast checks use (agent.hpp, set_forecaster): built
+  // for the vehicle's vessel for each run. Empty: none.
+  std::function<std::unique_ptr<agent::EnergyForecaster>(const protocol::Vessel&)> forecaster;
   // Called with the link before the run, e.g. to script operator commands or a shore outage.
   std::function<void(InProcessLink&)> prepare_link;
 

@@ -24,6 +24,7 @@
 #include "waverley/agent/agent_telemetry.hpp"
 #include "waverley/agent/allocation.hpp"
 #include "waverley/agent/ekf.hpp"
+#include "waverley/agent/energy_forecaster.hpp"
 #include "waverley/agent/energy_monitor.hpp"
 #include "waverley/agent/los_guidance.hpp"
 #include "waverley/agent/navigator.hpp"
@@ -70,6 +71,14 @@ struct AgentOptions {
   // SupervisorOptions::use_scenarios (empty: true). false keeps the Gaussian survivals even when
   // the plan's legs carry scenario samples (the paper's policy).
   std::optional<bool> use_scenarios;
+  // Forecast-triggered recourse (with a forecaster, set_forecaster): every forecast_period_s the
+  // forecaster flies a copy of the pilot forecast_horizon_s ahead (to the leg's end when
+  // sooner), and the supervisor checks the survivals at the energies that far ahead, with these
+  // thresholds (empty: SupervisorOptions' defaults, the measured delta_b and delta_p and the
+  // task check off).
+  double forecast_horizon_s = 30.0;  // > 0
+  double forecast_period_s = 1.0;    // > 0
+  std::optional<double> forecast_delta_b, forecast_delta_p, forecast_delta_t;
   LosLaw los_law = LosLaw::kPurePursuit;
   // Added to the telemetry t (seconds) so that samples of separate runs stay distinct on the
   // server, which deduplicates on (mission, vehicle, t): the wall clock at start, typically.
@@ -120,6 +129,9 @@ class Agent {
   const Ekf& navigation() const { return navigator_.ekf(); }
   // Every event is also handed to this sink as it happens (e.g. printed by the binary).
   void set_event_sink(EventSink sink) { reporter_.set_sink(std::move(sink)); }
+  // The energy forecaster the supervisor's forecast checks use (not owned; null: none, the
+  // default). It observes the vehicle at its own step from the next tick on.
+  void set_forecaster(EnergyForecaster* forecaster);
 
  private:
   // The tick's steps, in order.
@@ -133,6 +145,12 @@ class Agent {
   // The controllers' command for what the vehicle does now: no events, no change of activity.
   ThrustCommand command(bool new_leg);
   void report(double t_s, const ThrustCommand& command);
+  // The forecaster's observation when one is due, and a new forecast every period (NaN
+  // otherwise kept from the last one).
+  void forecast(double t_s);
+  // An event's fields, with what the forecast saw when it was the forecast that fired.
+  nlohmann::json with_forecast(const SupervisorDecision& d, nlohmann::json fields,
+                               const char* survival_key, double survival) const;
 
   void request_replan(double t_s);
   void plan_received(const nlohmann::json& document, double t_s);
@@ -185,6 +203,11 @@ class Agent {
   double goto_hold_s_ = 0.0;
   double goto_until_s_ = std::numeric_limits<double>::infinity();  // a go-to's hold ends
 
+  EnergyForecaster* forecaster_ = nullptr;
+  ThrustCommand last_command_;  // in force since the last tick: what the forecaster observes
+  double next_observation_s_ = 0.0, next_forecast_s_ = 0.0;
+  double forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+  EnergyForecast forecast_;
   SupervisorDecision last_decision_;
   int replans_received_ = 0;
   bool stopped_ = false;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -27,6 +28,8 @@ class LearnedForecaster final : public EnergyForecaster {
   // role or their features are not the ones these predictors take for `thrusters` thrusters.
   // The model must outlive the forecaster.
   LearnedForecaster(const forecast::ForecastModel& model, int thrusters);
+  // The same, keeping the model alive with the forecaster.
+  LearnedForecaster(std::shared_ptr<const forecast::ForecastModel> model, int thrusters);
 
   std::string_view name() const override { return name_; }
   double step_s() const override { return step_s_; }
@@ -39,6 +42,10 @@ class LearnedForecaster final : public EnergyForecaster {
   void motion_input(const Eigen::Vector3d& nu, double psi, const Eigen::Vector3d& tau);
   void power_input(double power_w, const Eigen::VectorXd& next_duty);
 
+  LearnedForecaster(const forecast::ForecastModel& model, int thrusters,
+                    std::shared_ptr<const forecast::ForecastModel> owned);
+
+  std::shared_ptr<const forecast::ForecastModel> owned_;  // may be null: the caller keeps it
   std::string name_;
   double step_s_;
   forecast::PredictorStepper motion_, power_;

@@ -8,6 +8,11 @@
 //   3.  S_Hp(E_p) < delta_p   -> replan request (hold position until a plan or a failure)
 //   4.  S_Ht(E_t) < delta_t   -> task-skip heuristic (Alg. 1): skip the current task or keep it
 //   5.  otherwise continue.
+// With a forecast (SupervisorInput::forecast_energy_j: what the forecaster expects the vehicle to
+// draw over its horizon H, or to the end of the current leg when sooner), checks 2-4 also run on
+// the energies H ahead, S(E + forecast), each right after its measured twin and with its own
+// threshold (see SupervisorOptions): the recourse is taken before the measured survival
+// crosses. The decision says which fired (forecast_triggered).
 // A threshold < 0 disables its check (V_lim <= 0 and V_low <= 0 likewise). Survival checks (2-4)
 // pause while holding for a replan; the voltage checks (1, 1b) never pause. On the final leg home
 // there is nothing to replan or skip, so checks 3 and 4 do not apply there.
@@ -60,6 +65,11 @@ struct SupervisorOptions {
   double delta_b = 0.5;               // < 0 disables
   double delta_p = 0.85;              // < 0 disables
   double delta_t = -1.0;              // < 0 disables
+  // The thresholds of the forecast checks (< 0 disables). Empty: the measured delta_b and
+  // delta_p, and the task check off. The task check is off by default because Alg. 1 then runs
+  // at the leg's start on a forecast of the whole leg, a harsher question than the measured
+  // check asks near its end (it gives tasks up that the measured check keeps).
+  std::optional<double> forecast_delta_b, forecast_delta_p, forecast_delta_t;
   bool use_scenarios = true;
   bool IsValid(std::string* error) const;
 };
@@ -73,6 +83,8 @@ struct SupervisorInput {
   double task_energy_j = 0.0;         // E_t
   double distance_remaining_m = 0.0;  // S_bc of the current leg
   double trajectory_length_m = 0.0;   // S_ac of the current leg
+  // The forecaster's energy over its horizon (J); NaN: no forecast, the forecast checks skipped.
+  double forecast_energy_j = std::numeric_limits<double>::quiet_NaN();
 };
 
 enum class SupervisorMode { kFollowingPlan, kHoldingForReplan, kReturningHome, kEmergency, kDone };
@@ -97,6 +109,13 @@ struct SupervisorDecision {
   ReturnReason return_reason = ReturnReason::kNone;  // set with kReturnHome
   // How long V_m has been below V_low up to this tick; NaN when not below (or disabled).
   double low_voltage_s = std::numeric_limits<double>::quiet_NaN();
+  // The survivals at the forecast energies (E + forecast); NaN where not evaluated.
+  double s_b_forecast = std::numeric_limits<double>::quiet_NaN();
+  double s_p_forecast = std::numeric_limits<double>::quiet_NaN();
+  double s_t_forecast = std::numeric_limits<double>::quiet_NaN();
+  // A forecast check fired: the recourse came from it (or, for a kept task, Alg. 1 ran on the
+  // forecast task energy).
+  bool forecast_triggered = false;
 };
 
 // What a replan request carries besides location and E(k) (SPEC §3: C, D, E).

@@ -1,0 +1,31 @@
+#include "waverley/agent/forecaster_choice.hpp"
+
+#include "waverley/agent/learned_forecaster.hpp"
+#include "waverley/agent/physics_forecaster.hpp"
+#include "waverley/protocol/error.hpp"
+
+namespace waverley::agent {
+
+ForecasterChoice::ForecasterChoice(const std::string& spec, const std::string& option)
+    : spec_(spec), option_(option) {
+  if (spec_ == "physics" || spec_ == "persistence") return;
+  try {
+    model_ = std::make_shared<const forecast::ForecastModel>(forecast::read_forecast_model(spec_));
+  } catch (const Error& e) {
+    throw Error(e.code(),
+                "\"" + spec_ + "\" is neither physics, persistence nor a model file: " + e.what(),
+                option_);
+  }
+}
+
+std::unique_ptr<EnergyForecaster> ForecasterChoice::make(const protocol::Vessel& vessel) const {
+  if (spec_ == "physics") return std::make_unique<PhysicsForecaster>(vessel);
+  if (spec_ == "persistence") return std::make_unique<PersistenceForecaster>(0.1);
+  try {
+    return std::make_unique<LearnedForecaster>(model_, static_cast<int>(vessel.thrusters.size()));
+  } catch (const Error& e) {
+    throw Error(e.code(), spec_ + ": " + e.what() + " (vessel " + vessel.name + ")", option_);
+  }
+}
+
+}  // namespace waverley::agent
