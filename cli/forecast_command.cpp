@@ -170,6 +170,11 @@ nlohmann::ordered_json figures_json(const agent::ForecasterFigures& f) {
           {"reliable_horizon_95", reliable_json(f.reliable_95)},
           {"reliable_horizon_50", reliable_json(f.reliable_50)},
           {"cpu_us_per_step", f.cpu_us_per_step},
+          {"task_legs",
+           {{"legs", f.legs},
+            {"bias_j", number_or_null(f.leg_bias_j)},
+            {"rmse_j", number_or_null(f.leg_rmse_j)},
+            {"relative_rmse", number_or_null(f.leg_relative_rmse)}}},
           {"horizons", horizons}};
 }
 
@@ -286,6 +291,8 @@ void run_forecast_eval(const ForecastEvalArguments& a) {
       if (!r) return std::string("n/a");
       return (r->crossed ? "" : ">= ") + core::fixed(r->horizon_s, 1) + " s";
     };
+    std::cout << "; per task leg RMSE " << core::fixed(f.leg_rmse_j, 1) << " J ("
+              << core::fixed(100.0 * f.leg_relative_rmse, 1) << " %, " << f.legs << " legs)";
     std::cout << "; reliable horizon 95 % " << horizon(f.reliable_95) << ", 50 % "
               << horizon(f.reliable_50) << "; " << core::fixed(f.cpu_us_per_step, 2)
               << " us/step\n";

@@ -150,6 +150,10 @@ TEST_F(ForecastCommand, EvaluatesForecastersAgainstWhatTheVehicleDrew) {
   EXPECT_LT(horizon(physics, 30.0)["rmse_j"].get<double>(),
             0.5 * horizon(persistence, 30.0)["rmse_j"].get<double>());
   EXPECT_GT(horizon(physics, 30.0)["skill_vs_persistence"].get<double>(), 0.5);
+  // And over each task leg as a whole, forecast at its start.
+  EXPECT_GT(physics["task_legs"]["legs"].get<int>(), 2) << physics;
+  EXPECT_LT(physics["task_legs"]["relative_rmse"].get<double>(),
+            persistence["task_legs"]["relative_rmse"].get<double>());
   EXPECT_TRUE(fs::exists(out + "/error_vs_horizon.svg"));
   EXPECT_NE(r.out.find("reliable horizon"), std::string::npos) << r.out;
 }

@@ -147,6 +147,35 @@ class LogReplay {
   std::vector<const std::vector<double>*> duty_columns_;
 };
 
+// A transit that starts at row k: each forecaster's energy for the whole leg, from its start (the
+// copy's controllers fresh, as the vehicle's were) to the copy's arrival, against what the leg
+// took. Legs the log
+// does not hold to their end are left out.
+void forecast_leg(const LogReplay& replay, std::size_t k, const LoggedManoeuvre& m,
+                  const std::vector<TimedPlan>& plans, const protocol::Vessel& vessel,
+                  const std::vector<EnergyForecaster*>& forecasters,
+                  std::vector<ForecasterEvaluation>& out, EnergyForecast& forecast) {
+  std::size_t last = k;
+  while (last + 1 < replay.size() && replay.manoeuvre(last + 1) == m) ++last;
+  if (last + 1 >= replay.size() || last == k) return;  // the log ends inside the leg
+  const OnboardPlan* plan = plan_at(plans, replay.t(k));
+  Pilot pilot(plan ? at_plan_speed(vessel, *plan) : vessel);
+  pilot.transit(m.from, m.target.head<2>());
+  // Twice the leg's logged length is room enough for any forecast that arrives at all.
+  const int steps = static_cast<int>(2 * (last - k));
+  const double actual = replay.energy(last) - replay.energy(k);
+  for (std::size_t f = 0; f < forecasters.size(); ++f) {
+    forecasters[f]->forecast(pilot, steps, forecast);
+    // A forecaster that knows no arrival (persistence, or a copy that never got there) is
+    // taken at the leg's real duration: told when the leg ends, what would it have said.
+    const double forecast_j = forecast.arrival_step >= 0
+                                  ? forecast.energy_j.back()
+                                  : forecast.energy_at(replay.t(last) - replay.t(k));
+    out[f].leg_error_j.push_back(actual - forecast_j);
+    out[f].leg_actual_j.push_back(actual);
+  }
+}
+
 }  // namespace
 
 bool ForecastEvaluationOptions::IsValid(std::string* error) const {
@@ -195,6 +224,10 @@ std::vector<ForecasterEvaluation> evaluate_forecasters(
       for (EnergyForecaster* f : forecasters) f->observe(now);
       if (!first_t) first_t = replay.t(k);
       const LoggedManoeuvre m = replay.manoeuvre(k);
+      if (m.kind == LoggedManoeuvre::kTransit && k > 0 && !(replay.manoeuvre(k - 1) == m) &&
+          replay.t(k) >= *first_t + options.feed_in_s) {
+        forecast_leg(replay, k, m, plans, vessel, forecasters, out, forecast);
+      }
       if (m.kind == LoggedManoeuvre::kNone || replay.t(k) < *first_t + options.feed_in_s ||
           replay.t(k) + 1e-9 < next_origin) {
         continue;
@@ -319,6 +352,17 @@ std::vector<ForecasterFigures> summarise(const std::vector<ForecasterEvaluation>
     }
     f.reliable_95 = reliable(e, 0.95);
     f.reliable_50 = reliable(e, 0.50);
+    f.legs = static_cast<long>(e.leg_error_j.size());
+    if (f.legs > 0) {
+      double bias = 0.0, actual = 0.0;
+      for (std::size_t i = 0; i < e.leg_error_j.size(); ++i) {
+        bias += e.leg_error_j[i];
+        actual += e.leg_actual_j[i];
+      }
+      f.leg_bias_j = bias / static_cast<double>(f.legs);
+      f.leg_rmse_j = rmse(e.leg_error_j);
+      f.leg_relative_rmse = actual > 0.0 ? f.leg_rmse_j / (actual / f.legs) : std::nan("");
+    }
     f.cpu_us_per_step =
         e.forecast_steps > 0 ? 1e6 * e.forecast_cpu_s / static_cast<double>(e.forecast_steps) : 0.0;
     out.push_back(std::move(f));

@@ -6,7 +6,8 @@
 // and the forecast is compared with the energy the log then records, at each horizon, for as
 // long as the manoeuvre lasts. The planner's belief about the same energy, sigma_E(t), is the
 // relative spread of the plan's leg (std / mean, from plans.jsonl) times the energy the vehicle
-// drew over t: errors are reported both in joules and in units of it.
+// drew over t: errors are reported both in joules and in units of it. And per task leg: the
+// leg's whole energy as forecast when it starts, against what it took.
 #pragma once
 
 #include "waverley/agent/energy_forecaster.hpp"
@@ -41,6 +42,10 @@ struct ForecasterEvaluation {
   double forecast_cpu_s = 0.0;              // spent in forecast() (the onboard cost)
   long forecasts = 0;
   long forecast_steps = 0;  // steps flown ahead, over all forecasts
+  // Per task leg (each transit the log holds from its start to its end, after the feed-in): the
+  // energy of the whole leg as forecast at its start (to the pilot copy's arrival; a forecaster
+  // that knows no arrival, at the leg's real duration), against the energy the leg took.
+  std::vector<double> leg_error_j, leg_actual_j;
 };
 
 // The figures of one horizon: bias and RMSE of the error, its central 95 % band, the RMSE as a
@@ -65,6 +70,9 @@ struct ForecasterFigures {
   // plan gave a sigma.
   std::optional<forecast::ReliableHorizon> reliable_95, reliable_50;
   double cpu_us_per_step = 0.0;  // forecast() CPU time per step flown ahead
+  // The integrated energy per task leg: legs, bias and RMSE (J), RMSE over the mean leg energy.
+  long legs = 0;
+  double leg_bias_j = 0.0, leg_rmse_j = 0.0, leg_relative_rmse = 0.0;
 };
 
 std::vector<ForecasterFigures> summarise(const std::vector<ForecasterEvaluation>& evaluations);
