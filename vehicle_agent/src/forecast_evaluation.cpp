@@ -290,6 +290,20 @@ double rmse(const std::vector<double>& errors) {
   return errors.empty() ? std::nan("") : std::sqrt(sum / static_cast<double>(errors.size()));
 }
 
+// Bias and RMSE of `errors` (non-empty), and the RMSE over the mean of `actual`.
+void error_figures(const std::vector<double>& errors, const std::vector<double>& actual,
+                   double& bias, double& root_mean_square, double& relative) {
+  double sum = 0.0, drawn = 0.0;
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    sum += errors[i];
+    drawn += actual[i];
+  }
+  const auto n = static_cast<double>(errors.size());
+  bias = sum / n;
+  root_mean_square = rmse(errors);
+  relative = drawn > 0.0 ? root_mean_square / (drawn / n) : std::nan("");
+}
+
 const ForecasterEvaluation* named(const std::vector<ForecasterEvaluation>& all,
                                   std::string_view name) {
   for (const ForecasterEvaluation& e : all) {
@@ -327,17 +341,9 @@ std::vector<ForecasterFigures> summarise(const std::vector<ForecasterEvaluation>
       g.horizon_s = h.horizon_s;
       g.samples = static_cast<long>(h.error_j.size());
       if (!h.error_j.empty()) {
-        double bias = 0.0, actual = 0.0;
-        for (std::size_t i = 0; i < h.error_j.size(); ++i) {
-          bias += h.error_j[i];
-          actual += h.actual_j[i];
-        }
-        g.bias_j = bias / static_cast<double>(g.samples);
-        g.rmse_j = rmse(h.error_j);
+        error_figures(h.error_j, h.actual_j, g.bias_j, g.rmse_j, g.relative_rmse);
         g.band_low_j = forecast::quantile(h.error_j, 0.025);
         g.band_high_j = forecast::quantile(h.error_j, 0.975);
-        g.relative_rmse =
-            actual > 0.0 ? g.rmse_j / (actual / static_cast<double>(g.samples)) : std::nan("");
       }
       const auto band = [&h](double coverage) {
         if (h.normalised.empty()) return std::nan("");
@@ -354,14 +360,7 @@ std::vector<ForecasterFigures> summarise(const std::vector<ForecasterEvaluation>
     f.reliable_50 = reliable(e, 0.50);
     f.legs = static_cast<long>(e.leg_error_j.size());
     if (f.legs > 0) {
-      double bias = 0.0, actual = 0.0;
-      for (std::size_t i = 0; i < e.leg_error_j.size(); ++i) {
-        bias += e.leg_error_j[i];
-        actual += e.leg_actual_j[i];
-      }
-      f.leg_bias_j = bias / static_cast<double>(f.legs);
-      f.leg_rmse_j = rmse(e.leg_error_j);
-      f.leg_relative_rmse = actual > 0.0 ? f.leg_rmse_j / (actual / f.legs) : std::nan("");
+      error_figures(e.leg_error_j, e.leg_actual_j, f.leg_bias_j, f.leg_rmse_j, f.leg_relative_rmse);
     }
     f.cpu_us_per_step =
         e.forecast_steps > 0 ? 1e6 * e.forecast_cpu_s / static_cast<double>(e.forecast_steps) : 0.0;
