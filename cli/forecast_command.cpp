@@ -6,9 +6,10 @@
 #include "mission_loading.hpp"
 #include "progress.hpp"
 #include "waverley/agent/forecast_evaluation.hpp"
-#include "waverley/agent/learned_forecaster.hpp"
+#include "waverley/agent/forecaster_choice.hpp"
 #include "waverley/agent/physics_forecaster.hpp"
 #include "waverley/core/svg.hpp"
+#include "waverley/energy_model/thruster_set.hpp"
 #include "waverley/forecast/forecaster_training.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/json_text.hpp"
@@ -26,6 +27,7 @@ namespace {
 struct ForecastTrainArguments {
   std::vector<std::string> logs;
   std::string model = "hybrid";
+  std::string vessel = "waverley-asv";
   std::string out;
   forecast::ForecasterTrainingOptions options;
 };
@@ -50,14 +52,27 @@ std::string option_of(const std::string& why) {
 void run_forecast_train(const ForecastTrainArguments& a) {
   const auto kind = core::parse<forecast::ForecasterKind>(a.model);
   if (!kind) {
-    throw Error(ErrorCode::kUnsupported,
-                "\"" + a.model +
-                    "\": this build trains hybrid and arx (hybrid-wind and residual are not built "
-                    "yet)",
+    throw Error(ErrorCode::kInvalidField,
+                "\"" + a.model + "\" is not a forecaster (" +
+                    core::quoted_names<forecast::ForecasterKind>() + ")",
                 "--model");
   }
   std::string why;
   if (!a.options.IsValid(&why)) throw Error(ErrorCode::kInvalidField, why, option_of(why));
+  // The residual learns the error of the physics' power: the vessel's curves and hotel load.
+  std::optional<forecast::PhysicsPower> physics;
+  if (*kind == forecast::ForecasterKind::kResidual) {
+    protocol::Vessel vessel;
+    try {
+      vessel = load_vessel(a.vessel);
+    } catch (const Error& e) {
+      throw Error(e.code(), e.message(), "--vessel");
+    }
+    physics = forecast::PhysicsPower{vessel.hotel.mean_w,
+                                     [thrusters = vessel.thrusters](const Eigen::VectorXd& duty) {
+                                       return energy::curve_power_at_duties(thrusters, duty);
+                                     }};
+  }
 
   std::unique_ptr<ProgressBar> bar;
   std::string bar_role;
@@ -69,7 +84,8 @@ void run_forecast_train(const ForecastTrainArguments& a) {
           bar_role = role;
         }
         bar->update(static_cast<std::size_t>(r.epoch), static_cast<std::size_t>(epochs));
-      });
+      },
+      physics ? &*physics : nullptr);
   bar.reset();
   forecast::write_forecast_model(a.out, trained.model);
 
@@ -92,16 +108,23 @@ void run_forecast_train(const ForecastTrainArguments& a) {
 void add_train(CLI::App& forecast_app) {
   const auto [c, args] = add_command<ForecastTrainArguments>(
       forecast_app, "train",
-      "Train the forecaster's motion and power predictors from agent logs (timeseries.csv), "
-      "holding whole logs out for validation, and write the model file (--out)",
+      "Train the forecaster's predictors (motion and power, or the physics' power residual) from "
+      "agent logs (timeseries.csv), holding whole logs out for validation, and write the model "
+      "file (--out)",
       run_forecast_train);
   forecast::ForecasterTrainingOptions& o = args->options;
   c->add_option("--logs", args->logs,
                 "Log directories (each with timeseries.csv, or searched for them) or CSV files")
       ->required();
   c->add_option("--model", args->model,
-                "hybrid (the paper's two LSTMs around the control copies) or arx (the same two "
-                "predictors as linear ARX models)")
+                "hybrid (the paper's two LSTMs around the control copies), hybrid-wind (its "
+                "motion LSTM also sees the anemometer's wind; logs need wind_x, wind_y), residual "
+                "(the physics forecaster with an LSTM of its power's error) or arx (the hybrid's "
+                "two predictors as linear ARX models)")
+      ->capture_default_str();
+  c->add_option("--vessel", args->vessel,
+                "The vessel that flew the logs (preset or file): its curves are the residual's "
+                "physics")
       ->capture_default_str();
   c->add_option("--out", args->out, "The model file to write (JSON)")->required();
   c->add_option("--step", o.step_s, "The predictors' time step, s (logs are thinned to it)")
@@ -232,25 +255,25 @@ void run_forecast_eval(const ForecastEvalArguments& a) {
     throw Error(e.code(), e.message(), "--vessel");
   }
   const std::vector<std::string> logs = forecast::find_logs(a.logs);
-  std::vector<forecast::ForecastModel> models;
+  std::vector<std::shared_ptr<const forecast::ForecastModel>> models;
   for (const std::string& path : a.models) {
     try {
-      models.push_back(forecast::read_forecast_model(path));
+      models.push_back(
+          std::make_shared<const forecast::ForecastModel>(forecast::read_forecast_model(path)));
     } catch (const Error& e) {
       throw Error(e.code(), path + ": " + e.what(), "--model");
     }
   }
-  const double step = models.empty() ? 0.1 : models.front().step_s;
+  const double step = models.empty() ? 0.1 : models.front()->step_s;
   agent::PersistenceForecaster persistence(step);
   agent::PhysicsForecasterOptions physics_options;
   physics_options.step_s = step;
   agent::PhysicsForecaster physics(vessel, physics_options);
-  std::vector<std::unique_ptr<agent::LearnedForecaster>> learned;
+  std::vector<std::unique_ptr<agent::EnergyForecaster>> learned;
   std::vector<agent::EnergyForecaster*> forecasters = {&persistence, &physics};
   for (std::size_t k = 0; k < models.size(); ++k) {
     try {
-      learned.push_back(std::make_unique<agent::LearnedForecaster>(
-          models[k], static_cast<int>(vessel.thrusters.size())));
+      learned.push_back(agent::forecaster_for(models[k], vessel));
     } catch (const Error& e) {
       throw Error(e.code(), a.models[k] + ": " + e.what() + " (vessel " + vessel.name + ")",
                   "--model");

@@ -188,6 +188,17 @@ double ThrusterSet::duty_cycle(int thruster, double thrust_n) const {
   return std::clamp(duty, -1.0, 1.0);
 }
 
+double curve_power_at_duties(const std::vector<protocol::Thruster>& thrusters,
+                             const Eigen::Ref<const Eigen::VectorXd>& duty) {
+  double power = 0.0;
+  for (std::size_t i = 0; i < thrusters.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double d = k < duty.size() ? duty(k) : 0.0;
+    power += thruster_power_w(thrusters[i].power, thrust_from_duty(thrusters[i], d));
+  }
+  return power;
+}
+
 double thrust_from_duty(const protocol::Thruster& thruster, double duty) {
   const protocol::CommandMap& map = thruster.command;
   if (duty == 0.0 || !std::isfinite(duty)) return 0.0;

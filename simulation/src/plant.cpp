@@ -70,7 +70,8 @@ bool PlantOptions::IsValid(std::string* error) const {
   if (!std::isfinite(initial_psi_rad)) return invalid(error, "initial_psi_rad must be finite");
   if (steps_per_second <= 0) return invalid(error, "steps_per_second must be > 0");
   if (!weather.IsValid(error) || !battery.IsValid(error) || !sensors.IsValid(error)) return false;
-  for (int rate : {sensors.gps_rate_hz, sensors.imu_rate_hz, sensors.power_rate_hz}) {
+  for (int rate : {sensors.gps_rate_hz, sensors.imu_rate_hz, sensors.power_rate_hz,
+                   std::max(sensors.wind_rate_hz, 1)}) {
     if (steps_per_second % rate != 0) {
       return invalid(error, "steps_per_second must be a multiple of every sensor rate (" +
                                 std::to_string(rate) + " Hz)");
@@ -107,6 +108,9 @@ agent::SensorFrame SimulatedPlant::read(double t_s) {
   frame.gps.reserve(static_cast<std::size_t>(steps / sensors_.gps_every() + 1));
   frame.imu.reserve(static_cast<std::size_t>(steps / sensors_.imu_every() + 1));
   frame.power.reserve(static_cast<std::size_t>(steps / sensors_.power_every() + 1));
+  if (sensors_.wind_every() > 0) {
+    frame.wind.reserve(static_cast<std::size_t>(steps / sensors_.wind_every() + 1));
+  }
   while (step_ < last) advance_one_step(&frame);
   return frame;
 }
@@ -116,8 +120,8 @@ void SimulatedPlant::advance_one_step(agent::SensorFrame* frame) {
   ++step_;
 
   const bool gps = sensors_.gps_due(step_), imu = sensors_.imu_due(step_),
-             power = sensors_.power_due(step_);
-  if (!(gps || imu || power)) return;
+             power = sensors_.power_due(step_), wind = sensors_.wind_due(step_);
+  if (!(gps || imu || power || wind)) return;
   SensorTruth truth;
   truth.eta = physics_.state().eta;
   truth.nu = physics_.state().nu;
@@ -129,6 +133,10 @@ void SimulatedPlant::advance_one_step(agent::SensorFrame* frame) {
     frame->imu.push_back(sensors_.imu(step_, truth));
   }
   if (power) frame->power.push_back(sensors_.power(step_, truth));
+  if (wind) {
+    truth.wind_mps = physics_.wind_velocity();
+    frame->wind.push_back(sensors_.wind(step_, truth));
+  }
 }
 
 }  // namespace waverley::simulation

@@ -60,6 +60,8 @@ LogRow sample_row() {
   r.from_y = 1.0;
   r.target_x = 2.0;
   r.target_y = 3.0;
+  r.wind_x = 1.25;
+  r.wind_y = -0.5;
   r.mode = "transit";
   r.task = "T1";
   return r;
@@ -73,7 +75,7 @@ TEST(AgentLog, TimeseriesHeaderHasOneDutyColumnPerThruster) {
   EXPECT_EQ(
       rows[0],
       "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,duty_2,V,I,P,E,S_b,S_p,S_t,from_x,from_y,"
-      "target_x,target_y,target_psi,mode,task");
+      "target_x,target_y,target_psi,wind_x,wind_y,mode,task");
 }
 
 TEST(AgentLog, RowsWriteValuesInHeaderOrder) {
@@ -87,10 +89,10 @@ TEST(AgentLog, RowsWriteValuesInHeaderOrder) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0],
             "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,V,I,P,E,S_b,S_p,S_t,from_x,from_y,"
-            "target_x,target_y,target_psi,mode,task");
-  EXPECT_EQ(
-      rows[1],
-      "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,-0.25,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,transit,T1");
+            "target_x,target_y,target_psi,wind_x,wind_y,mode,task");
+  EXPECT_EQ(rows[1],
+            "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,-0.25,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,1.25,-0."
+            "5,transit,T1");
 }
 
 TEST(AgentLog, NanSurvivalsAreEmptyFieldsAndMissingDutiesZero) {
@@ -109,7 +111,8 @@ TEST(AgentLog, NanSurvivalsAreEmptyFieldsAndMissingDutiesZero) {
   const auto rows = lines(dir.path() / "timeseries.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1],
-            "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,0,12.5,4,50,75,0.75,,,0,1,2,3,,returning_home,");
+            "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0.5,0,12.5,4,50,75,0.75,,,0,1,2,3,,1.25,-0.5,"
+            "returning_home,");
 }
 
 TEST(AgentLog, TaskIdWithCommaOrQuoteIsQuoted) {
@@ -126,7 +129,7 @@ TEST(AgentLog, TaskIdWithCommaOrQuoteIsQuoted) {
   const auto rows = lines(dir.path() / "timeseries.csv");
   ASSERT_EQ(rows.size(), 3u);
   const std::string prefix =
-      "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,transit,";
+      "1.5,10,-2,0.25,1,0,-0.125,20,0,3,0,12.5,4,50,75,1,0.875,0.5,0,1,2,3,,1.25,-0.5,transit,";
   EXPECT_EQ(rows[1], prefix + "\"buoy 3, north\"");
   EXPECT_EQ(rows[2], prefix + "\"the \"\"big\"\" one\"");
 }

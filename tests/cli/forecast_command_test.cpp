@@ -108,7 +108,7 @@ TEST_F(ForecastCommand, FitsTheArxBaseline) {
 
 TEST_F(ForecastCommand, BadInputNamesTheOption) {
   const std::string out = path("never.json");
-  CommandRun r = run("forecast train --logs " + logs() + " --model residual --out " + out);
+  CommandRun r = run("forecast train --logs " + logs() + " --model lstm --out " + out);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
   r = run("forecast train --logs " + logs() + " --dropout 1.5 --out " + out);
@@ -156,6 +156,43 @@ TEST_F(ForecastCommand, EvaluatesForecastersAgainstWhatTheVehicleDrew) {
             persistence["task_legs"]["relative_rmse"].get<double>());
   EXPECT_TRUE(fs::exists(out + "/error_vs_horizon.svg"));
   EXPECT_NE(r.out.find("reliable horizon"), std::string::npos) << r.out;
+}
+
+// hybrid-wind's motion LSTM takes the anemometer's wind (the simulated vessel logs it);
+// residual's one LSTM learns the physics' power error; eval flies the residual as the physics
+// with its correction.
+TEST_F(ForecastCommand, TrainsTheWindAndResidualForecasters) {
+  const std::string small = " --epochs 1 --latent 4 --hidden 6 --dense 4 --window 40 --feed-in 10";
+  const std::string wind = path("wind.json");
+  CommandRun r =
+      run("forecast train --logs " + logs() + " --model hybrid-wind --out " + wind + small);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const waverley::forecast::ForecastModel w = waverley::forecast::read_forecast_model(wind);
+  EXPECT_EQ(w.forecaster, "hybrid-wind");
+  const std::vector<std::string>& inputs = w.predictors.at("motion").inputs;
+  ASSERT_EQ(inputs.size(), 10u);
+  EXPECT_EQ(inputs[8], "wind_u");
+
+  const std::string residual = path("residual.json");
+  r = run("forecast train --logs " + logs() + " --model residual --out " + residual + small);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const waverley::forecast::ForecastModel m = waverley::forecast::read_forecast_model(residual);
+  EXPECT_EQ(m.forecaster, "residual");
+  ASSERT_EQ(m.predictors.size(), 1u);
+  EXPECT_EQ(m.predictors.at("power_residual").outputs,
+            (std::vector<std::string>{"P_residual_next"}));
+
+  const std::string out = path("eval_residual");
+  r = run("forecast eval --model " + residual + " " + wind + " --logs " + logs() + "/run3 --out " +
+          out + " --origin-every 4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(std::ifstream(out + "/forecast_eval.json"));
+  ASSERT_EQ(report["forecasters"].size(), 4u);
+  EXPECT_EQ(report["forecasters"][2]["forecaster"], "residual");
+  EXPECT_EQ(report["forecasters"][3]["forecaster"], "hybrid-wind");
+  for (const auto& f : report["forecasters"]) {
+    EXPECT_TRUE(horizon(f, 10.0)["rmse_j"].is_number()) << f;
+  }
 }
 
 TEST_F(ForecastCommand, PhysicsIsExactWhereThePlantIsTheModel) {

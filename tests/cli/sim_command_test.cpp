@@ -71,9 +71,9 @@ TEST(SimCommand, PrintsTheSummaryAndWritesTheLogs) {
   const auto csv = lines(out.path() / "timeseries.csv");
   ASSERT_GE(csv.size(), 2u);
   EXPECT_EQ(csv[0].rfind("t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,", 0), 0u) << csv[0];
-  EXPECT_NE(
-      csv[0].find(",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,mode,task"),
-      std::string::npos)
+  EXPECT_NE(csv[0].find(",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,wind_x,"
+                        "wind_y,mode,task"),
+            std::string::npos)
       << csv[0];
   const auto events = lines(out.path() / "events.jsonl");
   ASSERT_FALSE(events.empty());

@@ -15,17 +15,22 @@ namespace {
 
 // A log in agent_log.cpp's columns: `rows` rows every `period` s; P = 100 + t, duty_0 = t / 100,
 // u = t; transit except for rows [hold_from, hold_to), which hold a task.
+// With `wind`: wind_x, wind_y = (2, 0) m/s, empty in the first row (before the anemometer's
+// first sample).
 std::string write_log(const testing::TempDir& dir, int rows, double period, int hold_from = -1,
-                      int hold_to = -1) {
+                      int hold_to = -1, bool wind = false) {
   std::filesystem::create_directories(dir.path());
   const std::string path = (dir.path() / "timeseries.csv").string();
   std::ofstream out(path);
-  out << "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,V,I,P,E,S_b,S_p,S_t,mode,task\n";
+  out << "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n,duty_0,duty_1,V,I,P,E,S_b,S_p,S_t,"
+      << (wind ? "wind_x,wind_y," : "") << "mode,task\n";
   for (int i = 0; i < rows; ++i) {
     const double t = i * period;
     const bool holding = i >= hold_from && i < hold_to;
     out << t << ",0,0," << 0.1 * i << ',' << t << ",0,0,10,0,0," << t / 100 << ",0,12,1," << 100 + t
-        << ",0,1,1,," << (holding ? "holding_task" : "transit") << ",\"a, b\"\n";
+        << ",0,1,1,,";
+    if (wind) out << (i == 0 ? ",," : "2,0,");
+    out << (holding ? "holding_task" : "transit") << ",\"a, b\"\n";
   }
   return path;
 }
@@ -103,6 +108,52 @@ TEST(TrainingData, MotionPairsAreCutAtEachHold) {
   EXPECT_DOUBLE_EQ(s.inputs(3, 0), std::sin(1.5));  // sin psi
   EXPECT_DOUBLE_EQ(s.inputs(4, 0), std::cos(1.5));  // cos psi
   EXPECT_DOUBLE_EQ(s.inputs(5, 0), 10.0);           // tau_x
+}
+
+// hybrid-wind: the wind enters in the body frame (the air's velocity rotated by -psi), from the
+// first row that has it; a log without wind columns is refused.
+TEST(TrainingData, MotionPairsWithWindSeeItInTheBodyFrame) {
+  testing::TempDir dir;
+  const LogTable log = LogTable::read(write_log(dir, 30, 0.1, -1, -1, true));
+  const TrainingPairs pairs = motion_pairs(log, 0.1, true);
+  EXPECT_EQ(pairs.inputs, motion_inputs(true));
+  EXPECT_EQ(pairs.inputs.size(), 10u);
+  ASSERT_EQ(pairs.sequences.size(), 1u);
+  const Sequence& s = pairs.sequences[0];
+  EXPECT_EQ(s.steps(), 28);                                // rows 1-29: row 0 has no wind yet
+  const double psi = 0.1 * 5;                              // row 5 is column 4
+  EXPECT_DOUBLE_EQ(s.inputs(8, 4), 2.0 * std::cos(psi));   // wind_u
+  EXPECT_DOUBLE_EQ(s.inputs(9, 4), -2.0 * std::sin(psi));  // wind_v
+  EXPECT_DOUBLE_EQ(s.inputs(5, 4), 10.0);                  // tau_x where it was
+
+  testing::TempDir calm;
+  const LogTable no_wind = LogTable::read(write_log(calm, 30, 0.1));
+  try {
+    motion_pairs(no_wind, 0.1, true);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("wind_x"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "--logs");
+  }
+}
+
+// residual: what the physics leaves of the measured power, with the next duties.
+TEST(TrainingData, PowerResidualPairsLeaveWhatThePhysicsDoesNotExplain) {
+  testing::TempDir dir;
+  const LogTable log = LogTable::read(write_log(dir, 11, 0.1));
+  PhysicsPower physics;
+  physics.hotel_w = 20.0;
+  physics.thrust_power_w = [](const Eigen::VectorXd& duty) { return 1000.0 * duty(0); };
+  const TrainingPairs pairs = power_residual_pairs(log, 0.1, physics);
+  EXPECT_EQ(pairs.inputs, (std::vector<std::string>{"P_residual", "duty_0_next", "duty_1_next"}));
+  EXPECT_EQ(pairs.outputs, power_residual_outputs());
+  ASSERT_EQ(pairs.sequences.size(), 1u);
+  const Sequence& s = pairs.sequences[0];
+  ASSERT_EQ(s.steps(), 10);
+  // Row 4: P = 100.4, duty_0 = 0.004: 100.4 - 20 - 4; row 5: 100.5 - 20 - 5.
+  EXPECT_NEAR(s.inputs(0, 4), 76.4, 1e-9);
+  EXPECT_DOUBLE_EQ(s.inputs(1, 4), 0.005);
+  EXPECT_NEAR(s.targets(0, 4), 75.5, 1e-9);
 }
 
 }  // namespace

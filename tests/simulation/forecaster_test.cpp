@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace waverley::simulation {
@@ -58,6 +59,7 @@ class Flight {
     o.duty = Eigen::Map<const Eigen::VectorXd>(command_.duty.data(), command_.duty.size());
     o.power_w = physics_.power_w();
     o.curve_power_w = command_.power_w;
+    o.wind = physics_.wind_velocity();  // a perfect anemometer
     return o;
   }
 
@@ -165,15 +167,27 @@ TEST(PhysicsForecaster, SaysWhenTheTransitArrives) {
   EXPECT_NEAR(forecast_arrival_s, f.time_s(), 3.0);
 }
 
-// ARX predictors fitted on one transit of the same vessel, flown by the hybrid's loop on
-// another: the learned forecaster's machinery (feed-in, branching, the control copies) end to
-// end, with the linear baseline as its predictors.
-TEST(LearnedForecaster, FliesItsPredictorsAroundThePilotCopy) {
-  const protocol::Vessel vessel = test::preset("waverley-asv");
-  // Training data: the observations of a transit, as the log would have them.
-  // Training data: the observations of a square of transits (the turns excite the duties), as
-  // the log would have them.
-  Flight teacher(vessel, steady_wind());
+// `s` fitted as a one-lag ARX predictor of `role`.
+void add_arx_predictor(forecast::ForecastModel& model, const std::string& role,
+                       const forecast::Sequence& s, std::vector<std::string> inputs,
+                       std::vector<std::string> outputs) {
+  forecast::NamedPredictor& p = model.predictors[role];
+  p.inputs = std::move(inputs);
+  p.outputs = std::move(outputs);
+  p.predictor.input_scaling = forecast::fit_input_scaling({s});
+  p.predictor.output_scaling = forecast::fit_target_scaling({s});
+  forecast::ArxOptions one_lag;
+  one_lag.lags = 1;
+  p.predictor.arx = forecast::fit_arx(
+      forecast::normalised({s}, p.predictor.input_scaling, p.predictor.output_scaling), one_lag);
+}
+
+// The hybrid's two predictors as ARX models fitted on a square of transits (the turns excite the
+// duties) flown in `weather`, observed as the log would have them; with `wind`, the motion
+// predictor also sees the wind in the body frame (hybrid-wind).
+forecast::ForecastModel arx_hybrid(const protocol::Vessel& vessel, const WeatherOptions& weather,
+                                   bool wind) {
+  Flight teacher(vessel, weather);
   std::vector<agent::ForecastObservation> seen;
   const Eigen::Vector2d corners[] = {{0, 0}, {60, 0}, {60, 60}, {0, 60}, {0, 0}};
   for (int leg = 0; leg < 4; ++leg) {
@@ -186,35 +200,39 @@ TEST(LearnedForecaster, FliesItsPredictorsAroundThePilotCopy) {
   }
   const int thrusters = static_cast<int>(vessel.thrusters.size());
   const auto n = static_cast<Eigen::Index>(seen.size() - 1);
-  forecast::Sequence motion{Eigen::MatrixXd(8, n), Eigen::MatrixXd(3, n)};
+  forecast::Sequence motion{Eigen::MatrixXd(wind ? 10 : 8, n), Eigen::MatrixXd(3, n)};
   forecast::Sequence power{Eigen::MatrixXd(1 + thrusters, n), Eigen::MatrixXd(1, n)};
   for (Eigen::Index k = 0; k < n; ++k) {
     const agent::ForecastObservation& now = seen[k];
     const agent::ForecastObservation& next = seen[k + 1];
-    motion.inputs.col(k) << now.nu, std::sin(now.eta.z()), std::cos(now.eta.z()), now.tau;
+    const double c = std::cos(now.eta.z()), s = std::sin(now.eta.z());
+    motion.inputs.col(k).head<8>() << now.nu, s, c, now.tau;
+    if (wind) {
+      motion.inputs(8, k) = c * now.wind->x() + s * now.wind->y();
+      motion.inputs(9, k) = -s * now.wind->x() + c * now.wind->y();
+    }
     motion.targets.col(k) = next.nu;
     power.inputs(0, k) = now.power_w;
     power.inputs.col(k).tail(thrusters) = next.duty;
     power.targets(0, k) = next.power_w;
   }
   forecast::ForecastModel model;
-  model.forecaster = "arx";
+  model.forecaster = wind ? "arx-wind" : "arx";
   model.step_s = 0.1;
-  const auto add = [&](const std::string& role, const forecast::Sequence& s,
-                       std::vector<std::string> inputs, std::vector<std::string> outputs) {
-    forecast::NamedPredictor& p = model.predictors[role];
-    p.inputs = std::move(inputs);
-    p.outputs = std::move(outputs);
-    p.predictor.input_scaling = forecast::fit_input_scaling({s});
-    p.predictor.output_scaling = forecast::fit_target_scaling({s});
-    forecast::ArxOptions one_lag;
-    one_lag.lags = 1;
-    p.predictor.arx = forecast::fit_arx(
-        forecast::normalised({s}, p.predictor.input_scaling, p.predictor.output_scaling), one_lag);
-  };
-  add("motion", motion, forecast::motion_inputs(), forecast::motion_outputs());
-  add("power", power, forecast::power_inputs(thrusters), forecast::power_outputs());
+  add_arx_predictor(model, "motion", motion, forecast::motion_inputs(wind),
+                    forecast::motion_outputs());
+  add_arx_predictor(model, "power", power, forecast::power_inputs(thrusters),
+                    forecast::power_outputs());
+  return model;
+}
 
+// ARX predictors fitted on one flight of the same vessel, flown by the hybrid's loop on
+// another: the learned forecaster's machinery (feed-in, branching, the control copies) end to
+// end, with the linear baseline as its predictors.
+TEST(LearnedForecaster, FliesItsPredictorsAroundThePilotCopy) {
+  const protocol::Vessel vessel = test::preset("waverley-asv");
+  const int thrusters = static_cast<int>(vessel.thrusters.size());
+  const forecast::ForecastModel model = arx_hybrid(vessel, steady_wind(), false);
   agent::LearnedForecaster learned(model, thrusters);
   EXPECT_EQ(learned.name(), "arx");
   Flight f(vessel, steady_wind());
@@ -233,6 +251,84 @@ TEST(LearnedForecaster, FliesItsPredictorsAroundThePilotCopy) {
   partial.predictors.erase("power");
   EXPECT_THROW(agent::LearnedForecaster(partial, thrusters), waverley::Error);
   EXPECT_THROW(agent::LearnedForecaster(model, thrusters + 1), waverley::Error);
+}
+
+// hybrid-wind: the motion predictor sees the measured wind (here fitted in gusts, so that the
+// wind varies and its coefficients are identified); ahead the wind is held as last measured.
+TEST(LearnedForecaster, TheWindModelFliesTheMeasuredWind) {
+  const protocol::Vessel vessel = test::preset("waverley-asv");
+  const int thrusters = static_cast<int>(vessel.thrusters.size());
+  WeatherOptions gusty = steady_wind();
+  gusty.gust_std_mps = 1.5;
+  const forecast::ForecastModel model = arx_hybrid(vessel, gusty, true);
+  agent::LearnedForecaster learned(model, thrusters);
+  Flight f(vessel, gusty);
+  f.pilot().transit({0.0, 0.0}, {150.0, -20.0});
+  fly(f, 30.0, {&learned});
+  agent::EnergyForecast forecast;
+  learned.forecast(f.pilot(), 200, forecast);
+  ASSERT_EQ(forecast.steps(), 200);
+  const double start = f.energy_j();
+
+  // The same state with the wind turned round: another forecast.
+  agent::LearnedForecaster turned(model, thrusters);
+  agent::ForecastObservation o = f.observation();
+  turned.observe(o);
+  o.wind = -*o.wind;
+  turned.observe(o);
+  agent::EnergyForecast other;
+  turned.forecast(f.pilot(), 200, other);
+  o.wind = *o.wind * 0.0;
+  agent::LearnedForecaster calm(model, thrusters);
+  calm.observe(o);
+  calm.observe(o);
+  agent::EnergyForecast calm_forecast;
+  calm.forecast(f.pilot(), 200, calm_forecast);
+  EXPECT_GT(std::abs(other.energy_at(20.0) - calm_forecast.energy_at(20.0)), 1.0);
+
+  fly(f, 20.0, {});
+  const double actual = f.energy_j() - start;
+  EXPECT_NEAR(forecast.energy_at(20.0), actual, 0.15 * actual);
+}
+
+// The residual forecaster: the physics with a predicted power residual added (here a constant
+// 25 W, an ARX model of no inputs but its constant), so that its forecast draws 25 W more than
+// the physics alone over the same manoeuvre.
+TEST(PhysicsForecaster, TheResidualAddsItsPredictedPower) {
+  const protocol::Vessel vessel = test::preset("waverley-asv");
+  const int thrusters = static_cast<int>(vessel.thrusters.size());
+  auto model = std::make_shared<forecast::ForecastModel>();
+  model->forecaster = "residual";
+  model->step_s = 0.1;
+  forecast::NamedPredictor& p = model->predictors["power_residual"];
+  p.inputs = forecast::power_residual_inputs(thrusters);
+  p.outputs = forecast::power_residual_outputs();
+  p.predictor.input_scaling = {Eigen::VectorXd::Zero(1 + thrusters),
+                               Eigen::VectorXd::Ones(1 + thrusters)};
+  p.predictor.output_scaling = {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1)};
+  forecast::ArxModel constant;
+  constant.inputs = 1 + thrusters;
+  constant.lags = 1;
+  constant.coefficients = Eigen::MatrixXd::Zero(1, 2 + thrusters);
+  constant.coefficients(0, 1 + thrusters) = 25.0;
+  p.predictor.arx = constant;
+
+  agent::PhysicsForecaster residual(vessel, model);
+  agent::PhysicsForecaster physics(vessel);
+  EXPECT_EQ(residual.name(), "residual");
+  Flight f(vessel, steady_wind());
+  f.pilot().transit({0.0, 0.0}, {150.0, 0.0});
+  fly(f, 30.0, {&residual, &physics});
+  agent::EnergyForecast with, without;
+  residual.forecast(f.pilot(), 200, with);
+  physics.forecast(f.pilot(), 200, without);
+  ASSERT_EQ(with.steps(), 200);
+  // The first step still carries the residual last observed (about 0 here: no noise).
+  EXPECT_NEAR(with.energy_at(20.0) - without.energy_at(20.0), 25.0 * 20.0, 10.0);
+
+  auto without_residual = std::make_shared<forecast::ForecastModel>(*model);
+  without_residual->predictors.clear();
+  EXPECT_THROW(agent::PhysicsForecaster(vessel, without_residual), waverley::Error);
 }
 
 }  // namespace

@@ -166,6 +166,42 @@ TEST(Sensors, HeadingBiasFaultShiftsTheMeanErrorAfterItsStartOnly) {
   EXPECT_DOUBLE_EQ(plant.eta()(2), 0.5);  // the truth is untouched
 }
 
+// The anemometer reads the true wind over ground (gusts included) with its noise, at its rate;
+// its noise has its own stream, so the other sensors read the same with it or without it.
+TEST(Sensors, AnemometerReadsTheTrueWindAndLeavesTheOtherSensorsAlone) {
+  PlantOptions o = test::ideal_options();
+  o.sensors.noise_scale = 1.0;
+  o.weather.wind_speed_mps = 5.0;
+  o.weather.wind_from_deg = 90.0;  // from the east: the air moves west
+  o.weather.gust_std_mps = 0.5;
+  PlantOptions without = o;
+  without.sensors.wind_rate_hz = 0;
+  SimulatedPlant plant(test::preset("waverley-asv"), o);
+  SimulatedPlant bare(test::preset("waverley-asv"), without);
+  std::vector<double> east, north;
+  for (int k = 1; k <= 20 * 600; ++k) {
+    const agent::SensorFrame f = plant.read(k * 0.05);
+    const agent::SensorFrame g = bare.read(k * 0.05);
+    EXPECT_TRUE(g.wind.empty());
+    ASSERT_EQ(f.gps.size(), g.gps.size());
+    for (std::size_t i = 0; i < f.gps.size(); ++i) {
+      ASSERT_EQ(f.gps[i].position_m, g.gps[i].position_m);
+    }
+    for (const agent::WindSample& w : f.wind) {
+      // Read at the end of a 50 ms tick: the gust has not moved measurably since the sample.
+      east.push_back(w.velocity_mps.x() - plant.wind_velocity().x());
+      north.push_back(w.velocity_mps.y() - plant.wind_velocity().y());
+    }
+  }
+  ASSERT_EQ(east.size(), 1200u);               // 2 Hz for 600 s
+  EXPECT_LT(plant.wind_velocity().x(), -3.0);  // westward
+  for (const std::vector<double>* errors : {&east, &north}) {
+    const test::Stats st = test::stats(*errors);
+    EXPECT_NEAR(st.std / o.sensors.wind_std_mps, 1.0, 0.1);
+    EXPECT_NEAR(st.mean, 0.0, 0.05);
+  }
+}
+
 TEST(SensorOptions, IsValidNamesTheBadField) {
   std::string why;
   SensorOptions o;
@@ -185,6 +221,12 @@ TEST(SensorOptions, IsValidNamesTheBadField) {
   o.heading_bias_rad = INFINITY;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("heading_bias_rad"), std::string::npos);
+  o = {};
+  o.wind_rate_hz = 0;  // no anemometer
+  EXPECT_TRUE(o.IsValid(&why));
+  o.wind_rate_hz = -2;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("wind_rate_hz"), std::string::npos);
 }
 
 }  // namespace

@@ -209,6 +209,7 @@ void Agent::forecast(double t_s) {
         Eigen::Map<const Eigen::VectorXd>(last_command_.duty.data(), last_command_.duty.size());
     o.power_w = monitor_.power_w();
     o.curve_power_w = last_command_.power_w;
+    o.wind = navigator_.wind();
     forecaster_->observe(o);
   }
   // Forecasts only where the plan is being flown: the checks they serve run only there.

@@ -39,7 +39,8 @@ AgentLog::AgentLog(const std::string& directory, int thrusters)
   plans_ = open(dir / "plans.jsonl");
   csv_ << "t,x,y,psi,u,v,r,tau_x,tau_y,tau_n";
   for (int i = 0; i < thrusters_; ++i) csv_ << ",duty_" << i;
-  csv_ << ",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,mode,task\n";
+  csv_ << ",V,I,P,E,S_b,S_p,S_t,from_x,from_y,target_x,target_y,target_psi,wind_x,wind_y,mode,"
+          "task\n";
 }
 
 void AgentLog::row(const LogRow& r) {
@@ -51,8 +52,9 @@ void AgentLog::row(const LogRow& r) {
     number(csv_,
            static_cast<std::size_t>(i) < r.duty.size() ? r.duty[static_cast<std::size_t>(i)] : 0.0);
   }
-  for (double value : {r.voltage_v, r.current_a, r.power_w, r.energy_j, r.s_b, r.s_p, r.s_t,
-                       r.from_x, r.from_y, r.target_x, r.target_y, r.target_psi}) {
+  for (double value :
+       {r.voltage_v, r.current_a, r.power_w, r.energy_j, r.s_b, r.s_p, r.s_t, r.from_x, r.from_y,
+        r.target_x, r.target_y, r.target_psi, r.wind_x, r.wind_y}) {
     number(csv_, value);
   }
   csv_ << ',' << r.mode << ',' << protocol::csv_field(r.task) << '\n';

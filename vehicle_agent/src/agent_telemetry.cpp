@@ -81,6 +81,10 @@ LogRow log_row(const AgentStatus& s, const ThrustCommand& command) {
     case Manoeuvre::kStopped:
       break;
   }
+  if (const auto& wind = s.navigator.wind()) {
+    row.wind_x = wind->x();
+    row.wind_y = wind->y();
+  }
   row.mode = to_string(s.activity);
   row.task = s.task;
   return row;

@@ -85,6 +85,9 @@ class LogReplay {
                           "from_x", "from_y", "target_x", "target_y", "target_psi"}) {
       columns_.push_back(&log.column(c));
     }
+    if (log.has("wind_x") && log.has("wind_y")) {
+      wind_ = {&log.column("wind_x"), &log.column("wind_y")};
+    }
     duties_ = log.names_with_prefix("duty_");
     if (duties_.size() != vessel.thrusters.size()) {
       throw Error(ErrorCode::kInvalidField,
@@ -108,15 +111,15 @@ class LogReplay {
     o.nu = {value(4, k), value(5, k), value(6, k)};
     o.tau = {value(7, k), value(8, k), value(9, k)};
     o.duty.resize(static_cast<Eigen::Index>(duties_.size()));
-    o.curve_power_w = 0.0;
     for (std::size_t i = 0; i < duties_.size(); ++i) {
-      const double duty = (*duty_columns_[i])[rows_[k]];
-      o.duty(static_cast<Eigen::Index>(i)) = duty;
-      const protocol::Thruster& thruster = vessel_.thrusters[i];
-      o.curve_power_w +=
-          energy::thruster_power_w(thruster.power, energy::thrust_from_duty(thruster, duty));
+      o.duty(static_cast<Eigen::Index>(i)) = (*duty_columns_[i])[rows_[k]];
     }
+    o.curve_power_w = energy::curve_power_at_duties(vessel_.thrusters, o.duty);
     o.power_w = value(10, k);
+    if (wind_.first != nullptr) {
+      const Eigen::Vector2d wind((*wind_.first)[rows_[k]], (*wind_.second)[rows_[k]]);
+      if (wind.allFinite()) o.wind = wind;
+    }
     for (double* x : {&o.eta.x(), &o.eta.y(), &o.eta.z(), &o.nu.x(), &o.nu.y(), &o.nu.z()}) {
       if (!std::isfinite(*x)) *x = 0.0;  // before the EKF's first fix
     }
@@ -145,6 +148,8 @@ class LogReplay {
   std::vector<const std::vector<double>*> columns_;
   std::vector<std::string> duties_;
   std::vector<const std::vector<double>*> duty_columns_;
+  // wind_x, wind_y where the log has them (an anemometer), else null.
+  std::pair<const std::vector<double>*, const std::vector<double>*> wind_{nullptr, nullptr};
 };
 
 // A transit that starts at row k: each forecaster's energy for the whole leg, from its start (the

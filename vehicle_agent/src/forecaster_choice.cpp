@@ -6,6 +6,12 @@
 
 namespace waverley::agent {
 
+std::unique_ptr<EnergyForecaster> forecaster_for(
+    std::shared_ptr<const forecast::ForecastModel> model, const protocol::Vessel& vessel) {
+  if (model->forecaster == "residual") return std::make_unique<PhysicsForecaster>(vessel, model);
+  return std::make_unique<LearnedForecaster>(model, static_cast<int>(vessel.thrusters.size()));
+}
+
 ForecasterChoice::ForecasterChoice(const std::string& spec, const std::string& option)
     : spec_(spec), option_(option) {
   if (spec_ == "physics" || spec_ == "persistence") return;
@@ -22,7 +28,7 @@ std::unique_ptr<EnergyForecaster> ForecasterChoice::make(const protocol::Vessel&
   if (spec_ == "physics") return std::make_unique<PhysicsForecaster>(vessel);
   if (spec_ == "persistence") return std::make_unique<PersistenceForecaster>(0.1);
   try {
-    return std::make_unique<LearnedForecaster>(model_, static_cast<int>(vessel.thrusters.size()));
+    return forecaster_for(model_, vessel);
   } catch (const Error& e) {
     throw Error(e.code(), spec_ + ": " + e.what() + " (vessel " + vessel.name + ")", option_);
   }

@@ -9,22 +9,14 @@
 namespace waverley::agent {
 namespace {
 
-const forecast::Predictor& role(const forecast::ForecastModel& model, const std::string& name,
-                                const std::vector<std::string>& inputs,
-                                const std::vector<std::string>& outputs) {
-  const auto it = model.predictors.find(name);
-  if (it == model.predictors.end()) {
-    throw Error(ErrorCode::kInvalidField, "the model has no " + name + " predictor",
-                "/predictors/" + name);
-  }
-  if (it->second.inputs != inputs || it->second.outputs != outputs) {
-    throw Error(ErrorCode::kInvalidField,
-                "the " + name +
-                    " predictor's features are not this forecaster's (another "
-                    "vessel's thrusters, or another model's roles)",
-                "/predictors/" + name + "/inputs");
-  }
-  return it->second.predictor;
+// Whether the model's motion predictor is the one with wind inputs.
+bool takes_wind(const forecast::ForecastModel& model) {
+  const auto it = model.predictors.find("motion");
+  return it != model.predictors.end() && it->second.inputs == forecast::motion_inputs(true);
+}
+
+Eigen::Vector2d wind_or_calm(const std::optional<Eigen::Vector2d>& wind) {
+  return wind ? *wind : Eigen::Vector2d::Zero();
 }
 
 }  // namespace
@@ -41,11 +33,14 @@ LearnedForecaster::LearnedForecaster(const forecast::ForecastModel& model, int t
     : owned_(std::move(owned)),
       name_(model.forecaster),
       step_s_(model.step_s),
-      motion_(role(model, "motion", forecast::motion_inputs(), forecast::motion_outputs())),
-      power_(role(model, "power", forecast::power_inputs(thrusters), forecast::power_outputs())),
+      wind_(takes_wind(model)),
+      motion_(forecast::predictor_of(model, "motion", forecast::motion_inputs(wind_),
+                                     forecast::motion_outputs())),
+      power_(forecast::predictor_of(model, "power", forecast::power_inputs(thrusters),
+                                    forecast::power_outputs())),
       motion_branch_(motion_),
       power_branch_(power_),
-      motion_x_(8),
+      motion_x_(wind_ ? 10 : 8),
       power_x_(1 + thrusters) {}
 
 void LearnedForecaster::reset() {
@@ -55,11 +50,16 @@ void LearnedForecaster::reset() {
 }
 
 void LearnedForecaster::motion_input(const Eigen::Vector3d& nu, double psi,
-                                     const Eigen::Vector3d& tau) {
+                                     const Eigen::Vector3d& tau, const Eigen::Vector2d& wind) {
+  const double c = std::cos(psi), s = std::sin(psi);
   motion_x_.head<3>() = nu;
-  motion_x_(3) = std::sin(psi);
-  motion_x_(4) = std::cos(psi);
-  motion_x_.tail<3>() = tau;
+  motion_x_(3) = s;
+  motion_x_(4) = c;
+  motion_x_.segment<3>(5) = tau;
+  if (wind_) {  // earth -> body, as training_data's
+    motion_x_(8) = c * wind.x() + s * wind.y();
+    motion_x_(9) = -s * wind.x() + c * wind.y();
+  }
 }
 
 void LearnedForecaster::power_input(double power_w, const Eigen::VectorXd& next_duty) {
@@ -71,7 +71,7 @@ void LearnedForecaster::power_input(double power_w, const Eigen::VectorXd& next_
 
 void LearnedForecaster::observe(const ForecastObservation& now) {
   if (last_) {
-    motion_input(last_->nu, last_->eta.z(), last_->tau);
+    motion_input(last_->nu, last_->eta.z(), last_->tau, wind_or_calm(last_->wind));
     motion_.step(motion_x_);
     power_input(last_->power_w, now.duty);
     power_.step(power_x_);
@@ -89,10 +89,11 @@ void LearnedForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
   power_branch_ = power_;
   const double dt = step_s_;
   Eigen::Vector3d eta = last_->eta, nu = last_->nu, tau = last_->tau;
+  const Eigen::Vector2d wind = wind_or_calm(last_->wind);
   double power = last_->power_w;
   double energy = 0.0;
   for (int k = 1; k <= steps; ++k) {
-    motion_input(nu, eta.z(), tau);
+    motion_input(nu, eta.z(), tau, wind);
     nu = motion_branch_.step(motion_x_);
     const double c = std::cos(eta.z()), s = std::sin(eta.z());
     eta += dt * Eigen::Vector3d(c * nu.x() - s * nu.y(), s * nu.x() + c * nu.y(), nu.z());

@@ -1,12 +1,22 @@
 #include "waverley/agent/navigator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace waverley::agent {
 
 Navigator::Navigator(EkfOptions options) : ekf_(options) {}
 
 void Navigator::update(const SensorFrame& frame, double t_s) {
+  for (const WindSample& w : frame.wind) {
+    if (!wind_) {
+      wind_ = w.velocity_mps;
+    } else if (w.t_s > wind_t_) {
+      const double gain = 1.0 - std::exp(-(w.t_s - wind_t_) / kWindTimeConstantS);
+      *wind_ += gain * (w.velocity_mps - *wind_);
+    }
+    wind_t_ = std::max(wind_t_, w.t_s);
+  }
   samples_.clear();
   for (const GpsFix& g : frame.gps) samples_.push_back({g.t_s, &g, nullptr});
   for (const ImuSample& i : frame.imu) samples_.push_back({i.t_s, nullptr, &i});

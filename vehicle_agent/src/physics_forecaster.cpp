@@ -1,5 +1,6 @@
 #include "waverley/agent/physics_forecaster.hpp"
 
+#include "waverley/forecast/training_data.hpp"
 #include "waverley/protocol/invalid.hpp"
 
 #include <Eigen/LU>
@@ -26,6 +27,17 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& v, double psi) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
 
+// The residual predictor's duty inputs (all but the first), zero while no command is known.
+template <typename Duty>
+void set_duties(Eigen::VectorXd& x, const Duty& duty) {
+  const Eigen::Index n = x.size() - 1;
+  if (duty.size() == n) {
+    x.tail(n) = duty;
+  } else {
+    x.tail(n).setZero();
+  }
+}
+
 }  // namespace
 
 bool PhysicsForecasterOptions::IsValid(std::string* error) const {
@@ -48,7 +60,27 @@ PhysicsForecaster::PhysicsForecaster(const protocol::Vessel& vessel,
   if (!options_.IsValid(&error)) throw std::invalid_argument("physics forecaster: " + error);
 }
 
+PhysicsForecaster::PhysicsForecaster(const protocol::Vessel& vessel,
+                                     std::shared_ptr<const forecast::ForecastModel> residual,
+                                     PhysicsForecasterOptions options)
+    : PhysicsForecaster(vessel, [&] {
+        options.step_s = residual->step_s;
+        return options;
+      }()) {
+  const int thrusters = static_cast<int>(vessel.thrusters.size());
+  const forecast::Predictor& p = forecast::predictor_of(*residual, "power_residual",
+                                                        forecast::power_residual_inputs(thrusters),
+                                                        forecast::power_residual_outputs());
+  name_ = residual->forecaster;
+  residual_.emplace(Residual{residual, forecast::PredictorStepper(p), forecast::PredictorStepper(p),
+                             Eigen::VectorXd::Zero(1 + thrusters)});
+}
+
 void PhysicsForecaster::reset() {
+  if (residual_) {
+    residual_->stepper.reset();
+    residual_->last_w = 0.0;
+  }
   last_.reset();
   disturbance_earth_.setZero();
   peak_thrust_power_w_ = 0.0;
@@ -66,6 +98,15 @@ bool PhysicsForecaster::delivered(const ForecastObservation& o) const {
 void PhysicsForecaster::observe(const ForecastObservation& now) {
   const double dt = options_.step_s;
   peak_thrust_power_w_ = std::max(peak_thrust_power_w_, now.power_w - hotel_w_);
+  if (residual_) {
+    // The step's inputs, now that its next duties are known (as the hybrid's power predictor).
+    if (last_) {
+      residual_->x(0) = residual_->last_w;
+      set_duties(residual_->x, now.duty);
+      residual_->stepper.step(residual_->x);
+    }
+    residual_->last_w = now.power_w - hotel_w_ - now.curve_power_w;
+  }
   // Only where the thrusters delivered what was commanded does the commanded tau stand for the
   // real force: a command that moved (the thrusters' lag) or one the battery could not feed
   // (the ESCs' current limit) would read as a disturbance that is not there.
@@ -96,6 +137,11 @@ void PhysicsForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
   Eigen::Vector3d tau = last_->tau;
   double power = last_->power_w;
   double energy = 0.0;
+  double residual_w = 0.0;
+  if (residual_) {
+    residual_->branch = residual_->stepper;
+    residual_w = residual_->last_w;
+  }
   for (int k = 1; k <= steps; ++k) {
     bool arrived = false;
     for (int sub = 0; sub < substeps && !arrived; ++sub) {
@@ -104,7 +150,8 @@ void PhysicsForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
       state.eta.z() = energy::wrap_angle(state.eta.z());
       const PilotStep step = pilot.step(state.eta, state.nu, dt);
       const double thrust_w = thrust_power_w(step.command.power_w);
-      const double next_power = hotel_w_ + thrust_w;
+      const double next_power =
+          residual_ ? hotel_w_ + step.command.power_w + residual_w : hotel_w_ + thrust_w;
       energy += 0.5 * (power + next_power) * dt;
       power = next_power;
       // Held to the power limit, the thrust falls with it (a propeller's power goes as thrust
@@ -113,6 +160,12 @@ void PhysicsForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
       if (thrust_w < step.command.power_w)
         tau *= std::pow(thrust_w / step.command.power_w, 2.0 / 3.0);
       arrived = step.arrived;
+      if (residual_ && (sub + 1 == substeps || arrived)) {
+        // The residual over the next step, from this one's and the duties now commanded.
+        residual_->x(0) = residual_w;
+        set_duties(residual_->x, step.command.duty);
+        residual_w = residual_->branch.step(residual_->x)(0);
+      }
     }
     out.energy_j.push_back(energy);
     out.power_w.push_back(power);

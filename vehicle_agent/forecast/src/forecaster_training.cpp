@@ -12,6 +12,7 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 namespace waverley::forecast {
@@ -31,11 +32,12 @@ std::string utc_now() {
 
 // The pairs of one role from each log, concatenated (the names are the same for every log of
 // the same vessel; a log of another thruster count is refused).
-TrainingPairs gather(const std::vector<std::string>& logs, double step_s,
-                     TrainingPairs (*pairs_of)(const LogTable&, double)) {
+using PairsOf = std::function<TrainingPairs(const LogTable&)>;
+
+TrainingPairs gather(const std::vector<std::string>& logs, const PairsOf& pairs_of) {
   TrainingPairs all;
   for (const std::string& path : logs) {
-    TrainingPairs p = pairs_of(LogTable::read(path), step_s);
+    TrainingPairs p = pairs_of(LogTable::read(path));
     if (all.inputs.empty()) {
       all.inputs = p.inputs;
       all.outputs = p.outputs;
@@ -104,9 +106,13 @@ std::vector<std::string> find_logs(const std::vector<std::string>& paths) {
 
 ForecasterTraining train_forecaster(const std::vector<std::string>& log_paths, ForecasterKind kind,
                                     const ForecasterTrainingOptions& options,
-                                    const ForecasterProgress& progress) {
+                                    const ForecasterProgress& progress,
+                                    const PhysicsPower* physics) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("forecaster training: " + error);
+  if (kind == ForecasterKind::kResidual && physics == nullptr) {
+    throw std::invalid_argument("forecaster training: the residual forecaster needs the physics");
+  }
   const auto started = std::chrono::steady_clock::now();
   ForecasterTraining out;
   std::vector<std::string> logs = find_logs(log_paths);
@@ -133,11 +139,21 @@ ForecasterTraining train_forecaster(const std::vector<std::string>& log_paths, F
   double train_loss = 0.0, validation_loss = 0.0;
   int epochs = 0;
   std::int64_t training_steps = 0, validation_steps = 0;
-  const std::pair<const char*, TrainingPairs (*)(const LogTable&, double)> roles[] = {
-      {"motion", motion_pairs}, {"power", power_pairs}};
+  const double step = options.step_s;
+  std::vector<std::pair<const char*, PairsOf>> roles;
+  if (kind == ForecasterKind::kResidual) {
+    roles.emplace_back("power_residual", [step, physics](const LogTable& log) {
+      return power_residual_pairs(log, step, *physics);
+    });
+  } else {
+    const bool wind = kind == ForecasterKind::kHybridWind;
+    roles.emplace_back("motion",
+                       [step, wind](const LogTable& log) { return motion_pairs(log, step, wind); });
+    roles.emplace_back("power", [step](const LogTable& log) { return power_pairs(log, step); });
+  }
   for (const auto& [role, pairs_of] : roles) {
-    TrainingPairs training = gather(out.training_logs, options.step_s, pairs_of);
-    TrainingPairs validation = gather(out.validation_logs, options.step_s, pairs_of);
+    TrainingPairs training = gather(out.training_logs, pairs_of);
+    TrainingPairs validation = gather(out.validation_logs, pairs_of);
     if (training.sequences.empty()) {
       throw Error(ErrorCode::kInvalidField,
                   std::string("the training logs have no ") + role + " data", "--logs");

@@ -211,4 +211,22 @@ ForecastModel read_forecast_model(const std::string& path) {
   return parse_forecast_model(protocol::read_json_file(path));
 }
 
+const Predictor& predictor_of(const ForecastModel& model, const std::string& role,
+                              const std::vector<std::string>& inputs,
+                              const std::vector<std::string>& outputs) {
+  const auto it = model.predictors.find(role);
+  if (it == model.predictors.end()) {
+    throw Error(ErrorCode::kInvalidField, "the model has no " + role + " predictor",
+                "/predictors/" + role);
+  }
+  if (it->second.inputs != inputs || it->second.outputs != outputs) {
+    throw Error(ErrorCode::kInvalidField,
+                "the " + role +
+                    " predictor's features are not this forecaster's (another "
+                    "vessel's thrusters, or another model's roles)",
+                "/predictors/" + role + "/inputs");
+  }
+  return it->second.predictor;
+}
+
 }  // namespace waverley::forecast

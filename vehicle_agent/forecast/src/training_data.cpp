@@ -33,8 +33,10 @@ Eigen::MatrixXd columns_at(const LogTable& log, const std::vector<std::string>& 
 
 }  // namespace
 
-std::vector<std::string> motion_inputs() {
-  return {"u", "v", "r", "sin_psi", "cos_psi", "tau_x", "tau_y", "tau_n"};
+std::vector<std::string> motion_inputs(bool wind) {
+  std::vector<std::string> names = {"u", "v", "r", "sin_psi", "cos_psi", "tau_x", "tau_y", "tau_n"};
+  if (wind) names.insert(names.end(), {"wind_u", "wind_v"});
+  return names;
 }
 std::vector<std::string> motion_outputs() { return {"u_next", "v_next", "r_next"}; }
 std::vector<std::string> power_inputs(int thrusters) {
@@ -43,6 +45,12 @@ std::vector<std::string> power_inputs(int thrusters) {
   return names;
 }
 std::vector<std::string> power_outputs() { return {"P_next"}; }
+std::vector<std::string> power_residual_inputs(int thrusters) {
+  std::vector<std::string> names = power_inputs(thrusters);
+  names.front() = "P_residual";
+  return names;
+}
+std::vector<std::string> power_residual_outputs() { return {"P_residual_next"}; }
 
 std::vector<std::size_t> rows_at_step(const LogTable& log, double step_s) {
   const std::vector<double>& t = log.column("t");
@@ -60,31 +68,57 @@ std::vector<std::size_t> rows_at_step(const LogTable& log, double step_s) {
   return rows;
 }
 
-TrainingPairs power_pairs(const LogTable& log, double step_s) {
+namespace {
+
+// [y_k, d_{k+1}] -> y_{k+1} over the whole log, y the measured power less `reference` (none: 0).
+TrainingPairs power_like_pairs(const LogTable& log, double step_s, const PhysicsPower* reference) {
   const std::vector<std::size_t> rows = rows_at_step(log, step_s);
   const std::vector<std::string> duties = log.names_with_prefix("duty_");
+  const int thrusters = static_cast<int>(duties.size());
   TrainingPairs pairs;
-  pairs.inputs = power_inputs(static_cast<int>(duties.size()));
-  pairs.outputs = power_outputs();
+  pairs.inputs = reference ? power_residual_inputs(thrusters) : power_inputs(thrusters);
+  pairs.outputs = reference ? power_residual_outputs() : power_outputs();
   if (rows.size() < 2) return pairs;
-  const std::vector<std::size_t> now(rows.begin(), rows.end() - 1);
-  const std::vector<std::size_t> next(rows.begin() + 1, rows.end());
+  Eigen::MatrixXd y = columns_at(log, {"P"}, rows);
+  const Eigen::MatrixXd d = columns_at(log, duties, rows);
+  if (reference) {
+    for (Eigen::Index k = 0; k < y.cols(); ++k) y(0, k) -= reference->at(d.col(k));
+  }
+  const Eigen::Index n = y.cols() - 1;
   Sequence s;
-  s.inputs.resize(static_cast<Eigen::Index>(pairs.inputs.size()),
-                  static_cast<Eigen::Index>(now.size()));
-  s.inputs.topRows(1) = columns_at(log, {"P"}, now);
-  s.inputs.bottomRows(static_cast<Eigen::Index>(duties.size())) = columns_at(log, duties, next);
-  s.targets = columns_at(log, {"P"}, next);
+  s.inputs.resize(static_cast<Eigen::Index>(pairs.inputs.size()), n);
+  s.inputs.topRows(1) = y.leftCols(n);
+  s.inputs.bottomRows(thrusters) = d.rightCols(n);
+  s.targets = y.rightCols(n);
   pairs.sequences.push_back(std::move(s));
   return pairs;
 }
 
-TrainingPairs motion_pairs(const LogTable& log, double step_s) {
+}  // namespace
+
+TrainingPairs power_pairs(const LogTable& log, double step_s) {
+  return power_like_pairs(log, step_s, nullptr);
+}
+
+TrainingPairs power_residual_pairs(const LogTable& log, double step_s,
+                                   const PhysicsPower& physics) {
+  return power_like_pairs(log, step_s, &physics);
+}
+
+TrainingPairs motion_pairs(const LogTable& log, double step_s, bool wind) {
+  if (wind && !(log.has("wind_x") && log.has("wind_y"))) {
+    throw Error(ErrorCode::kInvalidField,
+                "the log \"" + log.source() +
+                    "\" has no wind columns (wind_x, wind_y): it was flown without an anemometer",
+                "--logs");
+  }
   const std::vector<std::size_t> rows = rows_at_step(log, step_s);
   const std::vector<std::string>& mode = log.text("mode");
   const std::vector<double>& psi = log.column("psi");
+  const std::vector<double>* wind_x = wind ? &log.column("wind_x") : nullptr;
+  const std::vector<double>* wind_y = wind ? &log.column("wind_y") : nullptr;
   TrainingPairs pairs;
-  pairs.inputs = motion_inputs();
+  pairs.inputs = motion_inputs(wind);
   pairs.outputs = motion_outputs();
   const std::vector<std::string> state = {"u", "v", "r"};
   const std::vector<std::string> tau = {"tau_x", "tau_y", "tau_n"};
@@ -93,13 +127,21 @@ TrainingPairs motion_pairs(const LogTable& log, double step_s) {
       const std::vector<std::size_t> now(run.begin(), run.end() - 1);
       const std::vector<std::size_t> next(run.begin() + 1, run.end());
       Sequence s;
-      s.inputs.resize(8, static_cast<Eigen::Index>(now.size()));
+      s.inputs.resize(static_cast<Eigen::Index>(pairs.inputs.size()),
+                      static_cast<Eigen::Index>(now.size()));
       s.inputs.topRows(3) = columns_at(log, state, now);
       for (std::size_t k = 0; k < now.size(); ++k) {
-        s.inputs(3, static_cast<Eigen::Index>(k)) = std::sin(psi[now[k]]);
-        s.inputs(4, static_cast<Eigen::Index>(k)) = std::cos(psi[now[k]]);
+        const auto col = static_cast<Eigen::Index>(k);
+        const double c = std::cos(psi[now[k]]), sn = std::sin(psi[now[k]]);
+        s.inputs(3, col) = sn;
+        s.inputs(4, col) = c;
+        if (wind) {  // earth -> body: the transpose of the heading's rotation
+          const double we = (*wind_x)[now[k]], wn = (*wind_y)[now[k]];
+          s.inputs(8, col) = c * we + sn * wn;
+          s.inputs(9, col) = -sn * we + c * wn;
+        }
       }
-      s.inputs.bottomRows(3) = columns_at(log, tau, now);
+      s.inputs.middleRows(5, 3) = columns_at(log, tau, now);
       s.targets = columns_at(log, state, next);
       pairs.sequences.push_back(std::move(s));
     }
@@ -107,7 +149,8 @@ TrainingPairs motion_pairs(const LogTable& log, double step_s) {
   };
   std::vector<std::size_t> run;
   for (std::size_t i : rows) {
-    if (on_autopilot(mode[i])) {
+    const bool wind_known = !wind || (std::isfinite((*wind_x)[i]) && std::isfinite((*wind_y)[i]));
+    if (on_autopilot(mode[i]) && wind_known) {
       run.push_back(i);
     } else {
       flush(run);

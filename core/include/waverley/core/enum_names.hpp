@@ -13,6 +13,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace waverley::core {
@@ -39,6 +40,17 @@ constexpr std::optional<E> parse(std::string_view name) {
     if (entry.name == name) return entry.value;
   }
   return std::nullopt;
+}
+
+// Every name of E, quoted and comma-separated ("\"red\", \"blue\""), for the error that lists
+// what was expected.
+template <typename E>
+std::string quoted_names() {
+  std::string out;
+  for (const auto& entry : enum_names(E{})) {
+    out += (out.empty() ? "\"" : ", \"") + std::string(entry.name) + "\"";
+  }
+  return out;
 }
 
 }  // namespace waverley::core

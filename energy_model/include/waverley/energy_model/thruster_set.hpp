@@ -41,6 +41,10 @@ struct AllocationResult {
 //   square_root: |f| = k c^2 with k = k1 (duty > 0) or k1_reverse (duty < 0)
 // with the duty's sign, then saturated to [f_min, f_max]. |duty| is clamped to 1 first.
 double thrust_from_duty(const protocol::Thruster& thruster, double duty);
+// The thrusters' electrical power by their curves at ESC duties (one per thruster; missing
+// duties read as 0), W: what the planner's model says a command draws.
+double curve_power_at_duties(const std::vector<protocol::Thruster>& thrusters,
+                             const Eigen::Ref<const Eigen::VectorXd>& duty);
 
 class ThrusterSet {
  public:

@@ -147,13 +147,7 @@ E JsonReader::named() const {
   if (j_->is_string()) {
     if (const auto value = core::parse<E>(j_->get_ref<const std::string&>())) return *value;
   }
-  std::string message = "expected one of ";
-  const char* separator = "\"";
-  for (const auto& entry : enum_names(E{})) {
-    message += separator + std::string(entry.name) + "\"";
-    separator = ", \"";
-  }
-  fail(message);
+  fail("expected one of " + core::quoted_names<E>());
 }
 
 }  // namespace waverley::protocol

@@ -27,6 +27,8 @@ struct LogRow {
   // controllers towards it.
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   double from_x = kNone, from_y = kNone, target_x = kNone, target_y = kNone, target_psi = kNone;
+  // The anemometer's true wind (the navigator's low-pass; east, north, m/s); NaN without one.
+  double wind_x = kNone, wind_y = kNone;
   std::string mode;
   std::string task;
 };

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct ForecastObservation {
   Eigen::VectorXd duty;                           // per thruster, of the command in force
   double power_w = 0.0;                           // measured at the battery
   double curve_power_w = 0.0;  // the command's thruster power by the vessel's curves
+  // The anemometer's true wind over ground (east, north, m/s); none without an anemometer.
+  std::optional<Eigen::Vector2d> wind;
 };
 
 struct EnergyForecast {

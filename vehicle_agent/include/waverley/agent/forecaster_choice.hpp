@@ -11,6 +11,12 @@
 
 namespace waverley::agent {
 
+// The forecaster a model file serves, for `vessel`: the residual forecaster (the physics with
+// the model's power residual) for a "residual" model, the learned hybrid otherwise. Throws
+// waverley::Error naming the predictor when the model's do not fit the vessel's thrusters.
+std::unique_ptr<EnergyForecaster> forecaster_for(
+    std::shared_ptr<const forecast::ForecastModel> model, const protocol::Vessel& vessel);
+
 class ForecasterChoice {
  public:
   // "physics", "persistence", or a model file (waverley forecast train). Throws waverley::Error

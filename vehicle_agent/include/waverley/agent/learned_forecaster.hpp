@@ -8,6 +8,10 @@
 // The predictors' states follow the vehicle: each observation steps them with the previous
 // step's inputs (whose next values it now knows), so that a forecast branches off a state that
 // has seen the whole run, as the paper's feed-in of ground truth before forecasting.
+//
+// A motion predictor trained with wind (hybrid-wind) also sees the anemometer's true wind in the
+// body frame; ahead, the wind is held as last measured (over ground: the vessel turns under it).
+// Without a measurement it reads as calm.
 #pragma once
 
 #include "waverley/agent/energy_forecaster.hpp"
@@ -38,8 +42,9 @@ class LearnedForecaster final : public EnergyForecaster {
   void forecast(Pilot pilot, int steps, EnergyForecast& out) override;
 
  private:
-  // [nu, sin psi, cos psi, tau] and [P, d_next] into the buffers.
-  void motion_input(const Eigen::Vector3d& nu, double psi, const Eigen::Vector3d& tau);
+  // [nu, sin psi, cos psi, tau(, wind in the body frame)] and [P, d_next] into the buffers.
+  void motion_input(const Eigen::Vector3d& nu, double psi, const Eigen::Vector3d& tau,
+                    const Eigen::Vector2d& wind);
   void power_input(double power_w, const Eigen::VectorXd& next_duty);
 
   LearnedForecaster(const forecast::ForecastModel& model, int thrusters,
@@ -48,6 +53,7 @@ class LearnedForecaster final : public EnergyForecaster {
   std::shared_ptr<const forecast::ForecastModel> owned_;  // may be null: the caller keeps it
   std::string name_;
   double step_s_;
+  bool wind_;  // the motion predictor takes the wind
   forecast::PredictorStepper motion_, power_;
   forecast::PredictorStepper motion_branch_, power_branch_;  // a forecast's copies
   Eigen::VectorXd motion_x_, power_x_;

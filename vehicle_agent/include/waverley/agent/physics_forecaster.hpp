@@ -11,14 +11,24 @@
 // near the curves'): in a transient the commanded tau is not the force. Power limit: in a hard turn
 // the ESCs' current limit holds the battery at its supply floor and the thrusters get less than the
 // curves ask; the most thruster power observed so far stands in for that limit.
+//
+// The residual forecaster (issue 13) is this one with a learned correction of its power: a model
+// file's "power_residual" predictor (waverley forecast train --model residual) predicts the
+// measured power less the physics' (hotel plus the curves at the duties), from the last such
+// residual and the next duties; its state follows the vehicle as the hybrid's predictors do. The
+// residual then stands in for the power limit: ahead, power is the hotel load, the curves' power
+// at the copy's duties and the predicted residual.
 #pragma once
 
 #include "waverley/agent/energy_forecaster.hpp"
 #include "waverley/energy_model/dynamics.hpp"
+#include "waverley/forecast/model_file.hpp"
+#include "waverley/forecast/predictor.hpp"
 #include "waverley/protocol/vessel.hpp"
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -36,8 +46,14 @@ class PhysicsForecaster final : public EnergyForecaster {
  public:
   // Throws std::invalid_argument for invalid options.
   PhysicsForecaster(const protocol::Vessel& vessel, PhysicsForecasterOptions options = {});
+  // The residual forecaster: `residual`'s "power_residual" predictor corrects the power, at the
+  // model's step (which replaces options.step_s). Throws waverley::Error naming the predictor
+  // when the model has none for this vessel's thrusters.
+  PhysicsForecaster(const protocol::Vessel& vessel,
+                    std::shared_ptr<const forecast::ForecastModel> residual,
+                    PhysicsForecasterOptions options = {});
 
-  std::string_view name() const override { return "physics"; }
+  std::string_view name() const override { return name_; }
   double step_s() const override { return options_.step_s; }
   void reset() override;
   void observe(const ForecastObservation& now) override;
@@ -49,6 +65,7 @@ class PhysicsForecaster final : public EnergyForecaster {
 
  private:
   PhysicsForecasterOptions options_;
+  std::string name_ = "physics";
   energy::HullModel hull_;
   Eigen::Matrix3d mass_inverse_;
   double hotel_w_;
@@ -56,6 +73,15 @@ class PhysicsForecaster final : public EnergyForecaster {
   std::optional<ForecastObservation> last_;
   Eigen::Vector3d disturbance_earth_ = Eigen::Vector3d::Zero();
   double peak_thrust_power_w_ = 0.0;  // the most the thrusters were seen to draw
+
+  // The residual forecaster's (none for the physics alone).
+  struct Residual {
+    std::shared_ptr<const forecast::ForecastModel> model;
+    forecast::PredictorStepper stepper, branch;
+    Eigen::VectorXd x;    // [residual, next duties]
+    double last_w = 0.0;  // at the last observation
+  };
+  std::optional<Residual> residual_;
 
   double thrust_power_w(double curve_power_w) const;
   bool delivered(const ForecastObservation& o) const;

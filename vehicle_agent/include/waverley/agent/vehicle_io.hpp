@@ -35,11 +35,20 @@ struct PowerSample {
   double current_a = 0.0;  // battery current, positive discharging
 };
 
-// What the sensors produced since the previous read, each list in time order.
+// A weather station's true wind (a compensated anemometer: its own GNSS and compass take the
+// vessel's motion out, as marine ultrasonic stations report it): the air's velocity over ground.
+struct WindSample {
+  double t_s = 0.0;
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();  // east, north: where the air moves to
+};
+
+// What the sensors produced since the previous read, each list in time order. A vehicle without
+// an anemometer produces no wind samples.
 struct SensorFrame {
   std::vector<GpsFix> gps;
   std::vector<ImuSample> imu;
   std::vector<PowerSample> power;
+  std::vector<WindSample> wind;
 };
 
 struct ActuatorCommand {

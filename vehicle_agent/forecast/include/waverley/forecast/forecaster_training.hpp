@@ -8,6 +8,7 @@
 #include "waverley/forecast/arx_model.hpp"
 #include "waverley/forecast/model_file.hpp"
 #include "waverley/forecast/training.hpp"
+#include "waverley/forecast/training_data.hpp"
 
 #include <functional>
 #include <map>
@@ -16,11 +17,17 @@
 
 namespace waverley::forecast {
 
-// The forecasters this build trains. hybrid: the paper's two LSTMs (motion, power) around the
-// control copies; arx: the same two predictors as ARX models (the linear baseline).
-enum class ForecasterKind { kHybrid, kArx };
+// The forecasters this build trains:
+//  - hybrid: the paper's two LSTMs (motion, power) around the control copies;
+//  - hybrid-wind: the same, the motion LSTM also seeing the anemometer's wind;
+//  - residual: the physics forecaster with an LSTM of its power's error (role "power_residual");
+//  - arx: the hybrid's two predictors as ARX models (the linear baseline).
+enum class ForecasterKind { kHybrid, kHybridWind, kResidual, kArx };
 inline constexpr core::EnumName<ForecasterKind> kForecasterKindNames[] = {
-    {ForecasterKind::kHybrid, "hybrid"}, {ForecasterKind::kArx, "arx"}};
+    {ForecasterKind::kHybrid, "hybrid"},
+    {ForecasterKind::kHybridWind, "hybrid-wind"},
+    {ForecasterKind::kResidual, "residual"},
+    {ForecasterKind::kArx, "arx"}};
 constexpr const auto& enum_names(ForecasterKind) { return kForecasterKindNames; }
 inline std::string_view to_string(ForecasterKind k) { return core::name_of(k); }
 
@@ -52,8 +59,11 @@ struct ForecasterTraining {
 // (role, epoch record, epochs) after each epoch of each LSTM predictor.
 using ForecasterProgress = std::function<void(const std::string&, const EpochRecord&, int)>;
 
+// `physics`: the physics forecaster's power, which the residual forecaster learns the error of
+// (required for it, unused by the others; throws std::invalid_argument without it).
 ForecasterTraining train_forecaster(const std::vector<std::string>& log_paths, ForecasterKind kind,
                                     const ForecasterTrainingOptions& options,
-                                    const ForecasterProgress& progress = {});
+                                    const ForecasterProgress& progress = {},
+                                    const PhysicsPower* physics = nullptr);
 
 }  // namespace waverley::forecast

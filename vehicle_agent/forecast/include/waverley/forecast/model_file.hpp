@@ -56,6 +56,13 @@ struct ForecastModel {
   Provenance provenance;
 };
 
+// The predictor of `role`, checked to take `inputs` and give `outputs` (the features its
+// forecaster feeds it). Throws waverley::Error naming the predictor when the model lacks the role
+// or its features are others (another vessel's thrusters, another model's roles).
+const Predictor& predictor_of(const ForecastModel& model, const std::string& role,
+                              const std::vector<std::string>& inputs,
+                              const std::vector<std::string>& outputs);
+
 nlohmann::ordered_json forecast_model_json(const ForecastModel& model);
 // Throws waverley::Error naming the field (a JSON pointer) on anything malformed or
 // inconsistent (a parameter count that does not match the shape, names that do not match the

@@ -3,7 +3,13 @@
 //  - motion (autopilot activities only, as the paper trains its nu-LSTM on autopilot data): step k
 //  sees
 //    [u, v, r, sin psi, cos psi, tau_X, tau_Y, tau_N]_k and predicts [u, v, r]_{k+1}. The heading
-//    enters as its sine and cosine, not the wrapped angle, which jumps by 2 pi at +-pi.
+//    enters as its sine and cosine, not the wrapped angle, which jumps by 2 pi at +-pi. With wind
+//    (the hybrid-wind forecaster), the anemometer's true wind in the body frame [wind_u, wind_v]
+//    (the air's velocity over ground, rotated into the hull's axes) is appended: the load the
+//    hull feels depends on it;
+//  - power residual (the residual forecaster): step k sees [P_k - P^phys_k, d_{k+1}] and predicts
+//    P_{k+1} - P^phys_{k+1}, P^phys the physics forecaster's power at the duties (the vessel's
+//    curves plus the hotel load): what the planner's model gets wrong about the power.
 // A log whose rows come faster than the step is thinned to one row per step; one coarser than
 // the step is refused.
 #pragma once
@@ -11,6 +17,9 @@
 #include "waverley/forecast/log_table.hpp"
 #include "waverley/forecast/sequence.hpp"
 
+#include <Eigen/Core>
+
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,10 +33,21 @@ struct TrainingPairs {
 // The predictors' feature names, as the pairs below and a forecaster flying the predictors
 // both use them: motion [u, v, r, sin_psi, cos_psi, tau_x, tau_y, tau_n] -> [u, v, r]_next,
 // power [P, duty_0_next, ...] -> [P_next].
-std::vector<std::string> motion_inputs();
+std::vector<std::string> motion_inputs(bool wind = false);
 std::vector<std::string> motion_outputs();
 std::vector<std::string> power_inputs(int thrusters);
 std::vector<std::string> power_outputs();
+// [P_residual, duty_0_next, ...] -> [P_residual_next].
+std::vector<std::string> power_residual_inputs(int thrusters);
+std::vector<std::string> power_residual_outputs();
+
+// The physics' power at a command: the hotel load plus the thrusters' power by the vessel's
+// curves at the duties (the caller supplies the curves: this library does not model thrusters).
+struct PhysicsPower {
+  double hotel_w = 0.0;
+  std::function<double(const Eigen::VectorXd& duty)> thrust_power_w;
+  double at(const Eigen::VectorXd& duty) const { return hotel_w + thrust_power_w(duty); }
+};
 
 // Row indices one step_s apart (the first row, then each first row at least step_s after the
 // last kept one). Throws waverley::Error when consecutive rows are further apart than 1.5 steps.
@@ -35,7 +55,9 @@ std::vector<std::size_t> rows_at_step(const LogTable& log, double step_s);
 
 TrainingPairs power_pairs(const LogTable& log, double step_s);
 // One sequence per run of consecutive autopilot rows (transit, returning home, go-to); runs of
-// fewer than 3 rows (2 pairs) dropped.
-TrainingPairs motion_pairs(const LogTable& log, double step_s);
+// fewer than 3 rows (2 pairs) dropped. With `wind`, rows before the first anemometer sample end a
+// run; throws waverley::Error naming the log when it has no wind columns (flown without one).
+TrainingPairs motion_pairs(const LogTable& log, double step_s, bool wind = false);
+TrainingPairs power_residual_pairs(const LogTable& log, double step_s, const PhysicsPower& physics);
 
 }  // namespace waverley::forecast
