@@ -49,6 +49,21 @@ nlohmann::json parse_survival(const JsonReader& r) {
   return out;
 }
 
+nlohmann::json parse_forecast(const JsonReader& r) {
+  if (r.json().is_null()) return nullptr;
+  ObjectReader o = r.object();
+  nlohmann::json out = nlohmann::json::object();
+  out["horizon_s"] = o.number("horizon_s", Bound::open_closed(0, 3600));
+  const Bound energy = Bound::closed(-1e9, 1e9);
+  out["energy_j"] = o.number("energy_j", energy);
+  pair(o, out, "low_j", "high_j", energy, energy);
+  if (out.contains("low_j") && out["low_j"].get<double>() > out["high_j"].get<double>()) {
+    throw_invalid(o.field_path("low_j"), "the band's low_j must be <= high_j");
+  }
+  o.finish();
+  return out;
+}
+
 nlohmann::json parse_events(const JsonReader& r) {
   const std::size_t n = r.array_size();
   if (n > kMaxEventsPerSample) {
@@ -93,6 +108,8 @@ TelemetryRecord parse_sample(const JsonReader& r) {
   optional_number(o, j, "speed_mps", Bound::closed(0, 100));
   optional_number(o, j, "power_w", Bound::closed(-1e6, 1e6));
   optional_number(o, j, "energy_j", Bound::non_negative());
+  optional_number(o, j, "voltage_v", Bound::closed(0, 1000));
+  if (auto v = o.optional("forecast")) j["forecast"] = parse_forecast(*v);
   if (auto v = o.optional("survival")) j["survival"] = parse_survival(*v);
   if (auto v = o.optional("mode")) j["mode"] = bounded_string(*v, 64);
   if (auto v = o.optional("task")) {
@@ -154,6 +171,15 @@ nlohmann::json to_json(const TelemetrySample& s) {
   j["task"] = s.task.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.task);
   j["survival"] = {
       {"b", survival(s.survival_b)}, {"p", survival(s.survival_p)}, {"t", survival(s.survival_t)}};
+  if (std::isfinite(s.voltage_v)) j["voltage_v"] = s.voltage_v;
+  if (s.forecast) {
+    nlohmann::json& f = j["forecast"];
+    f = {{"horizon_s", s.forecast->horizon_s}, {"energy_j", s.forecast->energy_j}};
+    if (s.forecast->low_j && s.forecast->high_j) {
+      f["low_j"] = *s.forecast->low_j;
+      f["high_j"] = *s.forecast->high_j;
+    }
+  }
   if (!s.events.empty()) j["events"] = s.events;
   return j;
 }

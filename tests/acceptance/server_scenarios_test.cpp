@@ -7,6 +7,7 @@
 #include "waverley/agent/agent.hpp"
 #include "waverley/agent/agent_runner.hpp"
 #include "waverley/agent/http_link.hpp"
+#include "waverley/agent/physics_forecaster.hpp"
 #include "waverley/agent/range_limited_link.hpp"
 #include "waverley/simulation/plant.hpp"
 
@@ -82,7 +83,8 @@ class ServerScenario : public ::testing::Test {
   // Flies the vehicle's current plan to the end. `during` runs on this thread while the agent
   // flies on another (e.g. to stop and restart the server).
   agent::AgentSummary fly(agent::AgentOptions options, simulation::PlantOptions plant_options,
-                          const std::function<void(const agent::Agent&)>& during = {}) {
+                          const std::function<void(const agent::Agent&)>& during = {},
+                          agent::EnergyForecaster* forecaster = nullptr) {
     const protocol::Vessel vessel =
         protocol::parse_vessel(protocol::default_vessel_resolver()("waverley-asv"));
     agent::HttpShoreLink http(link_options());
@@ -96,6 +98,7 @@ class ServerScenario : public ::testing::Test {
     simulation::SimulatedPlant plant(vessel, plant_options);
     agent::Agent onboard(vessel, document, plant, link, options);
     onboard.set_event_sink([this](const nlohmann::json& e) { events_(e); });
+    if (forecaster != nullptr) onboard.set_forecaster(forecaster);
     agent::RunOptions run;
     run.speedup = kSpeedup;
     run.max_duration_s = 3600;
@@ -170,6 +173,39 @@ TEST_F(ServerScenario, D_ReplanBeyondShoreRangeReturnsHomeAndTelemetryCatchesUp)
   EXPECT_EQ(vehicle_plan()["plan_version"], 1);  // nothing reached the shore
   // Telemetry held while out of range arrived once back in range: every sample, once.
   EXPECT_EQ(stored_samples().size(), samples_sent_);
+}
+
+// Issue 13: the vehicle's forecast reaches the shore in its telemetry, the mean and, once the
+// vehicle has calibrated it on its own past forecasts, the band; with the battery voltage.
+TEST_F(ServerScenario, ForecastTelemetryCarriesTheMeanAndTheBandAshore) {
+  start_server();
+  ASSERT_NO_FATAL_FAILURE(submit(example_mission("waverley-medium")));
+  const protocol::Vessel vessel =
+      protocol::parse_vessel(protocol::default_vessel_resolver()("waverley-asv"));
+  agent::PhysicsForecaster physics(vessel);
+  const agent::AgentSummary s = fly(agent::AgentOptions{}, gusty(3.0, 0.8), {}, &physics);
+  EXPECT_TRUE(s.returned_home) << events_.dump();
+  std::size_t forecasts = 0, banded = 0;
+  for (const nlohmann::json& sample : stored_samples()) {
+    // Measured from the first power sample on (absent before).
+    if (sample["mode"] != "starting") {
+      EXPECT_GT(sample.value("voltage_v", 0.0), 10.0) << sample;
+    }
+    if (!sample.contains("forecast") || sample["forecast"].is_null()) continue;
+    const nlohmann::json& f = sample["forecast"];
+    ++forecasts;
+    EXPECT_GT(f["energy_j"].get<double>(), 0.0) << f;
+    EXPECT_LE(f["horizon_s"].get<double>(), 30.0 + 1e-9) << f;
+    if (f.contains("low_j")) {
+      ++banded;
+      EXPECT_LE(f["low_j"].get<double>(), f["high_j"].get<double>()) << f;
+    }
+  }
+  EXPECT_GT(forecasts, 100u);
+  EXPECT_GT(banded, forecasts / 2);
+  // And the band is checked as the vehicle goes: most measured energies fell inside it.
+  EXPECT_GT(s.forecasts_resolved, 100u);
+  EXPECT_GT(s.forecast_band_hit_rate, 0.5);
 }
 
 TEST_F(ServerScenario, G_ServerKilledMidMissionAgentKeepsToTheRulesTelemetryArrivesAfter) {

@@ -143,17 +143,24 @@ TEST(TrainingData, PowerResidualPairsLeaveWhatThePhysicsDoesNotExplain) {
   const LogTable log = LogTable::read(write_log(dir, 11, 0.1));
   PhysicsPower physics;
   physics.hotel_w = 20.0;
-  physics.thrust_power_w = [](const Eigen::VectorXd& duty) { return 1000.0 * duty(0); };
+  physics.curve_power_w = [](const Eigen::VectorXd& duty) { return 1000.0 * duty(0); };
   const TrainingPairs pairs = power_residual_pairs(log, 0.1, physics);
   EXPECT_EQ(pairs.inputs, (std::vector<std::string>{"P_residual", "duty_0_next", "duty_1_next"}));
   EXPECT_EQ(pairs.outputs, power_residual_outputs());
   ASSERT_EQ(pairs.sequences.size(), 1u);
   const Sequence& s = pairs.sequences[0];
   ASSERT_EQ(s.steps(), 10);
-  // Row 4: P = 100.4, duty_0 = 0.004: 100.4 - 20 - 4; row 5: 100.5 - 20 - 5.
+  // Row 4: P = 100.4, duty_0 = 0.004: 100.4 - 20 - 4; row 5: 100.5 - 20 - 5 (the curves' 4 W
+  // and 5 W below the 80 W the thrusters were seen to draw: not held).
   EXPECT_NEAR(s.inputs(0, 4), 76.4, 1e-9);
   EXPECT_DOUBLE_EQ(s.inputs(1, 4), 0.005);
   EXPECT_NEAR(s.targets(0, 4), 75.5, 1e-9);
+
+  // Curves that ask more than the thrusters were ever seen to draw are held to that (the
+  // physics forecaster's power limit): row 4 asks 400 W, the most seen is 100.4 - 20.
+  physics.curve_power_w = [](const Eigen::VectorXd& duty) { return 1e5 * duty(0); };
+  const TrainingPairs held = power_residual_pairs(log, 0.1, physics);
+  EXPECT_NEAR(held.sequences[0].inputs(0, 4), 0.0, 1e-9);
 }
 
 }  // namespace

@@ -52,6 +52,8 @@ TEST(TelemetryDocument, WrittenSampleIsAcceptedWithItsValues) {
   s.survival_t = 0.5;
   s.mode = "transit";
   s.task = "a";
+  s.voltage_v = 24.6;
+  s.forecast = TelemetrySample::Forecast{30.0, 2500.0, 2200.0, 2900.0};
   s.events = {event_json(EventKind::kHoldStarted, {{"task", "a"}, {"hold_s", 20.0}})};
   const std::vector<TelemetryRecord> read = parse_telemetry_batch({{"samples", {to_json(s)}}});
   ASSERT_EQ(read.size(), 1u);
@@ -62,6 +64,9 @@ TEST(TelemetryDocument, WrittenSampleIsAcceptedWithItsValues) {
   EXPECT_TRUE(j["survival"]["p"].is_null());
   EXPECT_DOUBLE_EQ(j["survival"]["t"], 0.5);
   EXPECT_EQ(j["task"], "a");
+  EXPECT_DOUBLE_EQ(j["voltage_v"], 24.6);
+  EXPECT_DOUBLE_EQ(j["forecast"]["energy_j"], 2500.0);
+  EXPECT_DOUBLE_EQ(j["forecast"]["high_j"], 2900.0);
   ASSERT_EQ(read[0].events.size(), 1u);
   EXPECT_EQ(read[0].events[0]["kind"], "hold_started");
 }
@@ -73,6 +78,8 @@ TEST(TelemetryDocument, SampleWithoutPoseOrTaskHasNeither) {
   const json j = to_json(s);
   EXPECT_FALSE(j.contains("x"));
   EXPECT_FALSE(j.contains("lat"));
+  EXPECT_FALSE(j.contains("voltage_v"));  // not measured yet
+  EXPECT_FALSE(j.contains("forecast"));
   EXPECT_TRUE(j["task"].is_null());
   EXPECT_EQ(parse_telemetry_batch({{"samples", {j}}}).size(), 1u);
 }

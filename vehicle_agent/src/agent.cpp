@@ -112,7 +112,11 @@ nlohmann::json AgentSummary::to_json() const {
           {"duration_s", duration_s},
           {"final_voltage_v", final_voltage_v},
           {"telemetry_samples", telemetry_samples},
-          {"telemetry_backlog", telemetry_backlog}};
+          {"telemetry_backlog", telemetry_backlog},
+          {"forecasts_resolved", forecasts_resolved},
+          {"forecast_band_hit_rate", std::isfinite(forecast_band_hit_rate)
+                                         ? nlohmann::json(forecast_band_hit_rate)
+                                         : nlohmann::json(nullptr)}};
 }
 
 Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document, VehicleIo& io,
@@ -153,8 +157,9 @@ std::string Agent::current_task_id() const {
 }
 
 AgentStatus Agent::status(double t_s) const {
-  return {t_s,      activity(),  current_task_id(), navigator_,
-          monitor_, supervisor_, last_decision_,    pilot_};
+  return {
+      t_s,    activity(),      current_task_id(), navigator_, monitor_, supervisor_, last_decision_,
+      pilot_, banded_forecast_};
 }
 
 void Agent::tick(double t_s) {
@@ -195,6 +200,8 @@ void Agent::set_forecaster(EnergyForecaster* forecaster) {
   if (forecaster_ != nullptr) forecaster_->reset();
   next_observation_s_ = next_forecast_s_ = t_;
   forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+  transit_band_ = hold_band_ = ForecastBand();
+  banded_forecast_.reset();
 }
 
 void Agent::forecast(double t_s) {
@@ -215,8 +222,16 @@ void Agent::forecast(double t_s) {
   // Forecasts only where the plan is being flown: the checks they serve run only there.
   const Activity a = activity();
   const bool on_plan = a == Activity::kTransit || a == Activity::kHoldingTask;
+  const double used_j = monitor_.battery_energy_j();
+  transit_band_.resolve(t_s, used_j);
+  hold_band_.resolve(t_s, used_j);
+  if (a != banded_activity_) {  // the manoeuvre forecast last has ended
+    (banded_activity_ == Activity::kHoldingTask ? hold_band_ : transit_band_).abandon(t_s);
+    banded_activity_ = a;
+  }
   if (!on_plan) {
     forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+    banded_forecast_.reset();
     return;
   }
   if (t_s + kSlack < next_forecast_s_) return;
@@ -224,8 +239,14 @@ void Agent::forecast(double t_s) {
   const int steps = std::max(
       1, static_cast<int>(std::lround(options_.forecast_horizon_s / forecaster_->step_s())));
   forecaster_->forecast(pilot_, steps, forecast_);
-  forecast_energy_j_ = forecast_.energy_j.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                                  : forecast_.energy_j.back();
+  if (forecast_.energy_j.empty()) {
+    forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
+    banded_forecast_.reset();
+    return;
+  }
+  forecast_energy_j_ = forecast_.energy_j.back();
+  ForecastBand& band = a == Activity::kHoldingTask ? hold_band_ : transit_band_;
+  banded_forecast_ = band.issue(t_s, used_j, forecast_.horizon_s(), forecast_energy_j_);
 }
 
 void Agent::start(double t_s) {
@@ -550,6 +571,12 @@ AgentSummary Agent::summary() const {
   s.final_voltage_v = monitor_.voltage_v();
   s.telemetry_samples = reporter_.telemetry_samples();
   s.telemetry_backlog = link_.telemetry_backlog();
+  s.forecasts_resolved = transit_band_.resolved() + hold_band_.resolved();
+  const std::size_t banded = transit_band_.banded() + hold_band_.banded();
+  if (banded > 0) {
+    s.forecast_band_hit_rate =
+        static_cast<double>(transit_band_.hits() + hold_band_.hits()) / static_cast<double>(banded);
+  }
   return s;
 }
 

@@ -39,6 +39,11 @@ protocol::TelemetrySample telemetry_sample(const AgentStatus& s, const protocol:
   sample.survival_b = s.supervisor.battery_survival(s.energy.battery_energy_j());
   sample.survival_p = s.decision.s_p;
   sample.survival_t = s.decision.s_t;
+  if (s.energy.has_samples()) sample.voltage_v = s.energy.voltage_v();
+  if (s.forecast) {
+    sample.forecast = protocol::TelemetrySample::Forecast{
+        s.forecast->horizon_s, s.forecast->energy_j, s.forecast->low_j, s.forecast->high_j};
+  }
   return sample;
 }
 

@@ -87,8 +87,7 @@ void PhysicsForecaster::reset() {
 }
 
 double PhysicsForecaster::thrust_power_w(double curve_power_w) const {
-  // Until the vehicle has drawn more than the curves ask, nothing says where its limit is.
-  return peak_thrust_power_w_ > 0.0 ? std::min(curve_power_w, peak_thrust_power_w_) : curve_power_w;
+  return forecast::held_thrust_power_w(curve_power_w, peak_thrust_power_w_);
 }
 
 bool PhysicsForecaster::delivered(const ForecastObservation& o) const {
@@ -105,7 +104,7 @@ void PhysicsForecaster::observe(const ForecastObservation& now) {
       set_duties(residual_->x, now.duty);
       residual_->stepper.step(residual_->x);
     }
-    residual_->last_w = now.power_w - hotel_w_ - now.curve_power_w;
+    residual_->last_w = now.power_w - hotel_w_ - thrust_power_w(now.curve_power_w);
   }
   // Only where the thrusters delivered what was commanded does the commanded tau stand for the
   // real force: a command that moved (the thrusters' lag) or one the battery could not feed
@@ -150,8 +149,7 @@ void PhysicsForecaster::forecast(Pilot pilot, int steps, EnergyForecast& out) {
       state.eta.z() = energy::wrap_angle(state.eta.z());
       const PilotStep step = pilot.step(state.eta, state.nu, dt);
       const double thrust_w = thrust_power_w(step.command.power_w);
-      const double next_power =
-          residual_ ? hotel_w_ + step.command.power_w + residual_w : hotel_w_ + thrust_w;
+      const double next_power = hotel_w_ + thrust_w + residual_w;
       energy += 0.5 * (power + next_power) * dt;
       power = next_power;
       // Held to the power limit, the thrust falls with it (a propeller's power goes as thrust

@@ -81,8 +81,13 @@ TrainingPairs power_like_pairs(const LogTable& log, double step_s, const Physics
   if (rows.size() < 2) return pairs;
   Eigen::MatrixXd y = columns_at(log, {"P"}, rows);
   const Eigen::MatrixXd d = columns_at(log, duties, rows);
-  if (reference) {
-    for (Eigen::Index k = 0; k < y.cols(); ++k) y(0, k) -= reference->at(d.col(k));
+  if (reference) {  // as the physics forecaster observes the log, step by step
+    double peak_w = 0.0;
+    for (Eigen::Index k = 0; k < y.cols(); ++k) {
+      peak_w = std::max(peak_w, y(0, k) - reference->hotel_w);
+      y(0, k) -=
+          reference->hotel_w + held_thrust_power_w(reference->curve_power_w(d.col(k)), peak_w);
+    }
   }
   const Eigen::Index n = y.cols() - 1;
   Sequence s;

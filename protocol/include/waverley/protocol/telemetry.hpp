@@ -9,6 +9,10 @@
 //   "speed_mps"    speed over ground, [0, 100]
 //   "power_w"      electrical power drawn, [-1e6, 1e6] (negative while charging)
 //   "energy_j"     energy consumed since the mission start, >= 0
+//   "voltage_v"    battery terminal voltage, [0, 1000]
+//   "forecast"     {"horizon_s" (0, 3600], "energy_j": the energy expected to be drawn over the
+//                  next horizon_s, "low_j", "high_j": its band (both or neither, low <= high)}:
+//                  the onboard forecaster's (issue 13); may be null
 //   "survival"     {"b", "p", "t"}: the supervisor's survival probabilities, each in [0, 1] or
 //                  null; the object itself may be null
 //   "mode"         string, 1-64 characters (what the vehicle is doing: "transit", ...)
@@ -23,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +58,13 @@ struct TelemetrySample {
   std::optional<Pose> pose;  // once navigation is initialised
   double energy_j = 0.0;
   double power_w = 0.0;
+  double voltage_v = std::numeric_limits<double>::quiet_NaN();  // NaN: left out
+  struct Forecast {
+    double horizon_s = 0.0;
+    double energy_j = 0.0;
+    std::optional<double> low_j, high_j;  // the band, once the vehicle has calibrated one
+  };
+  std::optional<Forecast> forecast;
   double survival_b = 0.0, survival_p = 0.0, survival_t = 0.0;
   std::string mode;                    // empty: left out
   std::string task;                    // empty: null (no current task)

@@ -26,6 +26,7 @@
 #include "waverley/agent/ekf.hpp"
 #include "waverley/agent/energy_forecaster.hpp"
 #include "waverley/agent/energy_monitor.hpp"
+#include "waverley/agent/forecast_band.hpp"
 #include "waverley/agent/los_guidance.hpp"
 #include "waverley/agent/navigator.hpp"
 #include "waverley/agent/onboard_plan.hpp"
@@ -100,6 +101,10 @@ struct AgentSummary {
   double final_voltage_v = 0.0;
   std::size_t telemetry_samples = 0;  // queued for the shore
   std::size_t telemetry_backlog = 0;  // of those, not acknowledged by the shore at the end
+  // With a forecaster: the forecasts whose horizon passed, and the share of those issued with a
+  // band whose measured energy fell inside it (forecast_band.hpp; NaN, written null: none).
+  std::size_t forecasts_resolved = 0;
+  double forecast_band_hit_rate = std::numeric_limits<double>::quiet_NaN();
   nlohmann::json to_json() const;
 };
 
@@ -208,6 +213,10 @@ class Agent {
   double next_observation_s_ = 0.0, next_forecast_s_ = 0.0;
   double forecast_energy_j_ = std::numeric_limits<double>::quiet_NaN();
   EnergyForecast forecast_;
+  // One band per kind of manoeuvre (forecast_band.hpp): transits, holds.
+  ForecastBand transit_band_, hold_band_;
+  Activity banded_activity_ = Activity::kStarting;  // of the last forecast
+  std::optional<BandedForecast> banded_forecast_;   // the last, while the plan is flown
   SupervisorDecision last_decision_;
   int replans_received_ = 0;
   bool stopped_ = false;

@@ -8,6 +8,7 @@
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/agent/allocation.hpp"
 #include "waverley/agent/energy_monitor.hpp"
+#include "waverley/agent/forecast_band.hpp"
 #include "waverley/agent/navigator.hpp"
 #include "waverley/agent/pilot.hpp"
 #include "waverley/agent/shore_link.hpp"
@@ -21,6 +22,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,7 @@ struct AgentStatus {
   const Supervisor& supervisor;
   const SupervisorDecision& decision;  // the last supervisor tick's
   const Pilot& pilot;
+  const std::optional<BandedForecast>& forecast;  // the last forecast, while the plan is flown
 };
 
 // t is agent time plus epoch_s (see AgentOptions::telemetry_epoch_s); no events.

@@ -14,10 +14,9 @@
 //
 // The residual forecaster (issue 13) is this one with a learned correction of its power: a model
 // file's "power_residual" predictor (waverley forecast train --model residual) predicts the
-// measured power less the physics' (hotel plus the curves at the duties), from the last such
-// residual and the next duties; its state follows the vehicle as the hybrid's predictors do. The
-// residual then stands in for the power limit: ahead, power is the hotel load, the curves' power
-// at the copy's duties and the predicted residual.
+// measured power less the physics' (the hotel load plus the curves at the duties, held to the
+// most seen), from the last such residual and the next duties; its state follows the vehicle as
+// the hybrid's predictors do. Ahead, power is the physics' plus the predicted residual.
 #pragma once
 
 #include "waverley/agent/energy_forecaster.hpp"

@@ -8,8 +8,9 @@
 //    (the air's velocity over ground, rotated into the hull's axes) is appended: the load the
 //    hull feels depends on it;
 //  - power residual (the residual forecaster): step k sees [P_k - P^phys_k, d_{k+1}] and predicts
-//    P_{k+1} - P^phys_{k+1}, P^phys the physics forecaster's power at the duties (the vessel's
-//    curves plus the hotel load): what the planner's model gets wrong about the power.
+//    P_{k+1} - P^phys_{k+1}, P^phys the physics forecaster's power at the duties (the hotel load
+//    plus the vessel's curves, held to the most thruster power seen so far in the log): what the
+//    planner's model gets wrong about the power.
 // A log whose rows come faster than the step is thinned to one row per step; one coarser than
 // the step is refused.
 #pragma once
@@ -19,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -41,12 +43,17 @@ std::vector<std::string> power_outputs();
 std::vector<std::string> power_residual_inputs(int thrusters);
 std::vector<std::string> power_residual_outputs();
 
-// The physics' power at a command: the hotel load plus the thrusters' power by the vessel's
-// curves at the duties (the caller supplies the curves: this library does not model thrusters).
+// The physics forecaster's thruster power: the curves' at the command, held to the most the
+// thrusters were seen to draw (the ESCs' current limit; none seen yet, peak <= 0: the curves').
+inline double held_thrust_power_w(double curve_w, double peak_w) {
+  return peak_w > 0.0 ? std::min(curve_w, peak_w) : curve_w;
+}
+
+// The physics' power model: the hotel load, and the thrusters' power by the vessel's curves at
+// the duties (the caller supplies the curves: this library does not model thrusters).
 struct PhysicsPower {
   double hotel_w = 0.0;
-  std::function<double(const Eigen::VectorXd& duty)> thrust_power_w;
-  double at(const Eigen::VectorXd& duty) const { return hotel_w + thrust_power_w(duty); }
+  std::function<double(const Eigen::VectorXd& duty)> curve_power_w;
 };
 
 // Row indices one step_s apart (the first row, then each first row at least step_s after the
