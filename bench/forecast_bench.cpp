@@ -3,7 +3,7 @@
 // simulator's physics while the forecasters observe it at 10 Hz; then each forecaster forecasts
 // `--steps` ahead `--repeats` times from the same state, timed by the thread's CPU clock.
 #include "bench_commands.hpp"
-#include "waverley/agent/learned_forecaster.hpp"
+#include "waverley/agent/forecaster_choice.hpp"
 #include "waverley/agent/physics_forecaster.hpp"
 #include "waverley/energy_model/scenario.hpp"
 #include "waverley/forecast/model_file.hpp"
@@ -46,11 +46,10 @@ void run_forecast_bench(const ForecastBenchArgs& a) {
 
   std::vector<std::unique_ptr<agent::EnergyForecaster>> forecasters;
   forecasters.push_back(std::make_unique<agent::PhysicsForecaster>(vessel));
-  std::unique_ptr<forecast::ForecastModel> model;
   if (!a.model.empty()) {
-    model = std::make_unique<forecast::ForecastModel>(forecast::read_forecast_model(a.model));
-    forecasters.push_back(std::make_unique<agent::LearnedForecaster>(
-        *model, static_cast<int>(vessel.thrusters.size())));
+    forecasters.push_back(agent::forecaster_for(
+        std::make_shared<const forecast::ForecastModel>(forecast::read_forecast_model(a.model)),
+        vessel));
   }
   for (int tick = 0; tick < 600; ++tick) {  // 30 s at 20 Hz, observed at 10 Hz
     const agent::PilotStep step = pilot.step(physics.state().eta, physics.state().nu, kTick);

@@ -193,6 +193,7 @@ json summary_json(const std::vector<MissionCampaign>& missions, const CampaignOp
               {"max_duration_s", options.max_duration_s},
               {"battery_margin",
                options.battery_margin >= 0.0 ? json(options.battery_margin) : json(nullptr)},
+              {"forecaster", options.forecaster ? json(options.forecaster->spec()) : json(nullptr)},
               {"missions", json::array()}};
   for (const MissionCampaign& m : missions) {
     const std::vector<PolicySummary> summaries = summarise(m);

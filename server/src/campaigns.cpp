@@ -14,6 +14,7 @@
 
 #include <cctype>
 #include <iomanip>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -83,6 +84,9 @@ ParsedCampaign from_stored(const json& request) {
   p.options.seed = request.at("seed").get<std::uint64_t>();
   p.options.max_duration_s = request.at("max_duration_s").get<double>();
   p.options.battery_margin = request.value("battery_margin", -1.0);
+  if (request.contains("forecaster")) {
+    p.options.forecaster.emplace(request.at("forecaster").get<std::string>());
+  }
   p.options.weather = weather_case(JsonReader(request.at("weather"), "/weather"));
   return p;
 }
@@ -191,18 +195,29 @@ nlohmann::json CampaignService::create(const std::string& body) {
       r.number_or("max_duration_s", 7200.0, protocol::Bound::open_closed(0.0, 86400.0));
   const double battery_margin =
       r.number_or("battery_margin", -1.0, protocol::Bound::non_negative());
+  // The waverley policy's onboard forecaster (the CLI's --forecaster): the built-in ones only, a
+  // model file being the vehicle's, not the server's.
+  std::optional<std::string> forecaster;
+  if (auto f = r.optional("forecaster")) {
+    const std::string name = f->string();
+    if (name != "physics" && name != "persistence") {
+      f->fail("expected \"physics\" or \"persistence\" (model files are not taken over the API)");
+    }
+    forecaster = name;
+  }
   r.finish();
   campaign::CampaignOptions launch;
   launch.battery_margin = battery_margin;
   for (const protocol::Mission& m : parsed_missions) campaign::launched_mission(m, launch);
 
-  const json request = {{"missions", std::move(stored_missions)},
-                        {"runs", runs},
-                        {"weather", weather},
-                        {"policies", policies},
-                        {"seed", seed},
-                        {"max_duration_s", max_duration_s},
-                        {"battery_margin", battery_margin}};
+  json request = {{"missions", std::move(stored_missions)},
+                  {"runs", runs},
+                  {"weather", weather},
+                  {"policies", policies},
+                  {"seed", seed},
+                  {"max_duration_s", max_duration_s},
+                  {"battery_margin", battery_margin}};
+  if (forecaster) request["forecaster"] = *forecaster;
   CampaignRecord record;
   record.id = random_id();
   record.info = json_text(json{{"missions", names}, {"policies", policies}, {"runs", runs}});

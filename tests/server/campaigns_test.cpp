@@ -84,8 +84,9 @@ TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
     TestServer server(db.path());
     auto cli = server.client();
     const std::string stored = create_mission(cli, close_campaign_mission());
-    auto created = post(cli, "/v1/campaigns",
-                        tiny_campaign({close_campaign_mission(), {{"mission_id", stored}}}));
+    CampaignJson body = tiny_campaign({close_campaign_mission(), {{"mission_id", stored}}});
+    body["forecaster"] = "physics";  // the waverley policy's, as waverley campaign --forecaster
+    auto created = post(cli, "/v1/campaigns", body);
     ASSERT_TRUE(created);
     ASSERT_EQ(created->status, 202) << created->body;
     const CampaignJson c = CampaignJson::parse(created->body);
@@ -113,6 +114,7 @@ TEST(CampaignApi, RunsATinyCampaignAndServesItsOutputsAlsoAfterARestart) {
     const CampaignJson s = CampaignJson::parse(summary->body);
     EXPECT_EQ(s["runs"], 2);
     EXPECT_EQ(s["seed"], 3);
+    EXPECT_EQ(s["forecaster"], "physics");
     ASSERT_EQ(s["missions"].size(), 2u);
     for (const CampaignJson& m : s["missions"]) {
       ASSERT_EQ(m["policies"].size(), 2u);
@@ -192,6 +194,7 @@ TEST(CampaignApi, RefusesBadBodiesNamingTheField) {
   // An environment block is parsed as a mission's, under /weather.
   EXPECT_EQ(campaign_refusal_field(cli, with("weather", {{"wind", {{"speed_mps", -1}}}}), 400),
             "/weather/wind/speed_mps");
+  EXPECT_EQ(campaign_refusal_field(cli, with("forecaster", "/etc/model.json"), 400), "/forecaster");
   EXPECT_EQ(campaign_refusal_field(cli, with("rnus", 2), 400), "/rnus");
   EXPECT_EQ(campaign_refusal_field(cli, with("missions", CampaignJson::array()), 400), "/missions");
   EXPECT_EQ(campaign_refusal_field(cli, with("missions", {mission, mission, mission}), 413),
