@@ -100,6 +100,18 @@ void fly(Flight& f, double seconds, std::vector<agent::EnergyForecaster*> watche
   }
 }
 
+// Forecasts `seconds` ahead from where the flight is, then flies them: {forecast, actual} J.
+std::pair<double, double> forecast_and_fly(Flight& f, agent::EnergyForecaster& forecaster,
+                                           double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / forecaster.step_s()));
+  agent::EnergyForecast forecast;
+  forecaster.forecast(f.pilot(), steps, forecast);
+  EXPECT_EQ(forecast.steps(), steps);
+  const double start = f.energy_j();
+  fly(f, seconds, {});
+  return {forecast.energy_at(seconds), f.energy_j() - start};
+}
+
 TEST(EnergyForecast, InterpolatesBetweenSteps) {
   agent::EnergyForecast f;
   f.step_s = 0.5;
@@ -133,23 +145,12 @@ TEST(PhysicsForecaster, ForecastsATransitInSteadyWind) {
   Flight f(vessel, steady_wind());
   f.pilot().transit({0.0, 0.0}, {150.0, 0.0});  // east, across the wind
   agent::PhysicsForecaster physics(vessel);
-  agent::PersistenceForecaster persistence(0.1);
-  fly(f, 30.0, {&physics, &persistence});
+  fly(f, 30.0, {&physics});
   // The wind pushes south: the disturbance it estimated points that way.
   EXPECT_LT(physics.disturbance().y(), -1.0) << physics.disturbance().transpose();
 
-  agent::EnergyForecast forecast;
-  physics.forecast(f.pilot(), 300, forecast);
-  ASSERT_EQ(forecast.steps(), 300);
-  const double start = f.energy_j();
-  fly(f, 30.0, {});
-  const double actual = f.energy_j() - start;
-  EXPECT_NEAR(forecast.energy_at(30.0), actual, 0.03 * actual)
-      << "actual " << actual << " J, persistence " << [&] {
-           agent::EnergyForecast p;
-           persistence.forecast(f.pilot(), 300, p);
-           return p.energy_at(30.0);
-         }();
+  const auto [forecast, actual] = forecast_and_fly(f, physics, 30.0);
+  EXPECT_NEAR(forecast, actual, 0.03 * actual);
 }
 
 TEST(PhysicsForecaster, SaysWhenTheTransitArrives) {
@@ -238,13 +239,8 @@ TEST(LearnedForecaster, FliesItsPredictorsAroundThePilotCopy) {
   Flight f(vessel, steady_wind());
   f.pilot().transit({0.0, 0.0}, {150.0, -20.0});
   fly(f, 30.0, {&learned});
-  agent::EnergyForecast forecast;
-  learned.forecast(f.pilot(), 200, forecast);
-  ASSERT_EQ(forecast.steps(), 200);
-  const double start = f.energy_j();
-  fly(f, 20.0, {});
-  const double actual = f.energy_j() - start;
-  EXPECT_NEAR(forecast.energy_at(20.0), actual, 0.1 * actual);
+  const auto [forecast, actual] = forecast_and_fly(f, learned, 20.0);
+  EXPECT_NEAR(forecast, actual, 0.1 * actual);
 
   // A model without the roles this forecaster flies is refused, naming the predictor.
   forecast::ForecastModel partial = model;
@@ -265,30 +261,21 @@ TEST(LearnedForecaster, TheWindModelFliesTheMeasuredWind) {
   Flight f(vessel, gusty);
   f.pilot().transit({0.0, 0.0}, {150.0, -20.0});
   fly(f, 30.0, {&learned});
-  agent::EnergyForecast forecast;
-  learned.forecast(f.pilot(), 200, forecast);
-  ASSERT_EQ(forecast.steps(), 200);
-  const double start = f.energy_j();
-
-  // The same state with the wind turned round: another forecast.
-  agent::LearnedForecaster turned(model, thrusters);
-  agent::ForecastObservation o = f.observation();
-  turned.observe(o);
-  o.wind = -*o.wind;
-  turned.observe(o);
-  agent::EnergyForecast other;
-  turned.forecast(f.pilot(), 200, other);
-  o.wind = *o.wind * 0.0;
-  agent::LearnedForecaster calm(model, thrusters);
-  calm.observe(o);
-  calm.observe(o);
-  agent::EnergyForecast calm_forecast;
-  calm.forecast(f.pilot(), 200, calm_forecast);
-  EXPECT_GT(std::abs(other.energy_at(20.0) - calm_forecast.energy_at(20.0)), 1.0);
-
-  fly(f, 20.0, {});
-  const double actual = f.energy_j() - start;
-  EXPECT_NEAR(forecast.energy_at(20.0), actual, 0.15 * actual);
+  // The same state seen with the wind turned round, and with none: another forecast.
+  const auto seen_with = [&](const Eigen::Vector2d& wind) {
+    agent::LearnedForecaster other(model, thrusters);
+    agent::ForecastObservation o = f.observation();
+    o.wind = wind;
+    other.observe(o);
+    other.observe(o);
+    agent::EnergyForecast out;
+    other.forecast(f.pilot(), 200, out);
+    return out.energy_at(20.0);
+  };
+  const Eigen::Vector2d wind = *f.observation().wind;
+  EXPECT_GT(std::abs(seen_with(-wind) - seen_with(Eigen::Vector2d::Zero())), 1.0);
+  const auto [forecast, actual] = forecast_and_fly(f, learned, 20.0);
+  EXPECT_NEAR(forecast, actual, 0.15 * actual);
 }
 
 // The residual forecaster: the physics with a predicted power residual added (here a constant
