@@ -7,25 +7,31 @@
 # mission's events are printed as the server sees them (its event stream): plan, tasks done,
 # skips, replans asked and received, home. Finally the agent's summary, the planned energy of
 # each task and of the route (mean and 90 % interval) against what the vehicle used, and where
-# its logs are; the server is stopped with SIGTERM.
-#   scripts/demo.sh [--speedup X] [--wind SPEED,FROM_DEG,GUST] [--current SPEED,TO_DEG]
+# its logs are; the server is stopped with SIGTERM. The server also serves the operator page
+# (web/, built with npm): its URL and the operator token are printed first; with --keep the
+# server stays up after the flight (Ctrl-C stops it), and --speedup 1 flies in real time, so that
+# a person can watch the vehicle on the page.
+#   scripts/demo.sh [--speedup X] [--wind SPEED,FROM_DEG,GUST] [--current SPEED,TO_DEG] [--keep]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 speedup=20
 wind="3,270,1"
 current="0.05,160"
+keep=false
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --speedup) speedup="$2"; shift 2 ;;
     --wind) wind="$2"; shift 2 ;;
     --current) current="$2"; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --keep) keep=true; shift ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 scripts/install-deps.sh
 scripts/configure.sh build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)" --target waverley-server waverley-agent
+(cd web && npm ci --no-audit --no-fund --silent && npm run --silent build) >/dev/null
 
 out=$(mktemp -d /tmp/waverley-demo.XXXXXX)
 operator=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
@@ -38,7 +44,7 @@ printf '%s\n' "$vehicle" >"$out/vehicle.token"
 chmod 600 "$out/tokens.json" "$out/vehicle.token"
 
 build/bin/waverley-server --port 0 --db "$out/waverley.db" --tokens "$out/tokens.json" \
-  2>"$out/server.log" &
+  --web web/dist 2>"$out/server.log" &
 server_pid=$!
 pids=("$server_pid")
 trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
@@ -50,6 +56,7 @@ done
 [[ -n "${port:-}" ]] || { cat "$out/server.log" >&2; exit 1; }
 url="http://127.0.0.1:$port"
 echo "server: $url (database, tokens and logs in $out)"
+echo "operator page: $url/  (sign in with the operator token $operator)"
 
 api() {  # api TOKEN METHOD PATH [BODY-FILE]
   local args=(-sS --fail-with-body -H "Authorization: Bearer $1" -X "$2" "$url$3")
@@ -120,6 +127,10 @@ jq -r --slurpfile events "$out/agent/events.jsonl" '
           else "(not home)" end))' "$out/plan.json"
 echo "agent logs: $out/agent (timeseries.csv, events.jsonl, summary.json)"
 
+if $keep; then
+  echo "the server keeps running for the page at $url/ (Ctrl-C stops it)"
+  wait "$server_pid" || true
+fi
 kill -TERM "$server_pid"
 wait "$server_pid" || true
 echo "server stopped; its request log: $out/server.log"

@@ -11,6 +11,11 @@ packages=(
   openssl  # the TLS test makes a self-signed certificate
   curl jq  # the demo talks to the server
 )
+# The operator page (web/): Node and npm build it and run its tests, which drive Chromium. A
+# machine that already has node and npm from elsewhere (NodeSource) keeps them.
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
+command -v chromium >/dev/null || packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -18,3 +18,9 @@ fi
 scripts/configure.sh "$build_dir" "${flags[@]}"
 cmake --build "$build_dir" -j "$(nproc)"
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"
+# The operator page in a real browser against this build's server and agent (once: the
+# sanitizers add nothing to JavaScript).
+if [[ "$build_dir" == build ]]; then
+  (cd web && npm ci --no-audit --no-fund && npm run build &&
+     WAVERLEY_BIN_DIR="$PWD/../$build_dir/bin" npm test)
+fi

@@ -61,8 +61,8 @@ TokenTable parse_tokens(const std::string& json_text) {
     }
     if (!seen.insert(e.token).second) throw_invalid(at + "/token", "duplicate token");
     const std::string role = t["role"].get<std::string>();
-    if (role == "operator") {
-      e.principal.role = Role::kOperator;
+    if (role == "operator" || role == "viewer") {
+      e.principal.role = role == "operator" ? Role::kOperator : Role::kViewer;
       if (t.contains("vehicle")) throw_invalid(at + "/vehicle", "only vehicle tokens name one");
     } else if (role == "vehicle") {
       e.principal.role = Role::kVehicle;
@@ -72,7 +72,7 @@ TokenTable parse_tokens(const std::string& json_text) {
       }
       e.principal.vehicle = t["vehicle"].get<std::string>();
     } else {
-      throw_invalid(at + "/role", "expected \"operator\" or \"vehicle\"");
+      throw_invalid(at + "/role", "expected \"operator\", \"viewer\" or \"vehicle\"");
     }
     for (const auto& [key, value] : t.items()) {
       if (key != "token" && key != "role" && key != "vehicle") {

@@ -53,12 +53,17 @@ struct ServerContext {
   void log(const std::string& line);
 
   // True when the caller may go on; otherwise the 401/403 is already written. Operators may do
-  // everything; a vehicle token only what concerns its own vehicle (`vehicle`, when the
-  // endpoint is about one).
+  // everything, viewers every GET an operator may; a vehicle token only what concerns its own
+  // vehicle (`vehicle`, when the endpoint is about one).
   bool authorize(const httplib::Request& req, httplib::Response& res,
                  const std::string* vehicle = nullptr);
   bool require_operator(const httplib::Request& req, httplib::Response& res) {
     return authorize(req, res);
+  }
+  // Who the token is (none: --insecure-no-auth, or no valid token).
+  std::optional<Principal> principal(const httplib::Request& req) const {
+    if (!config.tokens) return Principal{};
+    return config.tokens->authenticate(req.get_header_value("Authorization"));
   }
 
   // Registers `handler` for `method` on `path` (OpenAPI form: each {name} matches one path

@@ -16,6 +16,31 @@ void add_mission_routes(ServerContext& ctx) {
     send_json(res, 201, {{"id", id}, {"status", "queued"}});
   });
 
+  // The operator page's list: the newest first, at most ?limit (default 100, at most 1000).
+  ctx.route("/v1/missions", "GET", [&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (!ctx.require_operator(req, res)) return;
+    std::size_t limit = 100;
+    if (req.has_param("limit")) {
+      const std::string text = req.get_param_value("limit");
+      const bool digits =
+          !text.empty() && text.size() <= 4 &&
+          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits || std::stoul(text) < 1 || std::stoul(text) > 1000) {
+        throw Error(ErrorCode::kInvalidField, "limit: expected an integer in [1, 1000]", "?limit");
+      }
+      limit = std::stoul(text);
+    }
+    std::vector<MissionRecord> records = ctx.store.recent_missions(limit + 1);
+    const bool more = records.size() > limit;
+    if (more) records.pop_back();
+    nlohmann::json missions = nlohmann::json::array();
+    for (const MissionRecord& m : records) {
+      missions.push_back(
+          {{"id", m.id}, {"name", m.body}, {"status", m.status}, {"created", m.created}});
+    }
+    send_json(res, 200, {{"missions", missions}, {"more", more}});
+  });
+
   ctx.route("/v1/missions/{id}", "GET",
             [&ctx](const httplib::Request& req, httplib::Response& res) {
               if (!ctx.require_operator(req, res)) return;

@@ -24,6 +24,21 @@ void add_ops_routes(ServerContext& ctx) {
         "text/plain; version=0.0.4; charset=utf-8");
   });
 
+  // Who the token is, for the operator page to show what the role allows.
+  ctx.route("/v1/session", "GET", [&ctx](const httplib::Request& req, httplib::Response& res) {
+    const auto who = ctx.principal(req);
+    if (!who) {
+      res.set_header("WWW-Authenticate", "Bearer");
+      send_error(res, ErrorCode::kUnauthorized, "a valid Bearer token is required");
+      return;
+    }
+    static constexpr const char* kRoles[] = {"operator", "viewer", "vehicle"};
+    nlohmann::json body = {{"role", kRoles[static_cast<int>(who->role)]},
+                           {"authenticated", ctx.config.tokens.has_value()}};
+    if (who->role == Role::kVehicle) body["vehicle"] = who->vehicle;
+    send_json(res, 200, body);
+  });
+
   // No token: it describes the API and reveals no data. Built once.
   ctx.route(
       "/openapi.json", "GET",

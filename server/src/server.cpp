@@ -50,6 +50,11 @@ bool ServerContext::authorize(const httplib::Request& req, httplib::Response& re
     return false;
   }
   if (who->role == Role::kOperator) return true;
+  if (who->role == Role::kViewer) {
+    if (req.method == "GET" || req.method == "HEAD") return true;
+    send_error(res, ErrorCode::kForbidden, "a viewer token reads, it does not change anything");
+    return false;
+  }
   if (vehicle && *vehicle == who->vehicle) return true;
   send_error(
       res, ErrorCode::kForbidden,

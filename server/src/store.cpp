@@ -58,6 +58,20 @@ std::vector<MissionRecord> Store::unfinished_missions() {
   return out;
 }
 
+std::vector<MissionRecord> Store::recent_missions(std::size_t limit) {
+  std::lock_guard lock(db_->mutex());
+  // The name is read by SQLite (JSON1) so that no body leaves the database.
+  Statement s(
+      *db_,
+      "SELECT id, CASE WHEN json_valid(body) THEN COALESCE(json_extract(body, '$.name'), '')"
+      " ELSE '' END, status, error, created FROM missions"
+      " ORDER BY created DESC, rowid DESC LIMIT ?");
+  s.bind(1, static_cast<std::int64_t>(limit));
+  std::vector<MissionRecord> out;
+  while (s.step()) out.push_back(read_mission(s));
+  return out;
+}
+
 int Store::add_plan(const std::string& mission_id, const std::string& json) {
   std::lock_guard lock(db_->mutex());
   // One statement computes and inserts the version, so two writers cannot pick the same one.

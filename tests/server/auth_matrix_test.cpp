@@ -1,9 +1,10 @@
 // The whole auth matrix, driven by the server's own route table so that a new endpoint is
-// covered the day it is added: every route x {no token, wrong token, operator, this vehicle,
-// another vehicle}. Public routes answer without a token; routes about one vehicle
-// ({vehicle} in the path) admit that vehicle's token and no other; everything else is the
-// operator's. Only the status line is read (streams are cut after their headers), and an
-// authorised caller may still get any non-auth error (400 for the empty body, 404, 409...).
+// covered the day it is added: every route x {no token, wrong token, operator, viewer, this
+// vehicle, another vehicle}. Public routes answer without a token; /v1/session any valid token;
+// routes about one vehicle ({vehicle} in the path) admit that vehicle's token and no other;
+// everything else is the operator's, and the viewer's where it only reads (GET). Only the status
+// line is read (streams are cut after their headers), and an authorised caller may still get any
+// non-auth error (400 for the empty body, 404, 409...).
 #include "test_server.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@ namespace waverley::server::testing {
 namespace {
 
 const std::set<std::string> kPublic = {"/healthz", "/openapi.json"};
+const std::set<std::string> kAnyToken = {"/v1/session"};
 // Routes about one vehicle that are still the operator's alone: commands override the plan, so
 // the vehicle may read its own but not give itself any.
 const std::set<std::pair<std::string, std::string>> kOperatorOnly = {
@@ -101,6 +103,7 @@ TEST_F(AuthMatrix, EveryRouteEveryRole) {
     const Answer as_operator = request(route.method, other, kOperatorToken, body);
     const Answer as_vehicle = request(route.method, own, kVehicleToken, body);
     const Answer other_vehicle = request(route.method, other, kVehicleToken, body);
+    const Answer as_viewer = request(route.method, other, kViewerToken, body);
     if (body_it != kBodies.end()) {
       EXPECT_LT(as_operator.status, 300) << where << ": " << as_operator.body;
     }
@@ -114,7 +117,15 @@ TEST_F(AuthMatrix, EveryRouteEveryRole) {
     EXPECT_EQ(anonymous.status, 401) << where << ": " << anonymous.body;
     EXPECT_EQ(wrong.status, 401) << where << ": " << wrong.body;
     EXPECT_NE(anonymous.body.find("unauthorized"), std::string::npos) << where;
-    if (about_vehicle) {
+    if (route.method == "GET") {
+      EXPECT_NE(as_viewer.status, 401) << where << ": " << as_viewer.body;
+      EXPECT_NE(as_viewer.status, 403) << where << ": " << as_viewer.body;
+    } else {
+      EXPECT_EQ(as_viewer.status, 403) << where << ": " << as_viewer.body;
+    }
+    if (kAnyToken.contains(route.path)) {
+      EXPECT_EQ(as_vehicle.status, 200) << where << ": " << as_vehicle.body;
+    } else if (about_vehicle) {
       EXPECT_NE(as_vehicle.status, 401) << where << ": " << as_vehicle.body;
       EXPECT_NE(as_vehicle.status, 403) << where << ": " << as_vehicle.body;
       EXPECT_EQ(other_vehicle.status, 403) << where << ": " << other_vehicle.body;

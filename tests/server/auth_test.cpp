@@ -45,6 +45,41 @@ TEST_F(ServerAuth, VehicleTokenIsForbiddenOnOperatorEndpoints) {
   EXPECT_EQ(r->status, 403);
 }
 
+// The operator page asks who its token is, to show what the role allows.
+TEST_F(ServerAuth, SessionSaysWhoTheTokenIs) {
+  const auto session = [&](const std::string& token) {
+    auto r = server_.client(token).Get("/v1/session");
+    EXPECT_TRUE(r);
+    return std::make_pair(r->status, r->status == 200 ? body_json(r) : nlohmann::json());
+  };
+  EXPECT_EQ(session(kOperatorToken).second["role"], "operator");
+  EXPECT_EQ(session(kViewerToken).second["role"], "viewer");
+  const auto vehicle = session(kVehicleToken).second;
+  EXPECT_EQ(vehicle["role"], "vehicle");
+  EXPECT_EQ(vehicle["vehicle"], "asv-1");
+  EXPECT_EQ(session("").first, 401);
+}
+
+// A viewer reads what an operator reads and changes nothing.
+TEST_F(ServerAuth, ViewerReadsButDoesNotWrite) {
+  auto created = server_.client().Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(created);
+  ASSERT_EQ(created->status, 201);
+  const std::string id = body_json(created)["id"];
+  auto viewer = server_.client(kViewerToken);
+  auto status = viewer.Get("/v1/missions/" + id);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  auto list = viewer.Get("/v1/missions");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->status, 200);
+  auto post = viewer.Post("/v1/missions", medium_mission().dump(), "application/json");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 403);
+  EXPECT_NE(body_json(post)["error"]["message"].get<std::string>().find("viewer"),
+            std::string::npos);
+}
+
 TEST(TokensFile, RefusesShortTokens) {
   try {
     parse_tokens(R"({"tokens": [{"token": "short", "role": "operator"}]})");

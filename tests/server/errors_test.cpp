@@ -47,7 +47,9 @@ TEST_F(ServerErrors, WrongMethodIsNotAllowed) {
   auto r = server_.client().Delete("/v1/missions/nope");
   expect_error(r, 405, "method_not_allowed");
   EXPECT_EQ(r->get_header_value("Allow"), "GET");
-  expect_error(server_.client().Get("/v1/missions"), 405, "method_not_allowed");
+  r = server_.client().Delete("/v1/missions");
+  expect_error(r, 405, "method_not_allowed");
+  EXPECT_EQ(r->get_header_value("Allow"), "GET, POST");
   expect_error(server_.client().Post("/healthz", "", "application/json"), 405,
                "method_not_allowed");
 }

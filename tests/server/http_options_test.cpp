@@ -35,7 +35,7 @@ TEST(HttpOptions, OptionsAnswersAllowForRegisteredPathsAnd404Otherwise) {
   auto missions = cli.Options("/v1/missions");
   ASSERT_TRUE(missions);
   EXPECT_EQ(missions->status, 204);
-  EXPECT_EQ(missions->get_header_value("Allow"), "POST, OPTIONS");
+  EXPECT_EQ(missions->get_header_value("Allow"), "GET, POST, OPTIONS");
   EXPECT_TRUE(missions->body.empty());
   auto telemetry = cli.Options("/v1/missions/m1/vehicles/asv-1/telemetry");
   ASSERT_TRUE(telemetry);

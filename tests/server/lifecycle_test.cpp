@@ -41,6 +41,40 @@ TEST(ServerLifecycle, PlansAMissionAndServesThePlan) {
   EXPECT_EQ(server.log().find(kOperatorToken), std::string::npos);
 }
 
+// The operator page's list: newest first, named by the mission document, paged by ?limit.
+TEST(ServerLifecycle, ListsMissionsNewestFirst) {
+  TempDb db;
+  TestServer server(db.path());
+  auto cli = server.client();
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    nlohmann::json m = medium_mission();
+    m["name"] = "lake-" + std::to_string(i);
+    auto r = cli.Post("/v1/missions", m.dump(), "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 201);
+    ids.push_back(body_json(r)["id"]);
+  }
+  auto all = cli.Get("/v1/missions");
+  ASSERT_TRUE(all);
+  ASSERT_EQ(all->status, 200) << all->body;
+  const auto list = body_json(all);
+  ASSERT_EQ(list["missions"].size(), 3u);
+  EXPECT_FALSE(list["more"].get<bool>());
+  EXPECT_EQ(list["missions"][0]["id"], ids[2]);
+  EXPECT_EQ(list["missions"][0]["name"], "lake-2");
+  EXPECT_EQ(list["missions"][2]["name"], "lake-0");
+  EXPECT_TRUE(list["missions"][0]["status"].is_string());
+  auto page = cli.Get("/v1/missions?limit=2");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(body_json(page)["missions"].size(), 2u);
+  EXPECT_TRUE(body_json(page)["more"].get<bool>());
+  auto bad = cli.Get("/v1/missions?limit=0");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(body_json(bad)["error"]["field"], "?limit");
+}
+
 TEST(ServerLifecycle, VehicleReadsOnlyItsOwnPlan) {
   TempDb db;
   TestServer server(db.path());

@@ -137,6 +137,9 @@ TEST(ServerProcess, ServesTheOperatorPageFromWeb) {
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
   EXPECT_EQ(page->body, "<title>waverley</title>");
+  // Its own scripts and API only.
+  EXPECT_NE(page->get_header_value("Content-Security-Policy").find("default-src 'self'"),
+            std::string::npos);
   // The API is still behind its tokens.
   auto api = cli.Get("/v1/missions/x");
   ASSERT_TRUE(api);

@@ -28,11 +28,13 @@ namespace waverley::server::testing {
 
 inline const std::string kOperatorToken = "operator-token-0123456789";
 inline const std::string kVehicleToken = "vehicle-token-asv1-0123456789";
+inline const std::string kViewerToken = "viewer-token-0123456789";
 
 inline TokenTable test_tokens() {
   return parse_tokens(
       nlohmann::json{{"tokens",
                       {{{"token", kOperatorToken}, {"role", "operator"}},
+                       {{"token", kViewerToken}, {"role", "viewer"}},
                        {{"token", kVehicleToken}, {"role", "vehicle"}, {"vehicle", "asv-1"}}}}}
           .dump());
 }

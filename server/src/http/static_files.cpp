@@ -42,6 +42,15 @@ bool serve_static_file(const std::string& root, const std::string& path, httplib
   content << in.rdbuf();
   res.status = 200;
   res.set_content(content.str(), type_of(file));
+  // The page's own scripts and API only; images (map tiles) from wherever the operator points
+  // the tile layer. Styles inline too: the map and plot libraries position elements that way.
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; script-src 'self'; connect-src 'self'; "
+                 "img-src 'self' data: blob: http: https:; style-src 'self' 'unsafe-inline'; "
+                 "frame-ancestors 'none'");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  // Revalidated on every load: an upgraded server never runs with yesterday's page.
+  res.set_header("Cache-Control", "no-cache");
   return true;
 }
 

@@ -1,4 +1,5 @@
-// Bearer-token authentication from a tokens file. Roles: "operator" (everything) and "vehicle"
+// Bearer-token authentication from a tokens file. Roles: "operator" (everything), "viewer" (reads
+// what an operator reads, changes nothing: the people on the shore who watch) and "vehicle"
 // (bound to one vehicle id). Tokens are compared in constant time and never logged.
 #pragma once
 
@@ -8,7 +9,7 @@
 
 namespace waverley::server {
 
-enum class Role { kOperator, kVehicle };
+enum class Role { kOperator, kViewer, kVehicle };
 
 struct Principal {
   Role role = Role::kOperator;

@@ -56,6 +56,9 @@ class Store {
   std::optional<MissionRecord> mission(const std::string& id);
   // Missions a previous process left queued or planning, oldest first.
   std::vector<MissionRecord> unfinished_missions();
+  // The newest missions first, at most `limit`, without their bodies: the mission's name (its
+  // document's "name", empty when it has none) stands in the body's place.
+  std::vector<MissionRecord> recent_missions(std::size_t limit);
 
   // Stores the next plan version for the mission and returns its number.
   int add_plan(const std::string& mission_id, const std::string& json);

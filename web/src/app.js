@@ -1,0 +1,488 @@
+// The operator page: sign in, missions, the map, each vehicle's energy and survival, the
+// supervisor's events, commands and exports. Live updates come from the mission's event stream;
+// the only polling is the planning progress and the mission list, at most once a second.
+import { api, ApiError, forgetToken, openEventStream, savedToken, saveToken } from "./api.js";
+import { MissionMap } from "./map.js";
+import { VehiclePlots } from "./plots.js";
+
+const SHORE_RANGE_M = 55;  // the agent's default Wi-Fi range (waverley-agent --shore-range)
+const TILE_KEY = "waverley.tiles";
+const $ = (id) => document.getElementById(id);
+
+const state = {
+  session: null,        // {role, vehicle?}
+  mission: null,        // the selected mission's id
+  closeStream: null,
+  vehicles: new Map(),  // id -> {plots, panel, plan, tasks: Map(task -> row)}
+  taskStates: new Map(),  // task -> "completed" | "skipped", as the vehicles reported
+  planVersion: null,      // of the plan drawn
+  pendingGoto: null,    // vehicle waiting for a map click
+  progressTimer: null,
+};
+window.waverley = state;  // for the tests and the curious operator
+
+// --- sign-in -------------------------------------------------------------------------------
+
+async function signIn(token) {
+  saveToken(token);
+  try {
+    state.session = await api.session();
+  } catch (e) {
+    forgetToken();
+    throw e;
+  }
+  $("sign-in").hidden = true;
+  $("workspace").hidden = false;
+  $("sign-out").hidden = false;
+  map.map.invalidateSize();  // the map was laid out while the workspace was hidden
+  const role = state.session.role;
+  $("who").textContent = role === "vehicle" ? `vehicle ${state.session.vehicle}` : role;
+  document.body.dataset.role = role;
+  await refreshMissions();
+}
+
+function signOut() {
+  forgetToken();
+  location.reload();
+}
+
+$("sign-in-form").addEventListener("submit", async (e) => {
+  e.preventDefault();
+  $("sign-in-error").textContent = "";
+  try {
+    await signIn($("token").value.trim());
+  } catch (error) {
+    $("sign-in-error").textContent =
+      error instanceof ApiError && error.status === 401 ? "That token is not known to the server." : String(error.message);
+  }
+});
+$("sign-out").addEventListener("click", signOut);
+
+const canCommand = () => state.session?.role === "operator";
+const canUpload = () => state.session?.role === "operator";
+
+// --- missions ------------------------------------------------------------------------------
+
+async function refreshMissions() {
+  const { missions } = await api.missions();
+  state.names = new Map(missions.map((m) => [m.id, m.name]));
+  const list = $("mission-list");
+  list.replaceChildren();
+  for (const m of missions) {
+    const li = document.createElement("li");
+    li.dataset.mission = m.id;
+    li.setAttribute("aria-current", String(m.id === state.mission));
+    const open = document.createElement("button");
+    open.type = "button";
+    open.className = "link";
+    open.textContent = m.name || m.id;
+    open.title = m.id;
+    const status = document.createElement("span");
+    status.className = "status";
+    status.textContent = m.status;
+    li.append(open, status);
+    open.addEventListener("click", () => selectMission(m.id));
+    list.append(li);
+  }
+  $("drop-zone").hidden = !canUpload();
+}
+
+// The value at a JSON pointer of a document (for showing what an error names), or undefined.
+function atPointer(doc, pointer) {
+  if (!pointer || !pointer.startsWith("/")) return undefined;
+  let at = doc;
+  for (const raw of pointer.slice(1).split("/")) {
+    const key = raw.replaceAll("~1", "/").replaceAll("~0", "~");
+    if (at === null || typeof at !== "object" || !(key in at)) return undefined;
+    at = at[key];
+  }
+  return at;
+}
+
+async function upload(file) {
+  const out = $("upload-result");
+  out.replaceChildren();
+  const text = await file.text();
+  let doc;
+  try {
+    doc = JSON.parse(text);
+  } catch (e) {
+    out.textContent = `${file.name}: not JSON (${e.message})`;
+    return;
+  }
+  try {
+    const created = await api.createMission(text);
+    out.textContent = `${file.name}: accepted as ${created.id}`;
+    await refreshMissions();
+    await selectMission(created.id);
+  } catch (e) {
+    if (!(e instanceof ApiError)) throw e;
+    const head = document.createElement("p");
+    head.append(`${file.name} refused: `);
+    const field = document.createElement("span");
+    field.className = "field";
+    field.textContent = e.field || "(no field)";
+    head.append(field, ` ${e.message}`);
+    out.append(head);
+    const value = atPointer(doc, e.field);
+    if (value !== undefined) {
+      const pre = document.createElement("pre");
+      pre.textContent = `${e.field} = ${JSON.stringify(value, null, 1)}`;
+      out.append(pre);
+    }
+  }
+}
+
+const drop = $("drop-zone");
+drop.addEventListener("dragover", (e) => {
+  e.preventDefault();
+  drop.classList.add("over");
+});
+drop.addEventListener("dragleave", () => drop.classList.remove("over"));
+drop.addEventListener("drop", (e) => {
+  e.preventDefault();
+  drop.classList.remove("over");
+  const file = e.dataTransfer.files[0];
+  if (file) upload(file);
+});
+drop.addEventListener("click", () => $("mission-file").click());
+drop.addEventListener("keydown", (e) => {
+  if (e.key === "Enter" || e.key === " ") {
+    e.preventDefault();
+    $("mission-file").click();
+  }
+});
+$("mission-file").addEventListener("change", (e) => {
+  const file = e.target.files[0];
+  if (file) upload(file);
+  e.target.value = "";
+});
+
+// --- the selected mission ------------------------------------------------------------------
+
+const map = new MissionMap($("map"), { onClick: (latlng) => mapClicked(latlng) });
+state.map = map;
+$("tile-url").value = localStorage.getItem(TILE_KEY) ?? "";
+map.setTiles($("tile-url").value);
+$("tile-apply").addEventListener("click", () => {
+  localStorage.setItem(TILE_KEY, $("tile-url").value.trim());
+  map.setTiles($("tile-url").value.trim());
+});
+
+function showStatus(status, progress) {
+  $("mission-status").textContent = status + (status === "planning" ? ` ${Math.round(100 * (progress ?? 0))} %` : "");
+  const bar = $("planning-progress");
+  bar.hidden = !(status === "queued" || status === "planning");
+  bar.value = progress ?? 0;
+}
+
+async function selectMission(id) {
+  state.closeStream?.();
+  clearInterval(state.progressTimer);
+  for (const v of state.vehicles.values()) v.plots.destroy();
+  state.vehicles.clear();
+  state.taskStates.clear();
+  state.planVersion = null;
+  $("vehicle-list").replaceChildren();
+  map.clear();
+  state.mission = id;
+  for (const li of $("mission-list").children) li.setAttribute("aria-current", String(li.dataset.mission === id));
+  $("mission-title").textContent = state.names?.get(id) || `Mission ${id}`;
+  $("mission-title").title = id;
+  $("export-geojson").disabled = $("export-qgc").disabled = true;
+
+  const status = await api.mission(id);
+  showStatus(status.status, status.progress);
+  if (status.status === "ready") {
+    await loadPlan(id);
+  } else if (status.status === "queued" || status.status === "planning") {
+    // The planning progress is not on the event stream: asked for once a second meanwhile.
+    state.progressTimer = setInterval(async () => {
+      const s = await api.mission(id);
+      if (state.mission !== id) return;
+      showStatus(s.status, s.progress);
+      if (s.status !== "queued" && s.status !== "planning") clearInterval(state.progressTimer);
+    }, 1000);
+  } else if (status.error) {
+    $("mission-status").textContent = `${status.status}: ${status.error.message}`;
+  }
+  state.closeStream = openEventStream(`/v1/missions/${id}/events`, (type, data) => onEvent(id, type, data),
+    (s) => ($("link-state").textContent = s === "open" ? "live" : s));
+}
+
+// Plan loads one after another: the mission's status and its event stream may both ask for one.
+function loadPlan(id) {
+  state.planLoads = (state.planLoads ?? Promise.resolve()).then(() => loadPlanNow(id)).catch((e) => {
+    $("mission-status").textContent = `plan: ${e.message}`;
+  });
+  return state.planLoads;
+}
+
+async function loadPlanNow(id) {
+  if (state.mission !== id) return;
+  const geojson = await api.planGeojson(id);
+  if (state.mission !== id || geojson.plan_version === state.planVersion) return;
+  state.planVersion = geojson.plan_version;
+  map.setPlan(geojson, SHORE_RANGE_M);
+  // What the vehicles reported stands, whatever the plan's own record says.
+  for (const [task, taskState] of state.taskStates) map.setTaskState(task, taskState);
+  $("export-geojson").disabled = false;
+  const routes = geojson.features.filter((f) => f.geometry.type === "LineString");
+  for (const route of routes) {
+    const vehicle = route.properties.vehicle;
+    const known = state.vehicles.get(vehicle);
+    if (!known) {
+      await addVehicle(id, vehicle);
+    } else {  // a new plan version (a replan): its facts; the energies so far stay
+      const { vehicle: plan, plan_version } = await api.vehiclePlan(id, vehicle);
+      known.plan = plan;
+      known.panel.querySelector('[data-field="plan"]').textContent =
+        `v${plan_version}: ${plan.tasks.length} tasks, reward ${plan.reward}`;
+    }
+  }
+  $("export-qgc").disabled = state.vehicles.size === 0;
+}
+
+async function addVehicle(id, vehicle) {
+  const { vehicle: plan, plan_version } = await api.vehiclePlan(id, vehicle);
+  const panel = document.createElement("section");
+  panel.className = "vehicle";
+  panel.dataset.vehicle = vehicle;
+  panel.setAttribute("aria-label", `vehicle ${vehicle}`);
+  panel.innerHTML = `
+    <h3>${vehicle} <span class="status" data-field="mode"></span></h3>
+    <dl class="facts">
+      <dt>plan</dt><dd data-field="plan">v${plan_version}: ${plan.tasks.length} tasks, reward ${plan.reward}</dd>
+      <dt>energy</dt><dd data-field="energy"></dd>
+      <dt>power</dt><dd data-field="power"></dd>
+      <dt>voltage</dt><dd data-field="voltage"></dd>
+      <dt>task</dt><dd data-field="task"></dd>
+      <dt>forecast</dt><dd data-field="forecast"></dd>
+    </dl>
+    <div class="commands" role="group" aria-label="commands for ${vehicle}">
+      <button type="button" data-command="pause">Pause</button>
+      <button type="button" data-command="resume" class="secondary">Resume</button>
+      <button type="button" data-command="return_home" class="danger">Return home</button>
+      <button type="button" data-command="goto" class="secondary">Go to (click the map)</button>
+    </div>
+    <p class="ack" data-field="ack" role="status" aria-live="polite"></p>
+    <table aria-label="energy per task of ${vehicle}">
+      <thead><tr><th scope="col">task</th><th scope="col">planned kJ (p05–p95)</th><th scope="col">used kJ</th><th scope="col">state</th></tr></thead>
+      <tbody></tbody>
+    </table>
+    <div class="plots"></div>
+    <h3>Supervisor events</h3>
+    <ol class="timeline" aria-label="supervisor events of ${vehicle}"></ol>`;
+  $("vehicle-list").append(panel);
+  const tbody = panel.querySelector("tbody");
+  const tasks = new Map();
+  plan.legs.forEach((leg, i) => {
+    const tr = document.createElement("tr");
+    const name = leg.to === "home" ? "home (route)" : leg.to;
+    tr.innerHTML = `<td>${name}</td><td>${(leg.mean_j / 1000).toFixed(1)} (${(leg.p05_j / 1000).toFixed(1)}–${(leg.p95_j / 1000).toFixed(1)})</td><td data-used></td><td data-state>${leg.to === "home" ? "" : "planned"}</td>`;
+    tbody.append(tr);
+    tasks.set(leg.to, tr);
+    if (i === plan.legs.length - 1) {
+      const total = document.createElement("tr");
+      total.innerHTML = `<th scope="row">route</th><td>${(plan.energy_mean_j / 1000).toFixed(1)} (p95 ${((plan.energy?.p95_j ?? NaN) / 1000).toFixed(1)})</td><td data-used-route></td><td>budget ${(plan.budget_j / 1000).toFixed(1)}</td>`;
+      tbody.append(total);
+    }
+  });
+  for (const button of panel.querySelectorAll("[data-command]")) {
+    button.disabled = !canCommand();
+    button.addEventListener("click", () => askCommand(vehicle, button.dataset.command));
+  }
+  const plots = new VehiclePlots(panel.querySelector(".plots"), {
+    thresholds: plan.thresholds ?? {},
+    planned: { mean_j: plan.energy_mean_j, p95_j: plan.energy?.p95_j, budget_j: plan.budget_j },
+    limitVoltage: plan.battery?.limit_voltage_v ?? null,
+  });
+  const v = { panel, plots, plan, tasks, acks: new Map(), answered: new Set() };
+  state.vehicles.set(vehicle, v);
+  // What the vehicle reported before the page opened: its track and plots.
+  try {
+    const { samples } = await api.telemetry(id, vehicle);
+    for (const s of samples) onTelemetry(vehicle, s);
+  } catch (e) {
+    if (!(e instanceof ApiError)) throw e;
+  }
+}
+
+// --- live updates --------------------------------------------------------------------------
+
+function onEvent(id, type, data) {
+  if (state.mission !== id) return;
+  if (type === "status") {
+    showStatus(data.status, data.status === "ready" ? 1 : undefined);
+    refreshMissions().catch(() => {});
+    if (data.status === "ready") loadPlan(id);
+  } else if (type === "plan") {
+    $("mission-status").textContent = `plan v${data.plan_version}`;
+    loadPlan(id);
+  } else if (type === "telemetry") {
+    onTelemetry(data.vehicle, data);
+  } else if (type === "vehicle_event") {
+    onVehicleEvent(data.vehicle, data);
+  } else if (type === "command") {
+    const v = state.vehicles.get(data.vehicle);
+    // A command the vehicle has already answered (the stream replays its history) stays answered.
+    if (v && !v.answered.has(data.seq)) {
+      v.panel.querySelector('[data-field="ack"]').textContent = `${data.command} #${data.seq} sent; waiting for the vehicle`;
+    }
+  } else if (type === "replan") {
+    const v = state.vehicles.get(data.vehicle);
+    if (v) addTimeline(v, { kind: "replan", t: data.t, reason: data.status ?? "" });
+  }
+}
+
+function onTelemetry(vehicle, s) {
+  if (typeof s.lat === "number") map.moveVehicle(vehicle, s.lat, s.lon, s.heading_deg);
+  const v = state.vehicles.get(vehicle);
+  if (!v) return;
+  const set = (field, text) => (v.panel.querySelector(`[data-field="${field}"]`).textContent = text);
+  set("mode", s.mode ?? "");
+  set("energy", `${((s.energy_j ?? 0) / 1000).toFixed(2)} kJ of ${(v.plan.energy_mean_j / 1000).toFixed(1)} planned`);
+  set("power", `${(s.power_w ?? 0).toFixed(0)} W`);
+  set("voltage", typeof s.voltage_v === "number" ? `${s.voltage_v.toFixed(2)} V` : "");
+  set("task", s.task ?? "none");
+  const f = s.forecast;
+  set("forecast", f ? `${(f.energy_j / 1000).toFixed(2)} kJ in ${f.horizon_s.toFixed(0)} s` +
+    (typeof f.low_j === "number" ? ` (${(f.low_j / 1000).toFixed(2)}–${(f.high_j / 1000).toFixed(2)})` : "") : "");
+  const route = v.panel.querySelector("[data-used-route]");
+  if (route) route.textContent = ((s.energy_j ?? 0) / 1000).toFixed(1);
+  v.plots.add(s);
+  for (const e of s.events ?? []) onVehicleEvent(vehicle, { ...e, t: s.t });
+}
+
+// Why the supervisor acted, in words.
+function reason(e) {
+  const pct = (x) => (typeof x === "number" ? `${(100 * x).toFixed(0)} %` : "");
+  switch (e.kind) {
+    case "task_done": return `${e.task}: ${(e.energy_j / 1000).toFixed(2)} kJ against ${(e.predicted_j / 1000).toFixed(2)} planned`;
+    case "task_skipped": return `${e.task}: S_t ${pct(e.s_t ?? e.s_t_forecast)} below δ_t` + (e.forecast ? " (on the forecast)" : "");
+    case "replan_requested": return `S_p ${pct(e.s_p ?? e.s_p_forecast)} below δ_p` + (e.forecast ? " (on the forecast)" : "");
+    case "replan_received": return `plan v${e.plan_version} after ${e.held_s?.toFixed?.(1) ?? "?"} s holding`;
+    case "replan_failed": return e.reason ?? "";
+    case "return_home": return (e.reason ?? "") + (e.s_b !== undefined ? ` S_b ${pct(e.s_b)}` : "") + (e.forecast ? " (on the forecast)" : "");
+    case "emergency": return e.reason ?? "power save";
+    case "command": return `${e.command} #${e.seq}` + (e.ignored ? ` ignored: ${e.ignored}` : " applied");
+    default: return e.reason ?? "";
+  }
+}
+
+function addTimeline(v, e) {
+  const li = document.createElement("li");
+  li.dataset.kind = e.kind;
+  const kind = document.createElement("span");
+  kind.className = "kind";
+  kind.textContent = e.kind.replaceAll("_", " ");
+  li.append(kind, ` ${reason(e)}`);
+  const list = v.panel.querySelector(".timeline");
+  list.prepend(li);
+  while (list.children.length > 200) list.lastChild.remove();
+}
+
+function onVehicleEvent(vehicle, e) {
+  const v = state.vehicles.get(vehicle);
+  if (!v) return;
+  const key = `${e.kind}@${e.t}@${e.task ?? e.seq ?? ""}`;
+  if (v.acks.has(key)) return;  // the same event from history and from the stream
+  v.acks.set(key, true);
+  addTimeline(v, e);
+  if (e.kind === "task_done" || e.kind === "task_skipped") {
+    const done = e.kind === "task_done";
+    state.taskStates.set(e.task, done ? "completed" : "skipped");
+    map.setTaskState(e.task, done ? "completed" : "skipped");
+    const row = v.tasks.get(e.task);
+    if (row) {
+      row.querySelector("[data-state]").textContent = done ? "done" : "skipped";
+      if (done) row.querySelector("[data-used]").textContent = (e.energy_j / 1000).toFixed(1);
+    }
+  }
+  if (e.kind === "command") {
+    v.answered.add(e.seq);
+    v.panel.querySelector('[data-field="ack"]').textContent =
+      `vehicle: ${e.command} #${e.seq} ${e.ignored ? "ignored (" + e.ignored + ")" : "applied"}`;
+  }
+}
+
+// --- commands ------------------------------------------------------------------------------
+
+function confirmDialog(text, extra) {
+  const dialog = $("confirm");
+  $("confirm-text").textContent = text;
+  $("confirm-extra").replaceChildren(...(extra ? [extra] : []));
+  dialog.returnValue = "";
+  dialog.showModal();
+  return new Promise((resolve) => dialog.addEventListener("close", () => resolve(dialog.returnValue === "ok"), { once: true }));
+}
+
+async function send(vehicle, command) {
+  const v = state.vehicles.get(vehicle);
+  try {
+    const stored = await api.command(state.mission, vehicle, command);
+    v.panel.querySelector('[data-field="ack"]').textContent = `${command.command} #${stored.seq ?? "?"} sent; waiting for the vehicle`;
+  } catch (e) {
+    v.panel.querySelector('[data-field="ack"]').textContent = `refused: ${e.message}`;
+  }
+}
+
+async function askCommand(vehicle, kind) {
+  if (kind === "goto") {
+    state.pendingGoto = vehicle;
+    state.vehicles.get(vehicle).panel.querySelector('[data-field="ack"]').textContent = "click the map where it should go";
+    return;
+  }
+  const words = { pause: "Pause (hold position)", resume: "Resume the plan", return_home: "Return home now" };
+  if (await confirmDialog(`${words[kind]}: ${vehicle}?`)) await send(vehicle, { command: kind });
+}
+
+async function mapClicked(latlng) {
+  const vehicle = state.pendingGoto;
+  if (!vehicle) return;
+  state.pendingGoto = null;
+  const label = document.createElement("label");
+  label.textContent = "hold there for (s, optional) ";
+  const hold = document.createElement("input");
+  hold.type = "number";
+  hold.min = "0";
+  hold.id = "goto-hold";
+  label.append(hold);
+  const text = `Go to ${latlng.lat.toFixed(6)}, ${latlng.lng.toFixed(6)}: ${vehicle}?`;
+  if (!(await confirmDialog(text, label))) return;
+  const command = { command: "goto", lat: latlng.lat, lon: latlng.lng };
+  if (hold.value !== "" && Number(hold.value) > 0) command.hold_s = Number(hold.value);
+  await send(vehicle, command);
+}
+
+// --- exports -------------------------------------------------------------------------------
+
+async function download(path, filename) {
+  const response = await api.download(path);
+  const url = URL.createObjectURL(await response.blob());
+  const a = document.createElement("a");
+  a.href = url;
+  a.download = filename;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+$("export-geojson").addEventListener("click", () => download(`/v1/missions/${state.mission}/plan.geojson`, `${state.mission}-plan.geojson`));
+$("export-qgc").addEventListener("click", () => {
+  for (const vehicle of state.vehicles.keys()) {
+    download(`/v1/missions/${state.mission}/vehicles/${vehicle}/mission.plan`, `${state.mission}-${vehicle}.plan`);
+  }
+});
+
+// --- start ---------------------------------------------------------------------------------
+
+// The mission list follows new missions from other operators, at a gentle pace.
+setInterval(() => state.session && refreshMissions().catch(() => {}), 10000);
+
+if (savedToken()) {
+  signIn(savedToken()).catch(() => {
+    $("sign-in").hidden = false;
+  });
+}
