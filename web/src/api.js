@@ -50,6 +50,7 @@ export const api = {
   missions: () => request("GET", "/v1/missions"),
   mission: (id) => request("GET", `/v1/missions/${id}`),
   createMission: (text) => request("POST", "/v1/missions", { body: text }),
+  plan: (id) => request("GET", `/v1/missions/${id}/plan`),
   planGeojson: (id) => request("GET", `/v1/missions/${id}/plan.geojson`),
   vehiclePlan: (id, vehicle) => request("GET", `/v1/missions/${id}/vehicles/${vehicle}/plan`),
   telemetry: (id, vehicle) =>
@@ -62,7 +63,8 @@ export const api = {
 // Reads the mission's event stream, calling onEvent(type, data, id) per event, and reconnects
 // (after `retryMs`, or the server's `retry:`) with Last-Event-ID set to the last id seen, so
 // that nothing is missed or repeated. onState("open" | "reconnecting" | "closed") reports the
-// link. Returns a function that closes the stream.
+// link. Returns {close(), drop()}: drop() cuts the connection as a Wi-Fi dropout would, and the
+// stream reconnects as after any drop.
 export function openEventStream(path, onEvent, onState = () => {}, retryMs = 3000) {
   let lastId = null;
   let stopped = false;
@@ -132,8 +134,13 @@ export function openEventStream(path, onEvent, onState = () => {}, retryMs = 300
     onState("closed");
   })();
 
-  return () => {
-    stopped = true;
-    controller?.abort();
+  return {
+    close() {
+      stopped = true;
+      controller?.abort();
+    },
+    drop() {
+      controller?.abort();
+    },
   };
 }

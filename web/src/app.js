@@ -4,6 +4,7 @@
 import { api, ApiError, forgetToken, openEventStream, savedToken, saveToken } from "./api.js";
 import { MissionMap } from "./map.js";
 import { VehiclePlots } from "./plots.js";
+import { escapeHtml } from "./text.js";
 
 const SHORE_RANGE_M = 55;  // the agent's default Wi-Fi range (waverley-agent --shore-range)
 const TILE_KEY = "waverley.tiles";
@@ -12,7 +13,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   session: null,        // {role, vehicle?}
   mission: null,        // the selected mission's id
-  closeStream: null,
+  stream: null,          // the mission's event stream ({close, drop})
   vehicles: new Map(),  // id -> {plots, panel, plan, tasks: Map(task -> row)}
   taskStates: new Map(),  // task -> "completed" | "skipped", as the vehicles reported
   planVersion: null,      // of the plan drawn
@@ -127,7 +128,7 @@ async function upload(file) {
     const value = atPointer(doc, e.field);
     if (value !== undefined) {
       const pre = document.createElement("pre");
-      pre.textContent = `${e.field} = ${JSON.stringify(value, null, 1)}`;
+      pre.textContent = `the file has there: ${JSON.stringify(value, null, 1)}`;
       out.append(pre);
     }
   }
@@ -177,7 +178,7 @@ function showStatus(status, progress) {
 }
 
 async function selectMission(id) {
-  state.closeStream?.();
+  state.stream?.close();
   clearInterval(state.progressTimer);
   for (const v of state.vehicles.values()) v.plots.destroy();
   state.vehicles.clear();
@@ -206,7 +207,7 @@ async function selectMission(id) {
   } else if (status.error) {
     $("mission-status").textContent = `${status.status}: ${status.error.message}`;
   }
-  state.closeStream = openEventStream(`/v1/missions/${id}/events`, (type, data) => onEvent(id, type, data),
+  state.stream = openEventStream(`/v1/missions/${id}/events`, (type, data) => onEvent(id, type, data),
     (s) => ($("link-state").textContent = s === "open" ? "live" : s));
 }
 
@@ -227,9 +228,9 @@ async function loadPlanNow(id) {
   // What the vehicles reported stands, whatever the plan's own record says.
   for (const [task, taskState] of state.taskStates) map.setTaskState(task, taskState);
   $("export-geojson").disabled = false;
-  const routes = geojson.features.filter((f) => f.geometry.type === "LineString");
-  for (const route of routes) {
-    const vehicle = route.properties.vehicle;
+  // Every vehicle of the plan, those without a route too (they wait at home).
+  const { vehicles } = await api.plan(id);
+  for (const { id: vehicle } of vehicles) {
     const known = state.vehicles.get(vehicle);
     if (!known) {
       await addVehicle(id, vehicle);
@@ -245,12 +246,13 @@ async function loadPlanNow(id) {
 
 async function addVehicle(id, vehicle) {
   const { vehicle: plan, plan_version } = await api.vehiclePlan(id, vehicle);
+  const html = escapeHtml;
   const panel = document.createElement("section");
   panel.className = "vehicle";
   panel.dataset.vehicle = vehicle;
   panel.setAttribute("aria-label", `vehicle ${vehicle}`);
   panel.innerHTML = `
-    <h3>${vehicle} <span class="status" data-field="mode"></span></h3>
+    <h3>${html(vehicle)} <span class="status" data-field="mode"></span></h3>
     <dl class="facts">
       <dt>plan</dt><dd data-field="plan">v${plan_version}: ${plan.tasks.length} tasks, reward ${plan.reward}</dd>
       <dt>energy</dt><dd data-field="energy"></dd>
@@ -259,27 +261,27 @@ async function addVehicle(id, vehicle) {
       <dt>task</dt><dd data-field="task"></dd>
       <dt>forecast</dt><dd data-field="forecast"></dd>
     </dl>
-    <div class="commands" role="group" aria-label="commands for ${vehicle}">
+    <div class="commands" role="group" aria-label="commands for ${html(vehicle)}">
       <button type="button" data-command="pause">Pause</button>
       <button type="button" data-command="resume" class="secondary">Resume</button>
       <button type="button" data-command="return_home" class="danger">Return home</button>
-      <button type="button" data-command="goto" class="secondary">Go to (click the map)</button>
+      <button type="button" data-command="goto" class="secondary">Go to…</button>
     </div>
     <p class="ack" data-field="ack" role="status" aria-live="polite"></p>
-    <table aria-label="energy per task of ${vehicle}">
+    <table aria-label="energy per task of ${html(vehicle)}">
       <thead><tr><th scope="col">task</th><th scope="col">planned kJ (p05–p95)</th><th scope="col">used kJ</th><th scope="col">state</th></tr></thead>
       <tbody></tbody>
     </table>
     <div class="plots"></div>
     <h3>Supervisor events</h3>
-    <ol class="timeline" aria-label="supervisor events of ${vehicle}"></ol>`;
+    <ol class="timeline" aria-label="supervisor events of ${html(vehicle)}"></ol>`;
   $("vehicle-list").append(panel);
   const tbody = panel.querySelector("tbody");
   const tasks = new Map();
   plan.legs.forEach((leg, i) => {
     const tr = document.createElement("tr");
     const name = leg.to === "home" ? "home (route)" : leg.to;
-    tr.innerHTML = `<td>${name}</td><td>${(leg.mean_j / 1000).toFixed(1)} (${(leg.p05_j / 1000).toFixed(1)}–${(leg.p95_j / 1000).toFixed(1)})</td><td data-used></td><td data-state>${leg.to === "home" ? "" : "planned"}</td>`;
+    tr.innerHTML = `<td>${escapeHtml(name)}</td><td>${(leg.mean_j / 1000).toFixed(1)} (${(leg.p05_j / 1000).toFixed(1)}–${(leg.p95_j / 1000).toFixed(1)})</td><td data-used></td><td data-state>${leg.to === "home" ? "" : "planned"}</td>`;
     tbody.append(tr);
     tasks.set(leg.to, tr);
     if (i === plan.legs.length - 1) {
@@ -428,31 +430,43 @@ async function send(vehicle, command) {
 }
 
 async function askCommand(vehicle, kind) {
-  if (kind === "goto") {
-    state.pendingGoto = vehicle;
-    state.vehicles.get(vehicle).panel.querySelector('[data-field="ack"]').textContent = "click the map where it should go";
-    return;
-  }
+  if (kind === "goto") return askGoto(vehicle);
   const words = { pause: "Pause (hold position)", resume: "Resume the plan", return_home: "Return home now" };
   if (await confirmDialog(`${words[kind]}: ${vehicle}?`)) await send(vehicle, { command: kind });
 }
 
-async function mapClicked(latlng) {
+// Go to a point: typed as metres east and north of home (keyboard), or picked on the map.
+async function askGoto(vehicle, picked = null) {
+  const fields = document.createElement("div");
+  fields.className = "goto-fields";
+  fields.innerHTML = `
+    <label for="goto-x">east of home (m)</label><input id="goto-x" type="number" step="0.1" required>
+    <label for="goto-y">north of home (m)</label><input id="goto-y" type="number" step="0.1" required>
+    <label for="goto-hold">hold there (s, optional)</label><input id="goto-hold" type="number" min="0" step="1">
+    <button type="button" id="goto-pick" class="secondary">Pick on the map</button>`;
+  const x = fields.querySelector("#goto-x"), y = fields.querySelector("#goto-y");
+  if (picked) {
+    x.value = picked.x.toFixed(1);
+    y.value = picked.y.toFixed(1);
+  }
+  fields.querySelector("#goto-pick").addEventListener("click", () => {
+    state.pendingGoto = vehicle;
+    state.vehicles.get(vehicle).panel.querySelector('[data-field="ack"]').textContent = "click the map where it should go";
+    $("confirm").close("pick");
+  });
+  if (!(await confirmDialog(`Go to: ${vehicle}`, fields))) return;
+  if (x.value === "" || y.value === "") return;
+  const hold = fields.querySelector("#goto-hold").value;
+  const command = { command: "goto", x: Number(x.value), y: Number(y.value) };
+  if (hold !== "" && Number(hold) > 0) command.hold_s = Number(hold);
+  await send(vehicle, command);
+}
+
+function mapClicked(latlng) {
   const vehicle = state.pendingGoto;
   if (!vehicle) return;
   state.pendingGoto = null;
-  const label = document.createElement("label");
-  label.textContent = "hold there for (s, optional) ";
-  const hold = document.createElement("input");
-  hold.type = "number";
-  hold.min = "0";
-  hold.id = "goto-hold";
-  label.append(hold);
-  const text = `Go to ${latlng.lat.toFixed(6)}, ${latlng.lng.toFixed(6)}: ${vehicle}?`;
-  if (!(await confirmDialog(text, label))) return;
-  const command = { command: "goto", lat: latlng.lat, lon: latlng.lng };
-  if (hold.value !== "" && Number(hold.value) > 0) command.hold_s = Number(hold.value);
-  await send(vehicle, command);
+  askGoto(vehicle, map.toLocal(latlng));
 }
 
 // --- exports -------------------------------------------------------------------------------

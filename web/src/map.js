@@ -1,6 +1,7 @@
 // The mission map (Leaflet, from npm): home, the tasks coloured by state, each vehicle's planned
 // route, the live tracks with heading, and the shore Wi-Fi range. Tiles are optional: with no
 // tile URL the map draws a metric grid around home, so that it works with no internet.
+import { escapeHtml } from "./text.js";
 
 const STATE_COLOURS = {
   planned: "#0b5cad",
@@ -49,7 +50,7 @@ export class MissionMap {
       if (f.geometry.type === "LineString") {
         const line = f.geometry.coordinates.map(([lon, lat]) => [lat, lon]);
         L.polyline(line, { color: ROUTE_COLOURS[colour++ % ROUTE_COLOURS.length], weight: 3, dashArray: "6 4" })
-          .bindTooltip(`route of ${p.vehicle}: reward ${p.reward}, planned ${(p.energy_mean_j / 1000).toFixed(1)} kJ`)
+          .bindTooltip(`route of ${escapeHtml(p.vehicle)}: reward ${p.reward}, planned ${(p.energy_mean_j / 1000).toFixed(1)} kJ`)
           .addTo(this.layers.plan);
         bounds.push(...line);
       } else if (f.geometry.type === "Point") {
@@ -84,9 +85,9 @@ export class MissionMap {
     const colour = STATE_COLOURS[state] ?? STATE_COLOURS.planned;
     marker.setStyle({ color: colour, fillColor: colour, fillOpacity: state === "completed" ? 0.8 : 0.35 });
     const t = marker.task;
-    marker.bindTooltip(
+    marker.bindTooltip(escapeHtml(
       `${t.id}: ${state}; reward ${t.reward}, ${t.kind ?? "waypoint"}` +
-        (t.hold_s > 0 ? `, hold ${t.hold_s} s` : "") + (t.vehicle ? `; ${t.vehicle}` : ""));
+        (t.hold_s > 0 ? `, hold ${t.hold_s} s` : "") + (t.vehicle ? `; ${t.vehicle}` : "")));
     marker.getElement?.()?.setAttribute("data-task", id);
     marker.getElement?.()?.setAttribute("data-state", state);
   }
@@ -99,13 +100,13 @@ export class MissionMap {
   moveVehicle(vehicle, lat, lon, headingDeg) {
     let v = this.vehicles.get(vehicle);
     if (!v) {
-      const icon = L.divIcon({ className: "", html: `<div class="vehicle-icon" data-vehicle="${vehicle}">&#x27A4;</div>`, iconSize: [24, 24], iconAnchor: [12, 12] });
+      const icon = L.divIcon({ className: "", html: `<div class="vehicle-icon" data-vehicle="${escapeHtml(vehicle)}">&#x27A4;</div>`, iconSize: [24, 24], iconAnchor: [12, 12] });
       v = {
         marker: L.marker([lat, lon], { icon, title: vehicle, alt: vehicle, keyboard: false }).addTo(this.layers.tracks),
         track: L.polyline([], { color: "#b91c1c", weight: 2 }).addTo(this.layers.tracks),
         points: 0,
       };
-      v.marker.bindTooltip(vehicle);
+      v.marker.bindTooltip(escapeHtml(vehicle));
       this.vehicles.set(vehicle, v);
     }
     v.marker.setLatLng([lat, lon]);
@@ -120,6 +121,12 @@ export class MissionMap {
     }
     v.track.addLatLng([lat, lon]);
     v.points += 1;
+  }
+
+  // Metres east (x) and north (y) of home.
+  toLocal(latlng) {
+    const perLon = METRES_PER_DEG_LAT * Math.cos((this.home.lat * Math.PI) / 180);
+    return { x: (latlng.lng - this.home.lon) * perLon, y: (latlng.lat - this.home.lat) * METRES_PER_DEG_LAT };
   }
 
   vehiclePosition(vehicle) {

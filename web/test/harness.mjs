@@ -29,7 +29,10 @@ export async function launchBrowser() {
   return chromium.launch({
     executablePath: chromiumPath(),
     headless: true,
-    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+    // No sandbox (CI runs as root); nothing that reaches out to the internet, which this machine
+    // closes (background networking, updates, sync, QUIC).
+    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-quic", "--no-first-run",
+      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
   });
 }
 

@@ -117,6 +117,55 @@ test("a pause command reaches the vehicle and its acknowledgement is shown", asy
     "the agent's resume", 30000);
 });
 
+test("go to a typed point with a hold: the vehicle applies it", async () => {
+  await page.click(".vehicle[data-vehicle='asv-1'] button[data-command='goto']");
+  await page.waitForSelector("#confirm[open] #goto-x");
+  await page.fill("#goto-x", "10");
+  await page.fill("#goto-y", "-5");
+  await page.fill("#goto-hold", "3");
+  await page.screenshot({ path: screenshotPath("08-goto") });
+  await page.click("#confirm-ok");
+  const goto = await until(() => agent.events.find((e) => e.kind === "command" && e.command === "goto"),
+    "the agent's goto event", 30000);
+  assert.equal(goto.ignored, undefined, JSON.stringify(goto));
+  assert.ok(Math.abs(goto.x - 10) < 1e-6 && Math.abs(goto.y + 5) < 1e-6, JSON.stringify(goto));
+  await page.click(".vehicle[data-vehicle='asv-1'] button[data-command='resume']");
+  await page.click("#confirm-ok");
+});
+
+test("a dropped event stream resumes after the last event seen, nothing twice", async () => {
+  const streams = [];
+  page.on("request", (r) => {
+    if (r.url().endsWith(`/v1/missions/${missionId}/events`)) streams.push(r.headers()["last-event-id"] ?? null);
+  });
+  const timeline = () => page.$$eval(".vehicle[data-vehicle='asv-1'] .timeline li", (items) => items.map((li) => li.textContent));
+  await page.evaluate(() => window.waverley.stream.drop());
+  await until(() => streams.length >= 1, "the stream reopened", 15000);
+  assert.ok(streams[0] !== null && Number(streams[0]) > 0, `Last-Event-ID ${streams[0]}`);
+  await page.waitForSelector("#link-state:has-text('live')");
+  // Telemetry flows again, and no event is shown twice.
+  const count = () => page.evaluate(() => window.waverley.vehicles.get("asv-1").plots.counts().survival);
+  const before = await count();
+  await until(async () => (await count()) > before, "telemetry after the reconnection", 20000);
+  const items = await timeline();
+  assert.equal(new Set(items).size, items.length, items.join("\n"));
+});
+
+test("the page polls nothing faster than once a second", async () => {
+  const seen = new Map();  // path -> request times
+  const listener = (r) => {
+    const path = new URL(r.url()).pathname;
+    if (path.endsWith("/events")) return;  // the stream
+    seen.set(path, [...(seen.get(path) ?? []), Date.now()]);
+  };
+  page.on("request", listener);
+  await new Promise((r) => setTimeout(r, 5000));
+  page.off("request", listener);
+  for (const [path, times] of seen) {
+    assert.ok(times.length <= 6, `${path} asked ${times.length} times in 5 s`);
+  }
+});
+
 test("the plan downloads as GeoJSON and as a QGroundControl plan", async () => {
   const [geojson] = await Promise.all([page.waitForEvent("download"), page.click("#export-geojson")]);
   const doc = JSON.parse(readFileSync(await geojson.path(), "utf8"));
