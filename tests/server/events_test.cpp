@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <sstream>
+#include <thread>
 
 namespace waverley::server::testing {
 namespace {
@@ -198,7 +200,13 @@ TEST(ServerEvents, ResumeFromLastEventIdOrSince) {
   TestServer server(db.path());
   const std::string id = create_mission(server);
   wait_ready(server, id);
-  const auto all = once(server, id);
+  // The store says ready a moment before the bus announces it (under the sanitizers that moment
+  // can be seen): asked again until the announcement is there.
+  auto all = once(server, id);
+  for (int i = 0; i < 100 && all.size() < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    all = once(server, id);
+  }
   ASSERT_GE(all.size(), 3u);  // planning, plan, ready at least
   const std::uint64_t first = all.front().id;
 
