@@ -10,6 +10,8 @@ packages=(
   libopenmpi-dev openmpi-bin  # campaigns split over MPI ranks (mpirun -np N waverley campaign)
   openssl  # the TLS test makes a self-signed certificate
   curl jq  # the demo talks to the server
+  postgresql libpq-dev  # the PostgreSQL store and its tests (scripts/pg-cluster.sh)
+  nginx  # scripts/cluster.sh: server replicas behind it (Debian 12's nginx, core modules)
 )
 # The operator page (web/): Node and npm build it and run its tests, which drive Chromium. A
 # machine that already has node and npm from elsewhere (NodeSource) keeps them.

@@ -1,6 +1,8 @@
-# The shoreside planning server: HTTP/JSON (cpp-httplib), a bounded planning job pool and a
-# SQLite store. The library holds everything so that tests run the real server in-process.
+# The shoreside planning server: HTTP/JSON (cpp-httplib), planning job workers and a SQLite
+# store, or a PostgreSQL one (libpq) that replicas share. The library holds everything so that
+# tests run the real server in-process.
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)
 # Debian ships cpp-httplib as a compiled library with a pkg-config file but no CMake package.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -34,6 +36,7 @@ target_include_directories(waverley_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 # waverley_campaign: POST /v1/campaigns runs the CLI's outcome campaigns as jobs.
 target_link_libraries(waverley_server PUBLIC waverley_planner waverley_optimisation
                       waverley_campaign waverley_protocol waverley_http PkgConfig::HTTPLIB SQLite::SQLite3
+                      PostgreSQL::PostgreSQL
                       Threads::Threads
                       PRIVATE waverley_flags)
 

@@ -50,8 +50,16 @@ void add_listener_options(CLI::App& app, Options& o) {
   ServerConfig& c = o.config;
   app.add_option("--host", c.host, "Address to listen on")->capture_default_str();
   add_ranged(app, "--port", c.port, "TCP port (0: any free port)", 0, 65535);
-  app.add_option("--db", c.db, "SQLite database file (created on first start)")
+  app.add_option("--db", c.db,
+                 "SQLite database file (created on first start; sqlite:PATH too) or a "
+                 "PostgreSQL URI (postgresql://user@host:port/db) that replicas share")
       ->capture_default_str();
+  app.add_option("--replica-id", c.replica_id,
+                 "This replica's name among those sharing the database (default: random per "
+                 "process); restarted under the same name it takes its abandoned jobs back at "
+                 "once");
+  add_ranged(app, "--job-lease", c.job_lease_s,
+             "Seconds before a dead replica's claimed jobs are taken over by another", 3, 3600);
   add_ranged(app, "--threads", c.http_threads, "HTTP worker threads", 1, 256);
   add_ranged(app, "--replan-threads", c.replan_threads,
              "HTTP worker threads of replans alone (they queue on their mission's lock)", 1, 256);
@@ -261,7 +269,10 @@ int main(int argc, char** argv) {
     serve_until_signal(std::move(options), block_stop_signals());
   } catch (const waverley::Error& e) {
     std::cerr << "waverley-server: " << e.what() << '\n';
-    return e.code() == waverley::ErrorCode::kInternal ? 1 : waverley::kUsageExitCode;
+    // The database unreachable is the machine's state, not a usage error.
+    const bool environment =
+        e.code() == waverley::ErrorCode::kInternal || e.code() == waverley::ErrorCode::kUnavailable;
+    return environment ? 1 : waverley::kUsageExitCode;
   } catch (const std::exception& e) {
     std::cerr << "waverley-server: " << e.what() << '\n';
     return 1;

@@ -72,6 +72,10 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_regex_sanitizer_workaround(waverley_openapi_validator)
   waverley_test_suite(server_tests server waverley_server waverley_openapi_validator
                       ONE_PROCESS ServerReplan Commands Telemetry)
+  # Replicas on PostgreSQL and the store's contract on both databases: each suite one process,
+  # so one throwaway cluster (tests/support/postgres_cluster.hpp) serves all its tests.
+  waverley_test_suite(replica_tests replicas waverley_server waverley_openapi_validator
+                      ONE_PROCESS Backends/StoreContract Replicas ReplicaKill)
   # A fault-injecting TCP proxy (latency, loss, blackouts) for the link tests: this machine's
   # kernel has no netem (issue 11).
   add_library(waverley_fault_proxy STATIC support/fault_proxy.cpp)
@@ -97,6 +101,10 @@ endif()
 if(TARGET server_tests)
   add_dependencies(server_tests waverley-server)
   waverley_regex_sanitizer_workaround(server_tests)
+endif()
+if(TARGET replica_tests)
+  add_dependencies(replica_tests waverley-server waverley-loadtest)
+  waverley_regex_sanitizer_workaround(replica_tests)
 endif()
 if(TARGET agent_link_tests)
   waverley_regex_sanitizer_workaround(agent_link_tests)

@@ -34,6 +34,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -65,6 +66,7 @@ struct Options {
   double sse_timeout_s = 5.0;
   double healthz_interval_s = 0.5;  // 0: no probes
   double healthz_timeout_s = 5.0;
+  std::string acks;  // file of the acknowledged writes (--acks); empty: none
 };
 
 // host and port of an http:// or https:// URL ("http://h" is port 80); nullopt if not one.
@@ -238,11 +240,36 @@ void take_plan(VehicleState& v, const json& vehicle_plan) {
   });
 }
 
+// --acks: one JSON line per write the server acknowledged (a 2xx), for a test or an operator to
+// check afterwards that none was lost: {"kind": "telemetry", "vehicle", "t", "at", "ms"} and
+// {"kind": "replan", "vehicle", "request", "plan_version", "at", "ms"} (the request body as sent,
+// so that it can be replayed), after a first line {"kind": "mission", "id"}. `at`: unix seconds
+// of the answer; `ms`: its latency (for figures by phase, e.g. while a replica is down).
+class AckLog {
+ public:
+  AckLog(const std::string& path, const std::string& mission_id) {
+    if (path.empty()) return;
+    out_.open(path);
+    if (!out_) throw std::runtime_error("--acks " + path + ": cannot write");
+    write({{"kind", "mission"}, {"id", mission_id}});
+  }
+  void write(json line) {
+    if (!out_.is_open()) return;
+    line["at"] = unix_now();
+    std::lock_guard lock(mutex_);
+    out_ << line.dump() << '\n' << std::flush;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::ofstream out_;
+};
+
 class Simulation {
  public:
   Simulation(const Options& o, std::string mission_id, const waverley::protocol::Mission& m,
              Recorder& rec)
-      : o_(o), mission_id_(std::move(mission_id)), rec_(rec) {
+      : o_(o), mission_id_(std::move(mission_id)), rec_(rec), acks_(o.acks, mission_id_) {
     home_ = {m.home_geo, {0.0, 0.0}};
     for (const auto& t : m.tasks) places_[t.id] = {t.position.geo, t.position.local};
     for (const auto& v : m.vehicles) budgets_[v.id] = v.budget_j;
@@ -332,7 +359,14 @@ class Simulation {
       }
       const auto t0 = Clock::now();
       auto r = cli.Post(p, body.dump(), "application/json");
-      rec_.record(kTelemetry, r, seconds_since(t0) * 1000.0);
+      const double ms = seconds_since(t0) * 1000.0;
+      rec_.record(kTelemetry, r, ms);
+      if (r && r->status >= 200 && r->status < 300) {
+        acks_.write({{"kind", "telemetry"},
+                     {"vehicle", v.state.id},
+                     {"t", body["samples"][0]["t"]},
+                     {"ms", ms}});
+      }
       next += std::chrono::seconds(1);
       std::this_thread::sleep_until(next);
     }
@@ -370,10 +404,16 @@ class Simulation {
       }
       const auto t0 = Clock::now();
       auto r = cli.Post(p, body.dump(), "application/json");
-      rec_.record(kReplan, r, seconds_since(t0) * 1000.0);
+      const double ms = seconds_since(t0) * 1000.0;
+      rec_.record(kReplan, r, ms);
       if (r && r->status >= 200 && r->status < 300) {
         try {
           const json answer = json::parse(r->body);
+          acks_.write({{"kind", "replan"},
+                       {"vehicle", v.state.id},
+                       {"request", body},
+                       {"plan_version", answer.at("plan_version")},
+                       {"ms", ms}});
           std::lock_guard lock(v.mutex);
           v.state.plan_version = answer.at("plan_version").get<int>();
           take_plan(v.state, answer.at("vehicle"));
@@ -416,6 +456,7 @@ class Simulation {
   const Options& o_;
   std::string mission_id_;
   Recorder& rec_;
+  AckLog acks_;
   Place home_;
   std::map<std::string, Place> places_;
   std::map<std::string, double> budgets_;
@@ -786,6 +827,9 @@ int main(int argc, char** argv) {
                  "seconds a /healthz probe waits (connect, send, answer each)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--acks", o.acks,
+                 "write one JSON line per acknowledged telemetry sample and replan to this file "
+                 "(to check afterwards that none was lost)");
   app.add_flag("--json", o.json_out, "machine-readable summary on stdout");
   waverley::add_version_flag(app, "waverley-loadtest");
   if (const auto code = waverley::parse_command_line(app, argc, argv)) return *code;

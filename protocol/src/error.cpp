@@ -7,7 +7,7 @@
 namespace waverley {
 namespace {
 
-constexpr std::array<ErrorCodeInfo, 19> kTable = {{
+constexpr std::array<ErrorCodeInfo, 20> kTable = {{
     {ErrorCode::kInvalidField, "invalid_field", 400,
      "a value has the wrong type or is out of range"},
     {ErrorCode::kMissingField, "missing_field", 400, "a required field is absent"},
@@ -29,6 +29,8 @@ constexpr std::array<ErrorCodeInfo, 19> kTable = {{
     {ErrorCode::kHeadersTooLarge, "headers_too_large", 431, "the request head is too large"},
     {ErrorCode::kUnsupportedMediaType, "unsupported_media_type", 415,
      "the body's content type is not one the endpoint reads"},
+    {ErrorCode::kUnavailable, "unavailable", 503,
+     "a service the server depends on is unreachable; retry"},
     {ErrorCode::kInternal, "internal", 500, "internal error"},
 }};
 

@@ -1,6 +1,6 @@
 #include "campaign_store.hpp"
 
-#include "sqlite.hpp"
+#include "database.hpp"
 
 #include <mutex>
 
@@ -18,17 +18,7 @@ CampaignRecord read_record(const Statement& s) {
 
 }  // namespace
 
-CampaignStore::CampaignStore(Database& db) : db_(db) {
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS campaigns ("
-      " id TEXT PRIMARY KEY, request TEXT NOT NULL, info TEXT NOT NULL, status TEXT NOT NULL,"
-      " error TEXT NOT NULL DEFAULT '', runs_total INTEGER NOT NULL, created INTEGER NOT NULL,"
-      " finished INTEGER)");
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS campaign_outputs ("
-      " campaign_id TEXT NOT NULL REFERENCES campaigns(id), name TEXT NOT NULL,"
-      " body TEXT NOT NULL, PRIMARY KEY (campaign_id, name)) WITHOUT ROWID");
-}
+CampaignStore::CampaignStore(Database& db) : db_(db) {}
 
 void CampaignStore::insert(const CampaignRecord& r, const std::string& request) {
   std::lock_guard lock(db_.mutex());
@@ -50,28 +40,34 @@ void CampaignStore::set_status(const std::string& id, const std::string& status,
   s.step();
 }
 
-void CampaignStore::finish_done(const std::string& id,
+bool CampaignStore::finish_done(const std::string& id, const std::string& replica,
                                 const std::map<std::string, std::string>& outputs,
                                 std::int64_t finished) {
   std::lock_guard lock(db_.mutex());
   Transaction transaction(db_);
+  {
+    // Only while the replica still holds the campaign (a takeover flies it again anyway).
+    Statement s(db_,
+                "UPDATE campaigns SET status = 'done', error = '', finished = ? WHERE id = ?"
+                " AND claimed_by = ? AND status = 'running'");
+    s.bind(1, finished).bind(2, id).bind(3, replica);
+    s.step();
+    if (s.changes() != 1) return false;
+  }
   for (const auto& [name, body] : outputs) {
     Statement s(db_,
-                "INSERT OR REPLACE INTO campaign_outputs (campaign_id, name, body) VALUES (?,?,?)");
+                "INSERT INTO campaign_outputs (campaign_id, name, body) VALUES (?,?,?)"
+                " ON CONFLICT (campaign_id, name) DO UPDATE SET body = excluded.body");
     s.bind(1, id).bind(2, name).bind(3, body);
     s.step();
   }
-  {
-    Statement s(db_, "UPDATE campaigns SET status = 'done', error = '', finished = ? WHERE id = ?");
-    s.bind(1, finished).bind(2, id);
-    s.step();
-  }
   transaction.commit();
+  return true;
 }
 
 std::optional<CampaignRecord> CampaignStore::record(const std::string& id) {
   std::lock_guard lock(db_.mutex());
-  Statement s(db_, (std::string("SELECT ") + kRecordColumns + " WHERE id = ?").c_str());
+  Statement s(db_, std::string("SELECT ") + kRecordColumns + " WHERE id = ?");
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
   return read_record(s);
@@ -87,21 +83,10 @@ std::optional<std::string> CampaignStore::request(const std::string& id) {
 
 std::vector<CampaignRecord> CampaignStore::all() {
   std::lock_guard lock(db_.mutex());
-  Statement s(
-      db_,
-      (std::string("SELECT ") + kRecordColumns + " ORDER BY created DESC, rowid DESC").c_str());
+  Statement s(db_, std::string("SELECT ") + kRecordColumns + " ORDER BY created DESC, " +
+                       db_.insertion_order() + " DESC");
   std::vector<CampaignRecord> out;
   while (s.step()) out.push_back(read_record(s));
-  return out;
-}
-
-std::vector<std::string> CampaignStore::unfinished() {
-  std::lock_guard lock(db_.mutex());
-  Statement s(db_,
-              "SELECT id FROM campaigns WHERE status IN ('queued', 'running')"
-              " ORDER BY created, rowid");
-  std::vector<std::string> out;
-  while (s.step()) out.push_back(s.text(0));
   return out;
 }
 

@@ -1,8 +1,8 @@
-// Outcome campaigns (POST /v1/campaigns), durable in the server's SQLite file: table `campaigns`
+// Outcome campaigns (POST /v1/campaigns), durable in the server's database: table `campaigns`
 // (the validated request with every mission inlined, a small info document for status answers,
 // status, error, times) and `campaign_outputs` (campaign, name -> summary.json, runs.csv and
-// the SVG plots), both created on first use, so a database made by an older server simply
-// gains them. Outputs are written in the transaction that marks the campaign done. Private to
+// the SVG plots) (schema.cpp). Outputs are written in the transaction that marks the campaign
+// done. The campaign's job is claimed through the Store (JobKind::kCampaign). Private to
 // server/src.
 #pragma once
 
@@ -34,15 +34,14 @@ class CampaignStore {
   // Any status but done (which finish_done writes with its outputs); `finished` for failed.
   void set_status(const std::string& id, const std::string& status, const std::string& error,
                   std::optional<std::int64_t> finished);
-  // The outputs and status done, in one transaction.
-  void finish_done(const std::string& id, const std::map<std::string, std::string>& outputs,
-                   std::int64_t finished);
+  // The outputs and status done, in one transaction, if `replica` still holds the campaign's
+  // job; false (nothing written) when another replica took it over.
+  bool finish_done(const std::string& id, const std::string& replica,
+                   const std::map<std::string, std::string>& outputs, std::int64_t finished);
 
   std::optional<CampaignRecord> record(const std::string& id);
   std::optional<std::string> request(const std::string& id);
   std::vector<CampaignRecord> all();  // newest first
-  // Ids left queued or running by an earlier process, oldest first.
-  std::vector<std::string> unfinished();
 
   std::optional<std::string> output(const std::string& id, const std::string& name);
   std::vector<std::string> output_names(const std::string& id);

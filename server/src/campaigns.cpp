@@ -9,8 +9,8 @@
 #include "waverley/server/error_json.hpp"
 #include "waverley/server/json_text.hpp"
 
+#include "database.hpp"
 #include "random_id.hpp"
-#include "sqlite.hpp"
 
 #include <cctype>
 #include <iomanip>
@@ -106,7 +106,8 @@ CampaignService::CampaignService(Store& store, CampaignSettings settings, EventB
       settings_(settings),
       events_(events),
       stored_vessels_(std::move(stored_vessels)),
-      pool_(settings.workers, settings.queue) {}
+      jobs_(store, JobKind::kCampaign, settings.jobs,
+            [this](const std::string& id) { run_job(id); }) {}
 
 CampaignService::~CampaignService() { stop(); }
 
@@ -224,13 +225,12 @@ nlohmann::json CampaignService::create(const std::string& body) {
   record.status = "queued";
   record.runs_total = static_cast<std::int64_t>(count) * runs;
   record.created = unix_seconds_now();
-  store_.insert(record, json_text(request));
-  const std::string id = record.id;
-  if (!pool_.try_submit([this, id] { run_job(id); })) {
-    // Kept as failed rather than deleted, as missions are: the store stays auditable.
-    set_status(id, "failed", error_json(ErrorCode::kQueueFull, "campaign queue full").dump());
+  // Counted in the store (so across replicas) and before anything is stored, as missions are.
+  if (missions_.queued_jobs(JobKind::kCampaign) >= settings_.queue) {
     throw Error(ErrorCode::kQueueFull, "the campaign queue is full; retry later");
   }
+  store_.insert(record, json_text(request));
+  jobs_.wake();
   return status_document(record);
 }
 
@@ -239,11 +239,15 @@ void CampaignService::set_status(const std::string& id, const std::string& statu
   std::optional<std::int64_t> finished;
   if (status == "failed") finished = unix_seconds_now();
   store_.set_status(id, status, error, finished);
-  if (events_) {
-    json data = {{"id", id}, {"status", status}};
-    if (!error.empty()) data["error"] = json::parse(error)["error"];
-    events_->publish(id, "status", std::move(data));
-  }
+  announce(id, status, error);
+}
+
+void CampaignService::announce(const std::string& id, const std::string& status,
+                               const std::string& error) {
+  if (!events_) return;
+  json data = {{"id", id}, {"status", status}};
+  if (!error.empty()) data["error"] = json::parse(error)["error"];
+  events_->publish(id, "status", data);
 }
 
 json CampaignService::status_document(const CampaignRecord& record) {
@@ -316,15 +320,13 @@ std::string CampaignService::output(const std::string& id, const std::string& na
 }
 
 void CampaignService::run_job(const std::string& id) {
-  // Draining: a campaign not started yet stays "queued" in the store, for the next start.
-  if (cancel_) return;
   const auto request = store_.request(id);
   if (!request) return;
   {
     std::lock_guard lock(mutex_);
     runs_done_[id] = 0;
   }
-  set_status(id, "running");
+  announce(id, "running");
   changed_.notify_all();
   try {
     ParsedCampaign p = from_stored(json::parse(*request));
@@ -349,7 +351,8 @@ void CampaignService::run_job(const std::string& id) {
         campaign::run_campaign(p.missions, p.options, progress);
     if (result.empty()) {
       // Stopped at a run boundary by drain/stop: flown again from the start on the next start.
-      set_status(id, "queued");
+      missions_.requeue(JobKind::kCampaign, id, settings_.jobs.replica);
+      announce(id, "queued");
     } else {
       std::map<std::string, std::string> outputs;
       std::ostringstream csv;
@@ -360,8 +363,9 @@ void CampaignService::run_job(const std::string& id) {
         outputs[m.name + "-reward.svg"] = campaign::reward_distribution_svg(m);
         outputs[m.name + "-stranded.svg"] = campaign::stranded_vs_reward_svg(m);
       }
-      store_.finish_done(id, outputs, unix_seconds_now());
-      if (events_) events_->publish(id, "status", {{"id", id}, {"status", "done"}});
+      if (store_.finish_done(id, settings_.jobs.replica, outputs, unix_seconds_now())) {
+        announce(id, "done");
+      }
     }
   } catch (const Error& e) {
     set_status(id, "failed", error_json(e).dump());
@@ -378,20 +382,22 @@ void CampaignService::run_job(const std::string& id) {
 void CampaignService::resume_unfinished() {
   // As MissionService::resume_unfinished: every one goes back on the queue whatever its bound,
   // since a stored campaign may have been acknowledged (202) before the earlier process died.
-  for (const std::string& id : store_.unfinished()) {
-    if (const auto r = store_.record(id); r && r->status != "queued") set_status(id, "queued");
-    pool_.submit_acknowledged([this, id] { run_job(id); });
+  for (const std::string& id :
+       missions_.requeue_abandoned(JobKind::kCampaign, settings_.jobs.replica)) {
+    announce(id, "queued");
   }
+  jobs_.start();
 }
 
 void CampaignService::drain() {
   cancel_ = true;
+  jobs_.pause();
   changed_.notify_all();
 }
 
 void CampaignService::stop() {
   drain();
-  pool_.stop();
+  jobs_.stop();
 }
 
 }  // namespace waverley::server

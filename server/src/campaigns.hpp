@@ -1,9 +1,10 @@
 // Outcome campaigns as server jobs (POST /v1/campaigns): validate the request and store it
 // (every mission inlined, so the campaign never depends on the missions table), run it with
-// campaign/ on a job pool of its own, report progress (runs done of the total), store the
-// CLI's outputs (summary.json, runs.csv, the SVG plots) and serve them. Private to server/src.
+// campaign/ on job workers of their own (claimed from the store, as missions are), report progress
+// (runs done of the total), store the CLI's outputs (summary.json, runs.csv, the SVG plots) and
+// serve them. Private to server/src.
 //
-// A pool of its own rather than the planning pool: a campaign may fly for hours, and missions
+// Workers of their own rather than the planning ones: a campaign may fly for hours, and missions
 // queued behind it would wait for all of it; the planning pool's semantics (one job at a time,
 // each on every core) suit short jobs that operators wait for. Campaign jobs fly on
 // `threads` threads each (CampaignOptions::threads), not every hardware thread, so planning keeps
@@ -11,7 +12,7 @@
 #pragma once
 
 #include "waverley/server/events.hpp"
-#include "waverley/server/job_pool.hpp"
+#include "waverley/server/job_workers.hpp"
 #include "waverley/server/missions.hpp"
 #include "waverley/server/store.hpp"
 
@@ -37,6 +38,7 @@ struct CampaignSettings {
   int max_runs = 10000;     // per mission (413 beyond)
   std::size_t max_missions = 8;
   MissionLimits mission_limits;  // each mission's, as POST /v1/missions
+  JobSettings jobs;              // its workers are `workers`
 };
 
 class CampaignService {
@@ -61,8 +63,9 @@ class CampaignService {
   // Throws kNotFound for an unknown campaign, one not done yet, or no such output.
   std::string output(const std::string& id, const std::string& name);
 
-  // Re-queues every campaign an earlier process left queued or running, from its first run,
-  // whatever the queue bound (as missions: acknowledged work is not failed by a restart).
+  // Re-queues every campaign this replica's earlier process left running (as missions do),
+  // flown from its first run, whatever the queue bound (acknowledged work is not failed by a
+  // restart); then starts the workers.
   void resume_unfinished();
 
   // The drain's start: no queued campaign starts, and a running one stops at its next run
@@ -71,14 +74,15 @@ class CampaignService {
   // As drain, then joins the pool's workers.
   void stop();
 
-  std::size_t jobs_queued() const { return pool_.queued(); }
-  std::size_t jobs_running() const { return pool_.running(); }
+  std::size_t jobs_queued() const { return missions_.queued_jobs(JobKind::kCampaign); }
+  std::size_t jobs_running() const { return jobs_.running(); }
 
  private:
   nlohmann::json status_document(const CampaignRecord& record);
   void run_job(const std::string& id);
   // Stores the status and announces it on the event bus (under the campaign's id).
   void set_status(const std::string& id, const std::string& status, const std::string& error = {});
+  void announce(const std::string& id, const std::string& status, const std::string& error = {});
 
   Store& missions_;
   CampaignStore store_;
@@ -90,7 +94,7 @@ class CampaignService {
   std::map<std::string, std::size_t> runs_done_;  // campaigns running in this process
   // Set by drain/stop: run_campaign checks it before each run (CampaignOptions::cancel).
   std::atomic<bool> cancel_{false};
-  JobPool pool_;  // last: destroyed (joined) first, while the members its jobs use still live
+  JobWorkers jobs_;  // last: destroyed (joined) first, while the members its jobs use still live
 };
 
 }  // namespace waverley::server

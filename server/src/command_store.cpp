@@ -1,6 +1,6 @@
 #include "command_store.hpp"
 
-#include "sqlite.hpp"
+#include "database.hpp"
 #include "waverley/server/json_text.hpp"
 
 #include <chrono>
@@ -19,13 +19,7 @@ nlohmann::json served(const std::string& body, std::int64_t seq, std::int64_t cr
 
 }  // namespace
 
-CommandStore::CommandStore(Database& db) : db_(db) {
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS commands ("
-      " mission TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
-      " seq INTEGER NOT NULL, body TEXT NOT NULL, created_at INTEGER NOT NULL,"
-      " PRIMARY KEY (mission, vehicle, seq)) WITHOUT ROWID");
-}
+CommandStore::CommandStore(Database& db) : db_(db) {}
 
 nlohmann::json CommandStore::append(const std::string& mission, const std::string& vehicle,
                                     const nlohmann::json& command) {
@@ -33,7 +27,7 @@ nlohmann::json CommandStore::append(const std::string& mission, const std::strin
   const std::int64_t now = unix_seconds_now();
   std::lock_guard lock(db_.mutex());
   // Next seq and insert in one transaction: two operators posting at once get 1 and 2.
-  Transaction transaction(db_);
+  Transaction transaction(db_, "commands/" + mission + "/" + vehicle);
   std::int64_t seq = 0;
   {
     Statement s(db_,

@@ -12,6 +12,7 @@
 #include "waverley/server/store.hpp"
 
 #include "campaigns.hpp"
+#include "postgres_events.hpp"
 #include "vessel_profiles.hpp"
 
 #include <httplib.h>
@@ -41,8 +42,12 @@ struct ServerContext {
 
   ServerConfig config;
   Store store;
+  std::string replica;     // config.replica_id, or a random one
   VesselProfiles vessels;  // before missions, which resolves vessel names through it
   EventBus events;
+  // Replicas on PostgreSQL: every replica's events into `events` (before the services, which
+  // publish until they are stopped).
+  std::unique_ptr<PostgresEventFeed> event_feed;
   Metrics metrics;
   MissionService missions;
   CampaignService campaigns;  // after missions: it reads stored missions through the store

@@ -15,22 +15,46 @@ EventBus::EventBus(std::size_t window_per_mission)
                                               std::chrono::system_clock::now().time_since_epoch())
                                               .count())) {}
 
+namespace {
+
+std::string sse_record(std::uint64_t id, const std::string& type, const std::string& data_text) {
+  return "id: " + std::to_string(id) + "\nevent: " + type + "\ndata: " + data_text + "\n\n";
+}
+
+}  // namespace
+
 std::uint64_t EventBus::publish(const std::string& mission, const std::string& type,
-                                nlohmann::json data) {
-  auto event = std::make_shared<Event>(Event{0, mission, type, std::move(data), {}});
-  const std::string data_text = json_text(event->data);  // outside the lock: it may be large
+                                const nlohmann::json& data) {
+  const std::string data_text = json_text(data);  // outside the lock: it may be large
+  if (append_) return append_(mission, type, data_text);
+  auto event = std::make_shared<Event>(Event{0, mission, type, {}});
   std::uint64_t id = 0;
   {
     std::lock_guard lock(mutex_);
     id = event->id = next_id_++;
-    event->text =
-        "id: " + std::to_string(id) + "\nevent: " + type + "\ndata: " + data_text + "\n\n";
+    event->text = sse_record(id, type, data_text);
     auto& window = events_[mission];
     window.push_back(std::move(event));
     while (window.size() > window_) window.pop_front();
   }
   changed_.notify_all();
   return id;
+}
+
+void EventBus::share_through(Append append) { append_ = std::move(append); }
+
+void EventBus::deliver(std::uint64_t id, const std::string& mission, const std::string& type,
+                       const std::string& data_text) {
+  auto event = std::make_shared<Event>(Event{id, mission, type, sse_record(id, type, data_text)});
+  {
+    std::lock_guard lock(mutex_);
+    if (id <= delivered_) return;
+    delivered_ = id;
+    auto& window = events_[mission];
+    window.push_back(std::move(event));
+    while (window.size() > window_) window.pop_front();
+  }
+  changed_.notify_all();
 }
 
 std::vector<std::shared_ptr<const Event>> EventBus::since(const std::string& mission,

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -126,22 +127,23 @@ void check_limits(const protocol::Mission& m, bool geojson, const MissionLimits&
   }
 }
 
-MissionService::MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
+MissionService::MissionService(Store& store, JobSettings jobs, std::size_t queue_capacity,
                                MissionLimits limits, EventBus* events, VesselLookup stored_vessels)
     : store_(store),
+      replica_(jobs.replica),
+      queue_capacity_(queue_capacity),
       limits_(limits),
       events_(events),
       stored_vessels_(std::move(stored_vessels)),
-      pool_(workers, queue_capacity) {}
+      jobs_(store, JobKind::kMission, std::move(jobs),
+            [this](const std::string& id) { run_job(id); }) {}
 
-void MissionService::set_status(const std::string& id, const std::string& status,
-                                const std::string& error) {
-  store_.set_status(id, status, error);
-  if (events_) {
-    nlohmann::json data = {{"id", id}, {"status", status}};
-    if (!error.empty()) data["error"] = nlohmann::json::parse(error)["error"];
-    events_->publish(id, "status", std::move(data));
-  }
+void MissionService::announce(const std::string& id, const std::string& status,
+                              const std::string& error) {
+  if (!events_) return;
+  nlohmann::json data = {{"id", id}, {"status", status}};
+  if (!error.empty()) data["error"] = nlohmann::json::parse(error)["error"];
+  events_->publish(id, "status", data);
 }
 
 MissionService::~MissionService() { stop(); }
@@ -152,12 +154,17 @@ void MissionService::stop() {
     stopping_ = true;
   }
   changed_.notify_all();
-  pool_.stop();
+  jobs_.stop();
 }
 
 std::string MissionService::create(const std::string& body) {
   // Throws the 400 (or 413) before anything is stored.
   const protocol::Mission mission = parse_limited_mission(body, limits_, stored_vessels_);
+  // Counted in the store, so the bound holds across replicas (give or take missions posted at
+  // the same moment).
+  if (store_.queued_jobs(JobKind::kMission) >= queue_capacity_) {
+    throw Error(ErrorCode::kQueueFull, "the planning queue is full; retry later");
+  }
   // A stored vessel profile goes into the mission itself: planning, replans and restarts then
   // read one self-contained document.
   std::string stored = body;
@@ -170,59 +177,73 @@ std::string MissionService::create(const std::string& body) {
   if (names_profile) stored = inline_stored_vessels(parse_body_json(body), stored_vessels_).dump();
   MissionRecord m{random_id(), stored, "queued", "", unix_now()};
   store_.insert_mission(m);
-  if (!enqueue(m.id, stored)) {
-    // Marked failed rather than deleted: the id never reached the client, but a row that
-    // vanishes would make the store harder to audit.
-    set_status(m.id, "failed", error_json(ErrorCode::kQueueFull, "job queue full").dump());
-    throw Error(ErrorCode::kQueueFull, "the planning queue is full; retry later");
-  }
+  jobs_.wake();
   return m.id;
 }
 
-bool MissionService::enqueue(const std::string& id, const std::string& body) {
-  return pool_.try_submit([this, id, body] { run_job(id, body); });
+void MissionService::drain() {
+  draining_ = true;
+  jobs_.pause();
 }
-
-void MissionService::drain() { draining_ = true; }
 
 bool MissionService::draining() const {
   // Server::drain closes the event bus first thing: that is the drain's start for the jobs too.
   return draining_ || (events_ && events_->closed());
 }
 
-void MissionService::run_job(const std::string& id, const std::string& body) {
-  // Draining: a job not started yet stays "queued" in the store, for the next start.
-  if (draining()) return;
+void MissionService::run_job(const std::string& id) {
+  const auto record = store_.mission(id);
+  if (!record) return;
   {
     std::lock_guard lock(mutex_);
     progress_[id] = 0.0;
   }
-  set_status(id, "planning");
+  announce(id, "planning");
   changed_.notify_all();
   try {
-    auto mission = std::make_shared<const protocol::Mission>(parse_mission_body(body));
+    auto mission = std::make_shared<const protocol::Mission>(parse_mission_body(record->body));
+    // Replicas read each other's progress from the store: written at most twice a second.
+    auto stored_at = std::chrono::steady_clock::now();
     // The matrix dominates the run time, so it gets most of the progress range.
     planner::PlannedMission planned = planner::plan_mission_with_state(
-        *mission, [this, &id](std::size_t done, std::size_t total) {
-          std::lock_guard lock(mutex_);
-          progress_[id] =
+        *mission, [this, &id, &stored_at](std::size_t done, std::size_t total) {
+          const double p =
               total ? 0.95 * static_cast<double>(done) / static_cast<double>(total) : 0.0;
+          {
+            std::lock_guard lock(mutex_);
+            progress_[id] = p;
+          }
+          const auto now = std::chrono::steady_clock::now();
+          if (store_.shared() && now - stored_at > std::chrono::milliseconds(500)) {
+            stored_at = now;
+            store_.set_progress(id, p);
+          }
         });
-    const int version = store_.add_plan(id, json_text(planner::to_json(planned.plan)));
     // Kept for replans (before "ready" is announced, so that the first replan finds it).
     plan_states_.put(id, {mission, std::move(planned.state)});
-    if (events_) events_->publish(id, "plan", {{"id", id}, {"plan_version", version}});
-    finish(id, "ready", "");
+    const std::string plan = json_text(planner::to_json(planned.plan));
+    finish(id, &plan, "ready", "");
   } catch (const Error& e) {
-    finish(id, "failed", error_json(e).dump());
+    finish(id, nullptr, "failed", error_json(e).dump());
   } catch (const std::exception& e) {
-    finish(id, "failed", error_json(ErrorCode::kInternal, e.what()).dump());
+    finish(id, nullptr, "failed", error_json(ErrorCode::kInternal, e.what()).dump());
   }
 }
 
-void MissionService::finish(const std::string& id, const std::string& status,
-                            const std::string& error) {
-  set_status(id, status, error);
+void MissionService::finish(const std::string& id, const std::string* plan_json,
+                            const std::string& status, const std::string& error) {
+  std::optional<int> version;
+  try {
+    version = store_.finish_planning(id, replica_, plan_json, status, error);
+  } catch (const std::exception& e) {
+    // The database away: the job stays claimed and is planned again once its lease runs out.
+    std::cerr << "mission " << id << ": cannot store the end of planning: " << e.what() << "\n";
+  }
+  if (version) {
+    if (plan_json && events_)
+      events_->publish(id, "plan", {{"id", id}, {"plan_version", *version}});
+    announce(id, status, error);
+  }
   {
     std::lock_guard lock(mutex_);
     progress_.erase(id);
@@ -245,6 +266,8 @@ std::optional<MissionStatus> MissionService::status(const std::string& id,
         s.progress = 1.0;
       } else if (auto it = progress_.find(id); it != progress_.end()) {
         s.progress = it->second;
+      } else if (s.record.status == "planning") {
+        s.progress = s.record.progress;  // another replica plans it
       }
       lock.unlock();
       if (auto plan = store_.latest_plan(id)) s.plan_version = plan->version;
@@ -268,12 +291,10 @@ void MissionService::resume_unfinished() {
   // process died (SIGKILL, or a drain that abandoned it at its deadline): planned again from the
   // start. Rows the previous process stored but never acknowledged are planned too (nobody
   // waits for them; harmless), since the store cannot tell them apart.
-  for (const auto& m : store_.unfinished_missions()) {
-    if (m.status != "queued") set_status(m.id, "queued");
-    const std::string id = m.id;
-    const std::string body = m.body;
-    pool_.submit_acknowledged([this, id, body] { run_job(id, body); });
+  for (const std::string& id : store_.requeue_abandoned(JobKind::kMission, replica_)) {
+    announce(id, "queued");
   }
+  jobs_.start();
 }
 
 }  // namespace waverley::server

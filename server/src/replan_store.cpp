@@ -1,31 +1,22 @@
 #include "replan_store.hpp"
 
-#include "sqlite.hpp"
+#include "database.hpp"
 
 #include <chrono>
 #include <exception>
 
 namespace waverley::server {
 
-ReplanStore::ReplanStore(Database& db, RetentionPolicy retention) : db_(db), retention_(retention) {
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS replans ("
-      " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
-      " request_id TEXT NOT NULL, request TEXT NOT NULL, answer TEXT NOT NULL,"
-      " plan_version INTEGER NOT NULL, created INTEGER NOT NULL,"
-      " PRIMARY KEY (mission_id, vehicle, request_id))");
-  // The vehicle's replans in version order, for retention.
-  db_.create_table(
-      "CREATE INDEX IF NOT EXISTS replans_by_version ON replans (mission_id, vehicle,"
-      " plan_version)");
-}
+ReplanStore::ReplanStore(Database& db, RetentionPolicy retention)
+    : db_(db), retention_(retention) {}
 
 void ReplanStore::prune(const std::string& mission, const std::string& vehicle, int version) {
   if (retention_.plan_versions > 0) {
     // Versions 2 .. version - N go; version 1 (the initial plan) and the latest N stay.
     Statement s(db_,
-                "DELETE FROM plans WHERE rowid IN (SELECT rowid FROM plans WHERE mission_id = ?"
-                " AND version > 1 AND version <= ? ORDER BY version LIMIT ?)");
+                "DELETE FROM plans WHERE mission_id = ?1 AND version IN (SELECT version FROM plans"
+                " WHERE mission_id = ?1 AND version > 1 AND version <= ?2 ORDER BY version"
+                " LIMIT ?3)");
     s.bind(1, mission)
         .bind(2, static_cast<std::int64_t>(version) -
                      static_cast<std::int64_t>(retention_.plan_versions))
@@ -35,7 +26,8 @@ void ReplanStore::prune(const std::string& mission, const std::string& vehicle, 
   if (retention_.replans > 0) {
     // The vehicle's replans older than its N-th latest (they have distinct versions).
     Statement s(db_,
-                "DELETE FROM replans WHERE rowid IN (SELECT rowid FROM replans"
+                "DELETE FROM replans WHERE mission_id = ?1 AND vehicle = ?2 AND plan_version IN"
+                " (SELECT plan_version FROM replans"
                 " WHERE mission_id = ?1 AND vehicle = ?2 AND plan_version <"
                 " (SELECT plan_version FROM replans WHERE mission_id = ?1 AND vehicle = ?2"
                 "  ORDER BY plan_version DESC LIMIT 1 OFFSET ?3)"
@@ -52,26 +44,36 @@ std::optional<StoredReplan> ReplanStore::find(const std::string& mission,
                                               const std::string& vehicle,
                                               const std::string& request_id) {
   std::lock_guard lock(db_.mutex());
+  return find_locked(mission, vehicle, request_id);
+}
+
+std::optional<StoredReplan> ReplanStore::find_locked(const std::string& mission,
+                                                     const std::string& vehicle,
+                                                     const std::string& request_id) {
   Statement s(db_,
               "SELECT request, answer, plan_version FROM replans"
               " WHERE mission_id = ? AND vehicle = ? AND request_id = ?");
   s.bind(1, mission).bind(2, vehicle).bind(3, request_id);
   if (!s.step()) return std::nullopt;
-  return StoredReplan{s.text(0), s.text(1), static_cast<int>(s.integer(2))};
+  return StoredReplan{s.text(0), s.text(1), static_cast<int>(s.integer(2)), true};
 }
 
-StoredReplan ReplanStore::commit(const std::string& mission, const std::string& vehicle,
-                                 const std::string& request_id, const std::string& request,
-                                 const Build& build) {
+std::optional<StoredReplan> ReplanStore::commit(const std::string& mission,
+                                                const std::string& vehicle,
+                                                const std::string& request_id,
+                                                const std::string& request, int base_version,
+                                                const Build& build) {
   std::lock_guard lock(db_.mutex());
-  Transaction transaction(db_);
+  Transaction transaction(db_, plan_lock(mission));
+  if (auto stored = find_locked(mission, vehicle, request_id)) return stored;
   StoredReplan out;
   out.request = request;
   {
-    Statement s(db_, "SELECT COALESCE(MAX(version), 0) + 1 FROM plans WHERE mission_id = ?");
+    Statement s(db_, "SELECT COALESCE(MAX(version), 0) FROM plans WHERE mission_id = ?");
     s.bind(1, mission);
-    if (!s.step()) db_.fail("next plan version");
-    out.plan_version = static_cast<int>(s.integer(0));
+    if (!s.step()) db_.fail("latest plan version");
+    if (s.integer(0) != base_version) return std::nullopt;
+    out.plan_version = base_version + 1;
   }
   auto [plan, answer] = build(out.plan_version);
   out.answer = std::move(answer);

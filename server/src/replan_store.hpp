@@ -20,6 +20,7 @@ struct StoredReplan {
   std::string request;  // canonical JSON of the request body
   std::string answer;   // the response body
   int plan_version = 0;
+  bool replayed = false;  // found stored (the request_id answered already), not made now
 };
 
 class ReplanStore {
@@ -31,12 +32,15 @@ class ReplanStore {
   std::optional<StoredReplan> find(const std::string& mission, const std::string& vehicle,
                                    const std::string& request_id);
 
-  // In one transaction: picks the mission's next plan version v, calls build(v) for the plan
-  // JSON and the answer, and stores both. Throws what build throws (nothing is stored then).
+  // In one transaction holding the mission's plan lock: if the request_id has an answer by
+  // now (another replica's), that answer (replayed); if the mission's latest version is no
+  // longer `base_version` (another replan came first), nothing: the caller prepares again on
+  // the new one. Otherwise the next version v = base_version + 1: calls build(v) for the plan
+  // JSON and the answer and stores both. Throws what build throws (nothing is stored then).
   using Build = std::function<std::pair<std::string, std::string>(int version)>;
-  StoredReplan commit(const std::string& mission, const std::string& vehicle,
-                      const std::string& request_id, const std::string& request,
-                      const Build& build);
+  std::optional<StoredReplan> commit(const std::string& mission, const std::string& vehicle,
+                                     const std::string& request_id, const std::string& request,
+                                     int base_version, const Build& build);
 
  private:
   // Rows deleted per table and commit at most: a commit after a lowered retention catches up
@@ -49,6 +53,8 @@ class ReplanStore {
   static constexpr std::int64_t kReclaimPages = 2048;
 
   void prune(const std::string& mission, const std::string& vehicle, int version);
+  std::optional<StoredReplan> find_locked(const std::string& mission, const std::string& vehicle,
+                                          const std::string& request_id);
 
   Database& db_;
   RetentionPolicy retention_;

@@ -41,7 +41,7 @@ void add_command_routes(ServerContext& ctx) {
               nlohmann::json stored = store->append(id, vehicle, command);
               nlohmann::json event = stored;
               event["vehicle"] = vehicle;
-              ctx.events.publish(id, "command", std::move(event));
+              ctx.events.publish(id, "command", event);
               send_json(res, 201, stored);
             });
 

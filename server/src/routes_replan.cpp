@@ -3,6 +3,7 @@
 // (only the legs from the location are simulated; the planning state is cached), serialised
 // per mission so that each replan builds on the latest plan version, idempotent on request_id.
 #include "context.hpp"
+#include "database.hpp"
 #include "replan_store.hpp"
 #include "vehicle_rate_limit.hpp"
 
@@ -53,23 +54,52 @@ class ReplanService {
 
     const std::shared_ptr<std::mutex> lock_ptr = cache.mission_lock(id);
     std::lock_guard lock(*lock_ptr);
-    if (const auto stored = replans_.find(id, vehicle, report.request_id)) {
-      if (stored->request != canonical) {
-        throw Error(
-            ErrorCode::kConflict,
-            "request_id \"" + report.request_id + "\" was already used with a different request",
-            "/request_id");
+    // The lock serialises this process's replans of the mission, the turn those of every
+    // replica, so that none prepares on a version another is replacing. Should one commit
+    // first all the same (the turn is the database's: lost with its connection), this one
+    // prepares again on the version that one made.
+    const SharedTurn turn(ctx_.store.database(), "replans/" + id);
+    for (int attempt = 1;; ++attempt) {
+      if (const auto stored = replans_.find(id, vehicle, report.request_id)) {
+        replay(*stored, canonical, report.request_id, res);
+        return;
       }
-      res.set_header("Idempotent-Replay", "true");
-      res.status = 200;
-      res.set_content(stored->answer, kJsonType);
-      return;
+      if (attempt > kAttempts) {
+        throw Error(ErrorCode::kConflict, "mission " + id + "'s plan changed " +
+                                              std::to_string(kAttempts) +
+                                              " times while this replan was prepared; retry");
+      }
+      if (try_replan(id, vehicle, mission, report, canonical, start, res)) return;
     }
+  }
+
+ private:
+  static constexpr int kAttempts = 5;
+
+  static void replay(const StoredReplan& stored, const std::string& canonical,
+                     const std::string& request_id, httplib::Response& res) {
+    if (stored.request != canonical) {
+      throw Error(ErrorCode::kConflict,
+                  "request_id \"" + request_id + "\" was already used with a different request",
+                  "/request_id");
+    }
+    res.set_header("Idempotent-Replay", "true");
+    res.status = 200;
+    res.set_content(stored.answer, kJsonType);
+  }
+
+  // One attempt on the latest plan version; false when another replica's replan committed a
+  // newer one first (nothing stored).
+  bool try_replan(const std::string& id, const std::string& vehicle,
+                  const std::shared_ptr<const protocol::Mission>& mission,
+                  const protocol::ReplanRequest& report, const std::string& canonical,
+                  std::chrono::steady_clock::time_point start, httplib::Response& res) {
+    PlanStateCache& cache = ctx_.missions.plan_states();
     const std::pair<PlanRecord, protocol::Plan> current = current_plan(id);
     const protocol::Plan& plan = current.second;
     // Looked up again under the lock: a replan that waited may find the state the one before
     // it rebuilt, instead of building the matrix a second time.
-    planning = cache.get(id);
+    auto planning = cache.get(id);
     if (!planning) planning = MissionPlanning{mission, planner::plan_state_layout(*mission)};
     const planner::PreparedReplan replan = planner::prepare_replan(
         *mission, *planning->state, plan, current.first.version, vehicle, report);
@@ -78,8 +108,8 @@ class ReplanService {
 
     const nlohmann::json summary =
         protocol::to_json(planner::replan_summary(replan, report.request_id, seconds_since(start)));
-    const StoredReplan stored =
-        replans_.commit(id, vehicle, report.request_id, canonical, [&](int version) {
+    const std::optional<StoredReplan> committed = replans_.commit(
+        id, vehicle, report.request_id, canonical, current.first.version, [&](int version) {
           protocol::Plan next = plan;
           planner::apply_replan(*mission, next, replan, version);
           nlohmann::json answer =
@@ -87,6 +117,12 @@ class ReplanService {
           answer["replan"] = summary;
           return std::make_pair(json_text(protocol::to_json(next)), json_text(answer));
         });
+    if (!committed) return false;
+    if (committed->replayed) {
+      replay(*committed, canonical, report.request_id, res);
+      return true;
+    }
+    const StoredReplan& stored = *committed;
     ctx_.events.publish(id, "replan",
                         {{"vehicle", vehicle},
                          {"plan_version", stored.plan_version},
@@ -95,9 +131,9 @@ class ReplanService {
     ctx_.metrics.record_replan(seconds_since(start));
     res.status = 200;
     res.set_content(stored.answer, kJsonType);
+    return true;
   }
 
- private:
   static double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

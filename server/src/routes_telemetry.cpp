@@ -57,7 +57,7 @@ void announce(ServerContext& ctx, const std::string& mission, const std::string&
       nlohmann::json data = event;
       data["vehicle"] = vehicle;
       data["t"] = samples[i].t;
-      ctx.events.publish(mission, "vehicle_event", std::move(data));
+      ctx.events.publish(mission, "vehicle_event", data);
     }
   }
   if (fresh.empty()) return;
@@ -66,7 +66,7 @@ void announce(ServerContext& ctx, const std::string& mission, const std::string&
   nlohmann::json data = latest.json;
   data.erase("events");
   data["vehicle"] = vehicle;
-  ctx.events.publish(mission, "telemetry", std::move(data));
+  ctx.events.publish(mission, "telemetry", data);
 }
 
 }  // namespace

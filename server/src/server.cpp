@@ -5,6 +5,7 @@
 #include "http/request_parser.hpp"
 #include "http/request_target.hpp"
 #include "http/response_writer.hpp"
+#include "random_id.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -19,17 +20,33 @@ ServerConfig validated(ServerConfig c) {
   return c;
 }
 
+// Replicas look for each other's jobs often; a SQLite file has no other writer, and its own
+// posts wake the workers at once, so its poll is only a safety net.
+std::chrono::milliseconds job_poll(const Store& store) {
+  return store.shared() ? std::chrono::milliseconds(250) : std::chrono::milliseconds(2000);
+}
+
 }  // namespace
 
 ServerContext::ServerContext(ServerConfig c)
     : config(validated(std::move(c))),
       store(config.db),
+      replica(config.replica_id.empty() ? "replica-" + random_id() : config.replica_id),
       vessels(store.database()),
-      missions(store, config.job_workers, config.queue_capacity, config.limits, &events,
+      event_feed(store.shared()
+                     ? std::make_unique<PostgresEventFeed>(config.db, store.database(), events)
+                     : nullptr),
+      missions(store, {config.job_workers, replica, config.job_lease_s, job_poll(store)},
+               config.queue_capacity, config.limits, &events,
                [this](const std::string& name) { return vessels.document(name); }),
       campaigns(store,
-                {config.campaign_workers, config.campaign_queue, config.campaign_threads,
-                 config.max_campaign_runs, config.max_campaign_missions, config.limits},
+                {config.campaign_workers,
+                 config.campaign_queue,
+                 config.campaign_threads,
+                 config.max_campaign_runs,
+                 config.max_campaign_missions,
+                 config.limits,
+                 {config.campaign_workers, replica, config.job_lease_s, job_poll(store)}},
                 &events, [this](const std::string& name) { return vessels.document(name); }) {}
 
 void ServerContext::log(const std::string& line) {

@@ -4,6 +4,8 @@
 #include "waverley/protocol/error.hpp"
 #include "waverley/server/server.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <string>
 
@@ -32,6 +34,13 @@ void ServerConfig::validate() const {
   require(!host.empty(), "--host", "must not be empty");
   require(port >= 0 && port <= 65535, "--port", "must be in [0, 65535] (0: any free port)");
   require(!db.empty(), "--db", "must not be empty");
+  require(replica_id.size() <= 64 && std::all_of(replica_id.begin(), replica_id.end(),
+                                                 [](unsigned char ch) {
+                                                   return std::isalnum(ch) || ch == '-' ||
+                                                          ch == '_' || ch == '.' || ch == ':';
+                                                 }),
+          "--replica-id", "must be at most 64 letters, digits and - _ . :");
+  require(job_lease_s >= 3 && job_lease_s <= 3600, "--job-lease", "must be in [3, 3600] seconds");
   require(http_threads >= 1, "--threads", "must be at least 1");
   require(replan_threads >= 1, "--replan-threads", "must be at least 1");
   require(job_workers >= 1, "--job-workers", "must be at least 1");

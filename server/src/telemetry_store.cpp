@@ -1,6 +1,6 @@
 #include "telemetry_store.hpp"
 
-#include "sqlite.hpp"
+#include "database.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -9,20 +9,15 @@
 
 namespace waverley::server {
 TelemetryStore::TelemetryStore(Database& db, std::size_t keep_per_vehicle)
-    : db_(db), keep_(keep_per_vehicle) {
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS telemetry ("
-      " mission_id TEXT NOT NULL REFERENCES missions(id), vehicle TEXT NOT NULL,"
-      " t REAL NOT NULL, sample TEXT NOT NULL,"
-      " PRIMARY KEY (mission_id, vehicle, t)) WITHOUT ROWID");
-}
+    : db_(db), keep_(keep_per_vehicle) {}
 
 TelemetryInsert TelemetryStore::insert(const std::string& mission, const std::string& vehicle,
                                        const std::vector<TelemetryRow>& rows) {
   TelemetryInsert out;
   out.inserted.reserve(rows.size());
   std::lock_guard lock(db_.mutex());
-  Transaction tx(db_);
+  // The vehicle's series: its previous last t is read and extended by one writer at a time.
+  Transaction tx(db_, "telemetry/" + mission + "/" + vehicle);
   {
     Statement last(db_, "SELECT MAX(t) FROM telemetry WHERE mission_id = ? AND vehicle = ?");
     last.bind(1, mission).bind(2, vehicle);
@@ -30,8 +25,8 @@ TelemetryInsert TelemetryStore::insert(const std::string& mission, const std::st
   }
   for (const TelemetryRow& row : rows) {
     Statement s(db_,
-                "INSERT OR IGNORE INTO telemetry (mission_id, vehicle, t, sample)"
-                " VALUES (?, ?, ?, ?)");
+                "INSERT INTO telemetry (mission_id, vehicle, t, sample) VALUES (?, ?, ?, ?)"
+                " ON CONFLICT DO NOTHING");
     s.bind(1, mission).bind(2, vehicle).bind(3, row.t).bind(4, row.json);
     s.step();
     const bool added = s.changes() > 0;

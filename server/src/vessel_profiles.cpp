@@ -2,7 +2,7 @@
 
 #include "waverley/protocol/error.hpp"
 
-#include "sqlite.hpp"
+#include "database.hpp"
 
 namespace waverley::server {
 namespace {
@@ -13,12 +13,7 @@ VesselProfile read_profile(const Statement& s) {
 
 }  // namespace
 
-VesselProfiles::VesselProfiles(Database& db) : db_(db) {
-  db_.create_table(
-      "CREATE TABLE IF NOT EXISTS vessels ("
-      " name TEXT PRIMARY KEY, description TEXT NOT NULL, body TEXT NOT NULL,"
-      " created INTEGER NOT NULL)");
-}
+VesselProfiles::VesselProfiles(Database& db) : db_(db) {}
 
 bool VesselProfiles::put(const VesselProfile& p, std::size_t max_profiles) {
   std::lock_guard lock(db_.mutex());

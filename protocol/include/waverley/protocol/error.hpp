@@ -28,6 +28,7 @@ enum class ErrorCode {
   kUriTooLong,            // request target over the URL limit
   kHeadersTooLarge,       // request head over its size or header-count limit
   kUnsupportedMediaType,  // a body in a content type the endpoint does not read
+  kUnavailable,           // a service the server depends on (its database) is unreachable
   kInternal,              // a bug: never the caller's fault
 };
 

@@ -4,6 +4,9 @@
 // microseconds), so that a client reconnecting with Last-Event-ID gets what it missed while the
 // window still holds it, and after a restart everything the new process has. What must survive a
 // restart (plans, replans, telemetry) is in the store; events only announce it.
+// Replicas sharing a PostgreSQL store share their events too: publish() appends to the
+// database's event log (share_through), and a feed listening to it (postgres_events.cpp)
+// delivers every replica's events, in the log's id order, into each replica's window.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -12,6 +15,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,7 +28,6 @@ struct Event {
   std::uint64_t id = 0;
   std::string mission;
   std::string type;  // e.g. "status", "plan", "replan", "vehicle_event"
-  nlohmann::json data;
   // The server-sent-events record ("id: N\nevent: TYPE\ndata: JSON\n\n"), formatted once when
   // published: every subscriber sends the same bytes.
   std::string text;
@@ -35,7 +38,18 @@ class EventBus {
   explicit EventBus(std::size_t window_per_mission = 1000);
 
   // Thread-safe; returns the event's id.
-  std::uint64_t publish(const std::string& mission, const std::string& type, nlohmann::json data);
+  std::uint64_t publish(const std::string& mission, const std::string& type,
+                        const nlohmann::json& data);
+
+  // Appends an event to a log shared with other processes and returns its id there.
+  using Append = std::function<std::uint64_t(const std::string& mission, const std::string& type,
+                                             const std::string& data_text)>;
+  // From now on publish() appends to `append` instead of the window; what reaches the window
+  // comes through deliver(). Set before anything is published.
+  void share_through(Append append);
+  // An event from the shared log, ids ascending: one not above the last delivered is dropped.
+  void deliver(std::uint64_t id, const std::string& mission, const std::string& type,
+               const std::string& data_text);
 
   // The mission's events with id > after, oldest first, shared (not copied: a hundred
   // subscribers read the same events). When there are none, waits up to `wait` for one; empty
@@ -53,6 +67,8 @@ class EventBus {
   std::condition_variable changed_;
   std::map<std::string, std::deque<std::shared_ptr<const Event>>> events_;  // by id, ascending
   std::uint64_t next_id_;
+  Append append_;
+  std::uint64_t delivered_ = 0;  // the shared log's last id in the window
   bool closed_ = false;
 };
 

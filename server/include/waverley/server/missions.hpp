@@ -1,10 +1,11 @@
-// Mission lifecycle: validate and store a posted mission, plan it on the job pool, report
-// status and progress, serve plan versions. HTTP handlers stay thin and call only this.
+// Mission lifecycle: validate and store a posted mission, plan it (a job in the store, claimed
+// by this replica's workers or another's), report status and progress, serve plan versions.
+// HTTP handlers stay thin and call only this.
 #pragma once
 
 #include "waverley/protocol/mission.hpp"
 #include "waverley/server/events.hpp"
-#include "waverley/server/job_pool.hpp"
+#include "waverley/server/job_workers.hpp"
 #include "waverley/server/plan_state_cache.hpp"
 #include "waverley/server/store.hpp"
 
@@ -56,7 +57,7 @@ class MissionService {
   // `events`, when given, receives a "status" event on every status change of a mission.
   // `stored_vessels` resolves vehicles[].vessel names that are not presets; such a vessel is
   // inlined into the stored mission, so that the mission never depends on the profile table.
-  MissionService(Store& store, std::size_t workers, std::size_t queue_capacity,
+  MissionService(Store& store, JobSettings jobs, std::size_t queue_capacity,
                  MissionLimits limits = {}, EventBus* events = nullptr,
                  VesselLookup stored_vessels = {});
   ~MissionService();
@@ -64,8 +65,9 @@ class MissionService {
   MissionService& operator=(const MissionService&) = delete;
 
   // Parses and validates synchronously (throws waverley::Error: the caller's 400), stores the
-  // mission and queues its planning job (throws kQueueFull when the pool is saturated; the
-  // mission is then not stored, so the client can simply retry). Returns the new id.
+  // mission and queues its planning job (throws kQueueFull when `queue_capacity` missions are
+  // queued already, counted in the store, so across replicas; the mission is then not stored,
+  // so the client can simply retry). Returns the new id.
   std::string create(const std::string& body);
 
   // Nothing for an unknown id. With a positive `wait`, blocks until the mission is ready or
@@ -73,9 +75,10 @@ class MissionService {
   std::optional<MissionStatus> status(const std::string& id, std::chrono::milliseconds wait = {});
   std::optional<PlanRecord> latest_plan(const std::string& id);
 
-  // Re-queues every mission a previous process left queued or planning (planning: it was
-  // running when that process died), regardless of the queue bound, which governs only the
-  // admission of new missions: an acknowledged mission is never failed by a restart.
+  // Re-queues the missions this replica's previous process left planning (on SQLite: any
+  // process's, since one owns the file; other replicas' dead claims are taken over when their
+  // lease runs out), regardless of the queue bound, which governs only the admission of new
+  // missions: an acknowledged mission is never failed by a restart. Then starts the workers.
   void resume_unfinished();
 
   // The drain's start: no further job starts (queued ones stay "queued" in the store for the
@@ -90,17 +93,19 @@ class MissionService {
   // Planning states for replans: filled when a planning job finishes (see plan_state_cache.hpp).
   PlanStateCache& plan_states() { return plan_states_; }
 
-  std::size_t jobs_queued() const { return pool_.queued(); }
-  std::size_t jobs_running() const { return pool_.running(); }
+  std::size_t jobs_queued() const { return store_.queued_jobs(JobKind::kMission); }
+  std::size_t jobs_running() const { return jobs_.running(); }
 
  private:
-  bool enqueue(const std::string& id, const std::string& body);
-  void run_job(const std::string& id, const std::string& body);
-  void finish(const std::string& id, const std::string& status, const std::string& error);
-  // Stores the status and announces it.
-  void set_status(const std::string& id, const std::string& status, const std::string& error = {});
+  void run_job(const std::string& id);
+  // The job's end, written only while this replica still holds the job.
+  void finish(const std::string& id, const std::string* plan_json, const std::string& status,
+              const std::string& error);
+  void announce(const std::string& id, const std::string& status, const std::string& error = {});
 
   Store& store_;
+  std::string replica_;
+  std::size_t queue_capacity_;
   MissionLimits limits_;
   EventBus* events_;
   VesselLookup stored_vessels_;
@@ -110,7 +115,7 @@ class MissionService {
   bool stopping_ = false;
   std::atomic<bool> draining_{false};
   PlanStateCache plan_states_;
-  JobPool pool_;  // last: destroyed (joined) first, while the members its jobs use still live
+  JobWorkers jobs_;  // last: destroyed (joined) first, while the members its jobs use still live
 };
 
 // The mission document as the server accepts it (native JSON or GeoJSON). Vessels may be

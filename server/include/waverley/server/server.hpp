@@ -28,7 +28,16 @@ struct RouteInfo {
 struct ServerConfig {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port (see Server::port)
+  // A SQLite file ("sqlite:" prefix optional) or a PostgreSQL libpq URI (postgresql://...),
+  // which replicas share (server/README.md "Replicas").
   std::string db = "waverley.db";
+  // Who this process is when it claims jobs: unique among the replicas of one database; a
+  // replica restarted under the same id takes its own abandoned jobs back at once. Empty: a
+  // random one per process (abandoned jobs then wait for their lease).
+  std::string replica_id;
+  // Seconds a claimed job stays this replica's without a renewal (renewed 3 times a lease):
+  // how long a dead replica's jobs wait before another takes them over.
+  int job_lease_s = 15;
   std::size_t http_threads = 8;
   // Workers of replans alone: replans of one mission queue behind each other on its lock, and
   // on workers of their own they never hold the threads that answer health checks, telemetry
