@@ -3,6 +3,7 @@
 #include "waverley/server/json_text.hpp"
 
 #include <algorithm>
+#include <iostream>
 
 namespace waverley::server {
 
@@ -26,7 +27,17 @@ std::string sse_record(std::uint64_t id, const std::string& type, const std::str
 std::uint64_t EventBus::publish(const std::string& mission, const std::string& type,
                                 const nlohmann::json& data) {
   const std::string data_text = json_text(data);  // outside the lock: it may be large
-  if (append_) return append_(mission, type, data_text);
+  if (append_) {
+    // The write it announces is committed already: a log out of reach loses the announcement,
+    // not the answer (a retried command would be sent twice).
+    try {
+      return append_(mission, type, data_text);
+    } catch (const std::exception& e) {
+      std::cerr << "events: " << type << " of " << mission << " not published: " << e.what()
+                << "\n";
+      return 0;
+    }
+  }
   auto event = std::make_shared<Event>(Event{0, mission, type, {}});
   std::uint64_t id = 0;
   {

@@ -216,7 +216,10 @@ void MissionService::run_job(const std::string& id) {
           const auto now = std::chrono::steady_clock::now();
           if (store_.shared() && now - stored_at > std::chrono::milliseconds(500)) {
             stored_at = now;
-            store_.set_progress(id, p);
+            try {
+              store_.set_progress(id, p);
+            } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): only a figure
+            }
           }
         });
     // Kept for replans (before "ready" is announced, so that the first replan finds it).

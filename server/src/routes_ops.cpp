@@ -12,6 +12,9 @@ void add_ops_routes(ServerContext& ctx) {
       send_error(res, ErrorCode::kDraining, "the server is shutting down");
       return;
     }
+    // A replica whose database is out of reach can answer nothing useful: 503 `unavailable`
+    // (thrown by the store), so that a monitor or a proxy takes it out.
+    if (ctx.store.shared()) ctx.store.ping();
     send_json(res, 200, {{"status", "ok"}});
   });
 

@@ -67,6 +67,8 @@ void ServerContext::route(const std::string& path, const std::string& method, Ha
     try {
       handler(req, res);
     } catch (const Error& e) {
+      // The database away for a moment (a replica's connection being reopened): retry soon.
+      if (e.code() == ErrorCode::kUnavailable) res.set_header("Retry-After", "1");
       send_error(res, e.code(), e.message(), e.field());
     } catch (const std::exception& e) {
       log("internal error on " + req.method + ' ' + path + ": " + e.what() + '\n');

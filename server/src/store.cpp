@@ -29,17 +29,16 @@ Store::~Store() = default;
 
 bool Store::shared() const { return db_->shared(); }
 
+void Store::ping() {
+  std::lock_guard lock(db_->mutex());
+  Statement s(*db_, "SELECT 1");
+  s.finish();
+}
+
 void Store::insert_mission(const MissionRecord& m) {
   std::lock_guard lock(db_->mutex());
   Statement s(*db_, "INSERT INTO missions (id, body, status, error, created) VALUES (?,?,?,?,?)");
   s.bind(1, m.id).bind(2, m.body).bind(3, m.status).bind(4, m.error).bind(5, m.created);
-  s.step();
-}
-
-void Store::set_status(const std::string& id, const std::string& status, const std::string& error) {
-  std::lock_guard lock(db_->mutex());
-  Statement s(*db_, "UPDATE missions SET status = ?, error = ? WHERE id = ?");
-  s.bind(1, status).bind(2, error).bind(3, id);
   s.step();
 }
 
@@ -78,21 +77,13 @@ int insert_next_plan(Database& db, const std::string& mission_id, const std::str
               " (SELECT COALESCE(MAX(version), 0) + 1 FROM plans WHERE mission_id = ?1), ?2)"
               " RETURNING version");
   s.bind(1, mission_id).bind(2, json);
-  if (!s.step()) db.fail("add_plan returned no version");
+  if (!s.step()) db.fail("the next plan version: no row returned");
   const int version = static_cast<int>(s.integer(0));
   s.finish();
   return version;
 }
 
 }  // namespace
-
-int Store::add_plan(const std::string& mission_id, const std::string& json) {
-  std::lock_guard lock(db_->mutex());
-  Transaction transaction(*db_, plan_lock(mission_id));
-  const int version = insert_next_plan(*db_, mission_id, json);
-  transaction.commit();
-  return version;
-}
 
 std::optional<PlanRecord> Store::latest_plan(const std::string& mission_id) {
   std::lock_guard lock(db_->mutex());

@@ -1,5 +1,6 @@
 // The store's contract, run against both databases it supports: SQLite (a file) and
 // PostgreSQL (a throwaway cluster). Two Store objects on one database stand for two replicas.
+#include "campaign_store.hpp"
 #include "command_store.hpp"
 #include "database.hpp"
 #include "replan_store.hpp"
@@ -65,33 +66,64 @@ TEST_P(StoreContract, MissionsRoundTripAndListNewestFirstWithTheirNames) {
   EXPECT_EQ(recent[1].id, "b");
 }
 
-TEST_P(StoreContract, PlanVersionsCountUpPerMission) {
-  Store store(url());
-  store.insert_mission(mission("a"));
-  store.insert_mission(mission("b"));
-  EXPECT_EQ(store.add_plan("a", "{\"v\":1}"), 1);
-  EXPECT_EQ(store.add_plan("a", "{\"v\":2}"), 2);
-  EXPECT_EQ(store.add_plan("b", "{}"), 1);
-  EXPECT_EQ(store.latest_plan("a")->version, 2);
-  EXPECT_EQ(store.plan("a", 1)->json, "{\"v\":1}");
-  EXPECT_FALSE(store.plan("a", 3));
+// Version 1 of mission `id`: its planning claimed and finished by `replica`.
+void plan_once(Store& store, const std::string& id, const std::string& replica = "r1") {
+  ASSERT_EQ(store.claim_job(JobKind::kMission, replica, 60), id);
+  const std::string plan = R"({"v": 1})";
+  ASSERT_EQ(store.finish_planning(id, replica, &plan, "ready", ""), 1);
 }
 
-TEST_P(StoreContract, ReplicasAddingPlansAtOnceNeverShareAVersion) {
+TEST_P(StoreContract, PlanVersionsCountUpPerMissionAndEachIsKept) {
+  Store store(url());
+  store.insert_mission(mission("a", 100));
+  store.insert_mission(mission("b", 200));
+  plan_once(store, "a");
+  plan_once(store, "b");
+  ReplanStore replans(store.database());
+  const auto build = [](int v) {
+    return std::make_pair("{\"v\": " + std::to_string(v) + "}", std::string("{}"));
+  };
+  ASSERT_TRUE(replans.commit("a", "asv-1", "x", "{}", 1, build));
+  EXPECT_EQ(store.latest_plan("a")->version, 2);
+  EXPECT_EQ(store.plan("a", 1)->json, R"({"v": 1})");
+  EXPECT_EQ(store.plan("a", 2)->json, R"({"v": 2})");
+  EXPECT_FALSE(store.plan("a", 3));
+  EXPECT_EQ(store.latest_plan("b")->version, 1);
+}
+
+TEST_P(StoreContract, ReplicasReplanningOneMissionAtOnceNeverShareAVersion) {
   Store first(url());
   Store second(url());
   first.insert_mission(mission("a"));
+  plan_once(first, "a");
+  // Each replans its own vehicle 15 times, preparing on the latest version it sees and
+  // preparing again whenever the other committed first (as the replan route does).
+  const auto replan_all = [](Store& store, const std::string& vehicle, std::vector<int>& out) {
+    ReplanStore replans(store.database());
+    for (int i = 0; i < 15; ++i) {
+      const std::string request_id = vehicle + "-" + std::to_string(i);
+      for (;;) {
+        const int base = store.latest_plan("a")->version;
+        const auto committed = replans.commit("a", vehicle, request_id, "{}", base, [](int v) {
+          return std::make_pair(std::string("{}"), "{\"v\": " + std::to_string(v) + "}");
+        });
+        if (committed) {
+          out.push_back(committed->plan_version);
+          break;
+        }
+      }
+    }
+  };
   std::vector<int> a, b;
-  std::thread t([&] {
-    for (int i = 0; i < 20; ++i) a.push_back(first.add_plan("a", "{}"));
-  });
-  for (int i = 0; i < 20; ++i) b.push_back(second.add_plan("a", "{}"));
+  std::thread t([&] { replan_all(first, "asv-1", a); });
+  replan_all(second, "asv-2", b);
   t.join();
   std::set<int> all(a.begin(), a.end());
   all.insert(b.begin(), b.end());
-  EXPECT_EQ(all.size(), 40u);
-  EXPECT_EQ(*all.begin(), 1);
-  EXPECT_EQ(*all.rbegin(), 40);
+  EXPECT_EQ(all.size(), 30u);
+  EXPECT_EQ(*all.begin(), 2);
+  EXPECT_EQ(*all.rbegin(), 31);
+  EXPECT_EQ(first.latest_plan("a")->version, 31);
 }
 
 TEST_P(StoreContract, JobsAreClaimedOldestFirstOnceAndTakenOverWhenTheLeaseRunsOut) {
@@ -120,6 +152,27 @@ TEST_P(StoreContract, JobsAreClaimedOldestFirstOnceAndTakenOverWhenTheLeaseRunsO
   EXPECT_FALSE(first.finish_planning("new", "r1", &plan, "ready", ""));
   EXPECT_EQ(first.mission("new")->status, "ready");
   EXPECT_EQ(first.latest_plan("new")->version, 1);
+}
+
+TEST_P(StoreContract, CampaignJobsAreClaimedAndFinishedOnlyByTheirHolder) {
+  Store first(url());
+  Store second(url());
+  CampaignStore campaigns(first.database());
+  campaigns.insert({"c", "{}", "queued", "", 10, 100, {}}, "{}");
+  EXPECT_EQ(first.queued_jobs(JobKind::kCampaign), 1u);
+  EXPECT_EQ(first.queued_jobs(JobKind::kMission), 0u);
+  EXPECT_EQ(second.claim_job(JobKind::kCampaign, "r2", 60), "c");
+  EXPECT_FALSE(first.claim_job(JobKind::kCampaign, "r1", 60));
+  EXPECT_EQ(campaigns.record("c")->status, "running");
+  EXPECT_FALSE(campaigns.finish_done("c", "r1", {{"runs.csv", "x"}}, 200));
+  EXPECT_EQ(campaigns.record("c")->status, "running");
+  EXPECT_FALSE(campaigns.output("c", "runs.csv"));
+  // Stopped at a run boundary (a drain): queued again, for any replica.
+  second.requeue(JobKind::kCampaign, "c", "r2");
+  EXPECT_EQ(first.claim_job(JobKind::kCampaign, "r1", 60), "c");
+  EXPECT_TRUE(campaigns.finish_done("c", "r1", {{"runs.csv", "x"}}, 200));
+  EXPECT_EQ(campaigns.record("c")->status, "done");
+  EXPECT_EQ(campaigns.output("c", "runs.csv"), "x");
 }
 
 TEST_P(StoreContract, RenewedLeasesAreNotTakenOver) {
@@ -191,7 +244,7 @@ TEST_P(StoreContract, CommandSequencesStayGaplessWithTwoWritersAtOnce) {
 TEST_P(StoreContract, AReplanCommitsOnTheVersionItWasPreparedOnOrNotAtAll) {
   Store store(url());
   store.insert_mission(mission("m"));
-  ASSERT_EQ(store.add_plan("m", "{}"), 1);
+  plan_once(store, "m");
   ReplanStore replans(store.database());
   int built = 0;
   const auto build = [&](int version) {

@@ -37,7 +37,7 @@ class EventBus {
  public:
   explicit EventBus(std::size_t window_per_mission = 1000);
 
-  // Thread-safe; returns the event's id.
+  // Thread-safe; returns the event's id (0: a shared log out of reach lost it, said on stderr).
   std::uint64_t publish(const std::string& mission, const std::string& type,
                         const nlohmann::json& data);
 

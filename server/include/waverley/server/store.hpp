@@ -61,14 +61,11 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   void insert_mission(const MissionRecord& m);
-  void set_status(const std::string& id, const std::string& status, const std::string& error = {});
   std::optional<MissionRecord> mission(const std::string& id);
   // The newest missions first, at most `limit`, without their bodies: the mission's name (its
   // document's "name", empty when it has none) stands in the body's place.
   std::vector<MissionRecord> recent_missions(std::size_t limit);
 
-  // Stores the next plan version for the mission and returns its number.
-  int add_plan(const std::string& mission_id, const std::string& json);
   std::optional<PlanRecord> latest_plan(const std::string& mission_id);
   std::optional<PlanRecord> plan(const std::string& mission_id, int version);
 
@@ -96,6 +93,8 @@ class Store {
 
   // True when other processes share the database (PostgreSQL).
   bool shared() const;
+  // One round trip to the database; throws Error(kUnavailable) when it is out of reach.
+  void ping();
   Database& database() { return *db_; }
 
  private:
