@@ -125,14 +125,7 @@ say "run folder $run"
 chmod 711 "$run"
 mkdir -m 755 "$run/nginx"
 
-operator=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
-vehicle=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
-cat >"$run/tokens.json" <<JSON
-{"tokens": [{"token": "$operator", "role": "operator"},
-            {"token": "$vehicle", "role": "vehicle", "vehicle": "asv-1"}]}
-JSON
-printf '%s\n' "$vehicle" >"$run/vehicle.token"
-chmod 600 "$run/tokens.json" "$run/vehicle.token"
+operator=$(scripts/make-tokens.sh "$run")
 
 say "starting PostgreSQL"
 pg_uri=$(scripts/pg-cluster.sh start "$run/pg")

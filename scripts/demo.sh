@@ -34,14 +34,7 @@ cmake --build build -j "$(nproc)" --target waverley-server waverley-agent
 (cd web && npm ci --no-audit --no-fund --silent && npm run --silent build) >/dev/null
 
 out=$(mktemp -d /tmp/waverley-demo.XXXXXX)
-operator=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
-vehicle=$(head -c 24 /dev/urandom | od -An -tx1 | tr -d ' \n')
-cat >"$out/tokens.json" <<JSON
-{"tokens": [{"token": "$operator", "role": "operator"},
-            {"token": "$vehicle", "role": "vehicle", "vehicle": "asv-1"}]}
-JSON
-printf '%s\n' "$vehicle" >"$out/vehicle.token"
-chmod 600 "$out/tokens.json" "$out/vehicle.token"
+operator=$(scripts/make-tokens.sh "$out")
 
 build/bin/waverley-server --port 0 --db "$out/waverley.db" --tokens "$out/tokens.json" \
   --web web/dist 2>"$out/server.log" &

@@ -244,10 +244,7 @@ void CampaignService::set_status(const std::string& id, const std::string& statu
 
 void CampaignService::announce(const std::string& id, const std::string& status,
                                const std::string& error) {
-  if (!events_) return;
-  json data = {{"id", id}, {"status", status}};
-  if (!error.empty()) data["error"] = json::parse(error)["error"];
-  events_->publish(id, "status", data);
+  publish_status(events_, id, status, error);
 }
 
 json CampaignService::status_document(const CampaignRecord& record) {

@@ -100,4 +100,12 @@ bool EventBus::closed() const {
   return closed_;
 }
 
+void publish_status(EventBus* bus, const std::string& id, const std::string& status,
+                    const std::string& error) {
+  if (!bus) return;
+  nlohmann::json data = {{"id", id}, {"status", status}};
+  if (!error.empty()) data["error"] = nlohmann::json::parse(error)["error"];
+  bus->publish(id, "status", data);
+}
+
 }  // namespace waverley::server

@@ -140,10 +140,7 @@ MissionService::MissionService(Store& store, JobSettings jobs, std::size_t queue
 
 void MissionService::announce(const std::string& id, const std::string& status,
                               const std::string& error) {
-  if (!events_) return;
-  nlohmann::json data = {{"id", id}, {"status", status}};
-  if (!error.empty()) data["error"] = nlohmann::json::parse(error)["error"];
-  events_->publish(id, "status", data);
+  publish_status(events_, id, status, error);
 }
 
 MissionService::~MissionService() { stop(); }

@@ -73,6 +73,16 @@ std::vector<std::pair<std::uint64_t, std::string>> events(const TestServer& serv
   return out;
 }
 
+// Replicas a and b, and a two-vehicle mission posted to a.
+struct TwoReplicas {
+  explicit TwoReplicas(const std::string& uri)
+      : a(replica(uri, "a")),
+        b(replica(uri, "b")),
+        mission(create_mission(*a, two_vehicle_mission())) {}
+  std::unique_ptr<TestServer> a, b;
+  std::string mission;
+};
+
 TEST(Replicas, AMissionCreatedOnOneIsPlannedOnceAndVisibleOnBoth) {
   WAVERLEY_FRESH_POSTGRES(uri);
   auto a = replica(uri, "a");
@@ -94,9 +104,10 @@ TEST(Replicas, AMissionCreatedOnOneIsPlannedOnceAndVisibleOnBoth) {
 
 TEST(Replicas, ReplansAreIdempotentAndStaleVersionsConflictOnEitherReplica) {
   WAVERLEY_FRESH_POSTGRES(uri);
-  auto a = replica(uri, "a");
-  auto b = replica(uri, "b");
-  const std::string id = create_mission(*a, two_vehicle_mission());
+  const TwoReplicas replicas(uri);
+  const TestServer* a = replicas.a.get();
+  const TestServer* b = replicas.b.get();
+  const std::string& id = replicas.mission;
   ASSERT_EQ(wait_ready(*a, id), "ready");
   const nlohmann::json report = first_task_done(*a, id, "asv-1", "r-1");
   auto first = replan(*a, id, "asv-1", report);
@@ -112,7 +123,7 @@ TEST(Replicas, ReplansAreIdempotentAndStaleVersionsConflictOnEitherReplica) {
   // A new request on the version asv-1's route changed from: 409 on both.
   nlohmann::json stale = report;
   stale["request_id"] = "r-2";
-  for (const auto* s : {a.get(), b.get()}) {
+  for (const auto* s : {a, b}) {
     auto r = replan(*s, id, "asv-1", stale);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 409) << r->body;
@@ -122,9 +133,10 @@ TEST(Replicas, ReplansAreIdempotentAndStaleVersionsConflictOnEitherReplica) {
 
 TEST(Replicas, ReplansOfOneMissionOnBothReplicasAtOnceEachGetTheirOwnVersion) {
   WAVERLEY_FRESH_POSTGRES(uri);
-  auto a = replica(uri, "a");
-  auto b = replica(uri, "b");
-  const std::string id = create_mission(*a, two_vehicle_mission());
+  const TwoReplicas replicas(uri);
+  const TestServer* a = replicas.a.get();
+  const TestServer* b = replicas.b.get();
+  const std::string& id = replicas.mission;
   ASSERT_EQ(wait_ready(*a, id), "ready");
   const nlohmann::json one = first_task_done(*a, id, "asv-1", "one");
   const nlohmann::json two = first_task_done(*b, id, "asv-2", "two");
@@ -196,9 +208,10 @@ TEST(Replicas, TelemetryAndCommandsAreStoredExactlyOnceAcrossReplicas) {
 
 TEST(Replicas, EventsCausedOnOneReplicaReachSubscribersOfTheOtherAndResumeAnywhere) {
   WAVERLEY_FRESH_POSTGRES(uri);
-  auto a = replica(uri, "a");
-  auto b = replica(uri, "b");
-  const std::string id = create_mission(*a, two_vehicle_mission());
+  const TwoReplicas replicas(uri);
+  const TestServer* a = replicas.a.get();
+  const TestServer* b = replicas.b.get();
+  const std::string& id = replicas.mission;
   ASSERT_EQ(wait_ready(*a, id), "ready");
   // A live stream on b, open before a replan on a.
   httplib::Client live = b->client();

@@ -72,4 +72,9 @@ class EventBus {
   bool closed_ = false;
 };
 
+// A "status" event {id, status, error?} of a mission or campaign `id` on `bus` (none: nothing);
+// `error` is the error document's JSON text, empty when there is none.
+void publish_status(EventBus* bus, const std::string& id, const std::string& status,
+                    const std::string& error = {});
+
 }  // namespace waverley::server
