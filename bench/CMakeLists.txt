@@ -15,9 +15,13 @@ target_link_libraries(waverley-loadtest PRIVATE waverley_protocol PkgConfig::LOA
                       CLI11::CLI11 Threads::Threads waverley_flags)
 target_compile_definitions(waverley-loadtest PRIVATE
   WAVERLEY_DEFAULT_MISSION="${PROJECT_SOURCE_DIR}/examples/missions/waverley-medium.geojson")
-# The server tests run it (a short smoke run), so build it with them.
+# The server tests run it (a short smoke run), and the replica tests a fleet through nginx, so
+# build it with them.
 if(TARGET server_tests)
   add_dependencies(server_tests waverley-loadtest)
+endif()
+if(TARGET replica_tests)
+  add_dependencies(replica_tests waverley-loadtest)
 endif()
 # The CLI tests run the calibration benchmark at small N.
 if(TARGET cli_tests AND TARGET waverley-bench)

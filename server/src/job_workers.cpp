@@ -62,7 +62,15 @@ void JobWorkers::work() {
     }
     if (id) {
       ++running_;
-      run_(*id);  // jobs catch their own errors: one bad mission must not kill a worker
+      try {
+        run_(*id);  // jobs catch their own errors; this is for the database failing under them
+      } catch (const std::exception& e) {
+        std::cerr << "jobs: " << *id << " stopped: " << e.what() << "; queued again\n";
+        try {
+          store_.requeue(kind_, *id, settings_.replica);
+        } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): its lease runs out
+        }
+      }
       --running_;
       continue;
     }

@@ -146,7 +146,8 @@ void Store::requeue(JobKind kind, const std::string& id, const std::string& repl
   const JobTable t = job_table(kind);
   std::lock_guard lock(db_->mutex());
   Statement s(*db_, std::string("UPDATE ") + t.table +
-                        " SET status = 'queued', claimed_by = '' WHERE id = ? AND claimed_by = ?");
+                        " SET status = 'queued', claimed_by = '' WHERE id = ? AND claimed_by = ?" +
+                        " AND status = '" + t.active + "'");
   s.bind(1, id).bind(2, replica);
   s.step();
 }

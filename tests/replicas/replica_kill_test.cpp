@@ -169,6 +169,10 @@ int free_port() {
 }
 
 TEST(ReplicaKill, NothingAcknowledgedIsLostAndTheSurvivorCarriesOnWhenAReplicaIsKilled) {
+  const std::string loadtest = std::string(WAVERLEY_BIN_DIR) + "/waverley-loadtest";
+  if (access(loadtest.c_str(), X_OK) != 0) {
+    GTEST_SKIP() << "waverley-loadtest not built (a build without the benchmarks)";
+  }
   WAVERLEY_FRESH_POSTGRES(uri);
   const std::string nginx = nginx_binary();
   if (nginx.empty()) {
@@ -220,7 +224,7 @@ TEST(ReplicaKill, NothingAcknowledgedIsLostAndTheSurvivorCarriesOnWhenAReplicaIs
 
   // The fleet, through nginx, for long enough to see the kill and the restart.
   const std::string acks = dir + "/acks.jsonl";
-  Child load(std::string(WAVERLEY_BIN_DIR) + "/waverley-loadtest",
+  Child load(loadtest,
              {"--server", "http://127.0.0.1:" + std::to_string(listen), "--token", kOperatorToken,
               "--vehicles", "4", "--duration", "24", "--acks", acks, "--plan-wait", "120",
               "--healthz-interval", "0"},
