@@ -24,6 +24,15 @@
 namespace waverley::cli {
 namespace {
 
+// The --vessel option's vessel; its errors name the option.
+protocol::Vessel vessel_option(const std::string& ref) {
+  try {
+    return load_vessel(ref);
+  } catch (const Error& e) {
+    throw Error(e.code(), e.message(), "--vessel");
+  }
+}
+
 struct ForecastTrainArguments {
   std::vector<std::string> logs;
   std::string model = "hybrid";
@@ -62,12 +71,7 @@ void run_forecast_train(const ForecastTrainArguments& a) {
   // The residual learns the error of the physics' power: the vessel's curves and hotel load.
   std::optional<forecast::PhysicsPower> physics;
   if (*kind == forecast::ForecasterKind::kResidual) {
-    protocol::Vessel vessel;
-    try {
-      vessel = load_vessel(a.vessel);
-    } catch (const Error& e) {
-      throw Error(e.code(), e.message(), "--vessel");
-    }
+    const protocol::Vessel vessel = vessel_option(a.vessel);
     physics = forecast::PhysicsPower{vessel.hotel.mean_w,
                                      [thrusters = vessel.thrusters](const Eigen::VectorXd& duty) {
                                        return energy::curve_power_at_duties(thrusters, duty);
@@ -248,12 +252,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 void run_forecast_eval(const ForecastEvalArguments& a) {
   std::string why;
   if (!a.options.IsValid(&why)) throw Error(ErrorCode::kInvalidField, why, "--origin-every");
-  protocol::Vessel vessel;
-  try {
-    vessel = load_vessel(a.vessel);
-  } catch (const Error& e) {
-    throw Error(e.code(), e.message(), "--vessel");
-  }
+  const protocol::Vessel vessel = vessel_option(a.vessel);
   const std::vector<std::string> logs = forecast::find_logs(a.logs);
   std::vector<std::shared_ptr<const forecast::ForecastModel>> models;
   for (const std::string& path : a.models) {

@@ -208,10 +208,7 @@ forecast::ForecastModel arx_hybrid(const protocol::Vessel& vessel, const Weather
     const agent::ForecastObservation& next = seen[k + 1];
     const double c = std::cos(now.eta.z()), s = std::sin(now.eta.z());
     motion.inputs.col(k).head<8>() << now.nu, s, c, now.tau;
-    if (wind) {
-      motion.inputs(8, k) = c * now.wind->x() + s * now.wind->y();
-      motion.inputs(9, k) = -s * now.wind->x() + c * now.wind->y();
-    }
+    if (wind) motion.inputs.block<2, 1>(8, k) = forecast::body_from_earth(*now.wind, now.eta.z());
     motion.targets.col(k) = next.nu;
     power.inputs(0, k) = now.power_w;
     power.inputs.col(k).tail(thrusters) = next.duty;

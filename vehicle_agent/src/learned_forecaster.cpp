@@ -56,10 +56,7 @@ void LearnedForecaster::motion_input(const Eigen::Vector3d& nu, double psi,
   motion_x_(3) = s;
   motion_x_(4) = c;
   motion_x_.segment<3>(5) = tau;
-  if (wind_) {  // earth -> body, as training_data's
-    motion_x_(8) = c * wind.x() + s * wind.y();
-    motion_x_(9) = -s * wind.x() + c * wind.y();
-  }
+  if (wind_) motion_x_.segment<2>(8) = forecast::body_from_earth(wind, psi);
 }
 
 void LearnedForecaster::power_input(double power_w, const Eigen::VectorXd& next_duty) {

@@ -38,6 +38,11 @@ std::vector<std::string> motion_inputs(bool wind) {
   if (wind) names.insert(names.end(), {"wind_u", "wind_v"});
   return names;
 }
+Eigen::Vector2d body_from_earth(const Eigen::Vector2d& earth, double psi) {
+  const double c = std::cos(psi), s = std::sin(psi);
+  return {c * earth.x() + s * earth.y(), -s * earth.x() + c * earth.y()};
+}
+
 std::vector<std::string> motion_outputs() { return {"u_next", "v_next", "r_next"}; }
 std::vector<std::string> power_inputs(int thrusters) {
   std::vector<std::string> names = {"P"};
@@ -140,10 +145,9 @@ TrainingPairs motion_pairs(const LogTable& log, double step_s, bool wind) {
         const double c = std::cos(psi[now[k]]), sn = std::sin(psi[now[k]]);
         s.inputs(3, col) = sn;
         s.inputs(4, col) = c;
-        if (wind) {  // earth -> body: the transpose of the heading's rotation
-          const double we = (*wind_x)[now[k]], wn = (*wind_y)[now[k]];
-          s.inputs(8, col) = c * we + sn * wn;
-          s.inputs(9, col) = -sn * we + c * wn;
+        if (wind) {
+          s.inputs.block<2, 1>(8, col) =
+              body_from_earth({(*wind_x)[now[k]], (*wind_y)[now[k]]}, psi[now[k]]);
         }
       }
       s.inputs.middleRows(5, 3) = columns_at(log, tau, now);

@@ -36,6 +36,9 @@ struct TrainingPairs {
 // both use them: motion [u, v, r, sin_psi, cos_psi, tau_x, tau_y, tau_n] -> [u, v, r]_next,
 // power [P, duty_0_next, ...] -> [P_next].
 std::vector<std::string> motion_inputs(bool wind = false);
+// The wind's motion inputs (wind_u, wind_v): a wind over ground (east, north) in the body frame
+// at heading psi, the transpose of the heading's rotation.
+Eigen::Vector2d body_from_earth(const Eigen::Vector2d& earth, double psi);
 std::vector<std::string> motion_outputs();
 std::vector<std::string> power_inputs(int thrusters);
 std::vector<std::string> power_outputs();
