@@ -114,6 +114,7 @@ restarted=$(date +%s.%N)
 setsid "$build/bin/waverley-server" --tokens "$run/tokens.json" --host 127.0.0.1 \
   --port "${ports[0]}" --db "$pg_uri" --replica-id r1 --max-connections-per-client 2048 \
   "${limits[@]}" >>"$run/r1.log" 2>&1 &
+restarted_pid=$!
 wait "$loader" || true
 end=$(date +%s.%N)
 summary kill 0 0 0 | sed 's/; CPU per replan.*//'
@@ -125,4 +126,7 @@ jq -rs --argjson t0 "$t0" --argjson k "$killed" --argjson r "$restarted" --argjs
    "  \($name): \($ms | length / ($b - $a) | . * 10 | round / 10) replans/s acknowledged, p50 \($ms | pct(0.5)) ms, p99 \($ms | pct(0.99)) ms")
 ' "$acks"
 jq -r '"  failures: \(.failures)"' "$results/replicas-kill.json"
+# stop.sh knows the replicas cluster.sh started, not the restarted r1.
+kill "$restarted_pid" 2>/dev/null || true
+wait "$restarted_pid" 2>/dev/null || true
 "$run/stop.sh" 2>/dev/null
