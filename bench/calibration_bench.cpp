@@ -78,7 +78,7 @@ FlightRecord fly_once(const std::shared_ptr<const protocol::Mission>& mission,
   o.weather_from_mission = false;
   o.plant.weather =
       simulation::WeatherOptions::from(true_weather(mission->environment, weather, seed));
-  if (!recourse) o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = -1.0;
+  if (!recourse) o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = o.agent.delta_r = -1.0;
   FlightRecord r;
   const mission_sim::MissionSimResult result =
       mission_sim::fly_plan(mission, planned, o, [&](const nlohmann::json& e) {

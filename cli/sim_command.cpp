@@ -5,6 +5,7 @@
 #include "mission_loading.hpp"
 #include "progress.hpp"
 #include "waverley/agent/forecast_arguments.hpp"
+#include "waverley/agent/supervisor_arguments.hpp"
 #include "waverley/mission_sim/simulate.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/simulation/plant_arguments.hpp"
@@ -19,9 +20,8 @@ struct SimArguments {
   MissionArguments mission;
   std::string vehicle, wind, current, heading_bias, out;
   std::string los = "pure-pursuit";
-  std::optional<double> delta_b, delta_p, delta_t, shore_range_m, battery_soc;
-  std::optional<double> low_voltage_v, low_voltage_timer_s;
-  bool gaussian_survival = false;
+  std::optional<double> shore_range_m, battery_soc;
+  agent::SupervisorArguments supervisor;
   double speedup = 0.0;
   double max_duration_s = 7200.0;
   bool nominal_plant = false;
@@ -34,12 +34,7 @@ void run_sim(const SimArguments& a) {
   const protocol::Mission mission = a.mission.load();
   mission_sim::MissionSimOptions o;
   o.vehicle = a.vehicle;
-  o.agent.delta_b = a.delta_b;
-  o.agent.delta_p = a.delta_p;
-  o.agent.delta_t = a.delta_t;
-  o.agent.low_voltage_v = a.low_voltage_v;
-  o.agent.low_voltage_timer_s = a.low_voltage_timer_s;
-  if (a.gaussian_survival) o.agent.use_scenarios = false;
+  a.supervisor.apply(o.agent);
   if (a.shore_range_m) o.agent.shore_range_m = *a.shore_range_m;
   o.agent.los_law = a.los == "look-ahead" ? agent::LosLaw::kLookAhead : agent::LosLaw::kPurePursuit;
   o.plant.seed = a.mission.seed.value_or(mission.planner.seed);
@@ -91,21 +86,7 @@ void add_sim_command(CLI::App& app) {
       run_sim);
   args->mission.add_to(*c);
   c->add_option("--vehicle", args->vehicle, "The vehicle to fly (default: the first)");
-  c->add_option("--delta-b", args->delta_b, "Battery survival threshold (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  c->add_option("--delta-p", args->delta_p, "Plan survival threshold: replan (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  c->add_option("--delta-t", args->delta_t, "Task survival threshold: task-skip (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  c->add_option("--low-voltage", args->low_voltage_v,
-                "Low-voltage failsafe in volts: below it for --low-voltage-timer, return home "
-                "(default: off; <= 0 disables; must be above the plan's limit voltage)");
-  c->add_option("--low-voltage-timer", args->low_voltage_timer_s,
-                "Seconds the voltage must stay below --low-voltage before it acts (default 10)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_flag("--gaussian-survival", args->gaussian_survival,
-              "Survivals from the legs' Gaussians even when they carry scenario samples (the "
-              "paper's policy)");
+  args->supervisor.add_to(*c);
   c->add_option("--los", args->los,
                 "Guidance law: pure-pursuit (the paper's) or look-ahead (converges onto the leg)")
       ->check(CLI::IsMember({"pure-pursuit", "look-ahead"}));

@@ -62,6 +62,7 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
       break;
     case Policy::kPaper:
       m.planner.mode = protocol::TrajectoryMode::kPaper;
+      m.planner.checks = protocol::SupervisorChecks::kPaper;
       m.planner.delta_b = kPaperDeltaB;
       m.planner.delta_p = kPaperDeltaP;
       m.planner.delta_t = kPaperDeltaT;
@@ -69,6 +70,8 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
     case Policy::kFixedMargin: {
       m.planner.mode = protocol::TrajectoryMode::kPaper;
       m.planner.risk.mode = protocol::RiskMode::kExpected;
+      m.planner.risk.run_out_alpha = -1.0;  // today's practice knows nothing of running out
+      m.planner.checks = protocol::SupervisorChecks::kPaper;
       m.planner.delta_b = m.planner.delta_p = m.planner.delta_t = -1.0;
       known_world_sampling(m.planner, kKnownWorldRouteFlights);
       m.environment = energy::known_environment(protocol::Environment{});  // calm water
@@ -106,10 +109,12 @@ protocol::Mission policy_mission(Policy policy, const protocol::Mission& mission
 agent::AgentOptions policy_agent(Policy policy, const protocol::Vehicle& vehicle) {
   agent::AgentOptions o;
   if (policy == Policy::kFixedMargin) {
+    o.checks = protocol::SupervisorChecks::kPaper;
     o.delta_b = o.delta_p = o.delta_t = -1.0;
     o.low_voltage_v = vehicle.vessel.battery.warn_voltage_v;
     o.low_voltage_timer_s = kLowVoltageTimerS;
   } else if (policy == Policy::kPaper) {
+    o.checks = protocol::SupervisorChecks::kPaper;
     o.delta_b = kPaperDeltaB;
     o.delta_p = kPaperDeltaP;
     o.delta_t = kPaperDeltaT;

@@ -1,6 +1,7 @@
 #include "waverley/flight_model/route_evaluation.hpp"
 
 #include "waverley/core/threads.hpp"
+#include "waverley/energy_model/environment.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/protocol/invalid.hpp"
 
@@ -15,6 +16,42 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Navigation-error streams of the route flights: scenario s uses kNavigationStreams + s.
 constexpr std::uint64_t kNavigationStreams = 0x4e41'0000'0000ULL;
+
+// Navigation-error and gust streams of the flights home, flight k of world s at kHome... + s n + k
+// (n the route's legs): apart from the route flights' streams.
+constexpr std::uint64_t kHomeNavigationStreams = 0x484e'0000'0000ULL;
+constexpr std::uint64_t kHomeGustStreams = 0x4847'0000'0000ULL;
+
+// In world `s`, straight home from the route's start and from where each leg but the last
+// ended, with the battery's charge there; the last leg is its own way home.
+void fly_home_legs(const protocol::Vessel& vessel, simulation::WorldSpec world,
+                   const energy::VesselState& start, std::span<const RouteStop> stops,
+                   FlightOptions f, const FlightResult& route, std::size_t s,
+                   RouteEvaluation& out) {
+  const std::size_t n = stops.size();
+  if (n == 0) return;
+  const RouteStop home[] = {stops.back()};
+  const double soc0 = world.battery.initial_state_of_charge;
+  double used = 0.0;
+  energy::VesselState from = start;
+  f.navigation_from_start = false;
+  for (std::size_t k = 0; k + 1 < n && k <= route.legs.size(); ++k) {
+    if (k > 0) {
+      if (!route.legs[k - 1].finished) return;
+      used += route.legs[k - 1].energy_j;
+      from = route.legs[k - 1].end;
+    }
+    world.battery.initial_state_of_charge = soc0 - used / world.battery_capacity_j;
+    if (!(world.battery.initial_state_of_charge > 0.0)) return;
+    f.navigation_stream = kHomeNavigationStreams + s * n + k;
+    world.gust_stream = kHomeGustStreams + s * n + k;
+    const FlightResult h = fly_route(vessel, world, from, home, f);
+    if (h.status == FlightStatus::kCompleted) out.home_j[k][s] = h.energy_j();
+  }
+  if (route.legs.size() == n && route.legs.back().finished) {
+    out.home_j[n - 1][s] = route.legs.back().energy_j;
+  }
+}
 
 }  // namespace
 
@@ -41,6 +78,10 @@ RouteEvaluation evaluate_route(const protocol::Vessel& vessel,
   RouteEvaluation out;
   out.scenarios = ns;
   out.leg_j.assign(stops.size(), std::vector<double>(static_cast<std::size_t>(ns), kNaN));
+  out.leg_s = out.leg_j;
+  if (options.home_legs) out.home_j = out.leg_j;
+  out.wind_east_mps.assign(static_cast<std::size_t>(ns), 0.0);
+  out.wind_north_mps.assign(static_cast<std::size_t>(ns), 0.0);
   out.route_j.assign(static_cast<std::size_t>(ns), kNaN);
   out.duration_s.assign(static_cast<std::size_t>(ns), kNaN);
   const int threads = core::resolve_threads(options.threads);
@@ -50,10 +91,16 @@ RouteEvaluation evaluate_route(const protocol::Vessel& vessel,
     f.navigation_stream = kNavigationStreams + s;
     simulation::WorldSpec world = scenario_world(vessel, environment, options.seed, s);
     world.battery.initial_state_of_charge = options.state_of_charge;
+    const double wind_to = energy::compass_to_enu(world.weather.wind_from_deg + 180.0);
+    out.wind_east_mps[s] = world.weather.wind_speed_mps * std::cos(wind_to);
+    out.wind_north_mps[s] = world.weather.wind_speed_mps * std::sin(wind_to);
     const FlightResult r = fly_route(vessel, world, start, stops, f);
     for (std::size_t k = 0; k < r.legs.size(); ++k) {
-      if (r.legs[k].finished) out.leg_j[k][s] = r.legs[k].energy_j;
+      if (!r.legs[k].finished) continue;
+      out.leg_j[k][s] = r.legs[k].energy_j;
+      out.leg_s[k][s] = r.legs[k].duration_s;
     }
+    if (options.home_legs) fly_home_legs(vessel, world, start, stops, f, r, s, out);
     if (r.status == FlightStatus::kCompleted) {
       out.route_j[s] = r.energy_j();
       out.duration_s[s] = r.duration_s();

@@ -69,7 +69,10 @@ agent::LinkReply InProcessLink::answer(const nlohmann::json& request) {
   }
 }
 
-void InProcessLink::queue_telemetry(nlohmann::json) { ++telemetry_received_; }
+void InProcessLink::queue_telemetry(nlohmann::json sample) {
+  ++telemetry_received_;
+  if (keep_telemetry_) telemetry_.push_back(std::move(sample));
+}
 
 std::vector<nlohmann::json> InProcessLink::take_commands() {
   std::vector<nlohmann::json> out;

@@ -54,6 +54,7 @@ PreparedReplan prepare_replan(const protocol::Mission& mission, PlanState& state
   r.location_geo = report.location_geo;
   r.location_local = report.location_local;
   r.energy_consumed_j = report.energy_consumed_j;
+  r.belief = report.belief;
   r.replan_basis_j = current.replan_basis_j;
   out.outcome = replan_vehicle(mission, state, r, options);
 

@@ -211,8 +211,10 @@ struct FlownRoutes {
 detail::GroupRoute launch_route(const protocol::Mission& mission, const GroupState& g,
                                 std::size_t k, std::vector<int> nodes) {
   return detail::GroupRoute{std::move(nodes),
-                            g.nodes[static_cast<std::size_t>(g.start_node[k])].position, true,
-                            mission.vehicles[g.vehicles[k]].state_of_charge};
+                            g.nodes[static_cast<std::size_t>(g.start_node[k])].position,
+                            true,
+                            mission.vehicles[g.vehicles[k]].state_of_charge,
+                            {}};
 }
 
 // Each basis route that promises more reward than its vehicle's flown one, and shares no task
@@ -310,9 +312,12 @@ GroupResult solve_group(const protocol::Mission& mission, const GroupState& g,
       }
     }
     if (flown.flights[k]) {
-      detail::apply_flights(plan, *flown.flights[k], plan.budget_j);
+      const detail::GroupRoute route = launch_route(mission, g, k, routes[k]);
+      detail::apply_flights(plan, *flown.flights[k],
+                            detail::route_limits(mission, vehicle, route, plan.budget_j), route,
+                            legs);
       plan.repairs = flown.dropped[k];
-      plan.replan_basis_j = plan.energy_mean_j;
+      plan.replan_basis_j = detail::replan_basis(mission, plan);
     }
     out.plans.push_back(std::move(plan));
   }

@@ -145,6 +145,19 @@ std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState
   return result.route_original;
 }
 
+// The forecast with its mean wind replaced by the measured one (speed, direction and gusts);
+// the forecast's uncertainty stays, for the weather still to come.
+protocol::Environment measured_weather(protocol::Environment forecast,
+                                       const protocol::MeasuredWind& wind) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  forecast.wind_speed_mps = std::hypot(wind.east_mps, wind.north_mps);
+  // Meteorological: the compass direction the air comes from, opposite to where it moves.
+  const double to_compass = 90.0 - std::atan2(wind.north_mps, wind.east_mps) * kDeg;
+  forecast.wind_from_deg = std::fmod(to_compass + 180.0 + 720.0, 360.0);
+  forecast.gust_mps = wind.gust_mps;
+  return forecast;
+}
+
 }  // namespace
 
 bool ReplanOptions::IsValid(std::string* error) const {
@@ -198,16 +211,30 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   // where the flights break the energy left or the risk bound.
   std::optional<flight::RouteEvaluation> flown;
   int dropped = 0;
+  detail::GroupRoute flying;
   if (g.mode == protocol::TrajectoryMode::kFlight) {
-    detail::GroupRoute flying{route, from.node == solver::ReplanProblem::kLocation
-                                         ? location.local
-                                         : g.nodes[static_cast<std::size_t>(from.node)].position};
+    flying.nodes = route;
+    flying.from = from.node == solver::ReplanProblem::kLocation
+                      ? location.local
+                      : g.nodes[static_cast<std::size_t>(from.node)].position;
     // What the launch charge leaves after the energy used (a floor keeps a battery the report
     // says is spent a battery the flights can start from).
     constexpr double kMinStateOfCharge = 0.01;
     flying.state_of_charge = std::clamp(
         (spec.launch_energy_j() - request.energy_consumed_j) / spec.vessel.battery.capacity_j,
         kMinStateOfCharge, 1.0);
+    if (request.belief) {
+      flying.learned = *request.belief;
+      if (const auto& wind = request.belief->wind;
+          wind && wind->seconds >= protocol::kMinMeasuredWindS) {
+        // The wind the vehicle measured is better than the forecast: the legs are flown in it,
+        // and what was learned against the forecast's worlds is not applied again.
+        flying.weather = measured_weather(mission.environment, *wind);
+        flying.learned.worlds.clear();
+        flying.learned.energy_scale = 1.0;
+        flying.learned.energy_scale_std = 0.0;
+      }
+    }
     const detail::LegCost cost = [&](int a, int b) { return legs.mean(a, b); };
     flown = detail::fly_and_repair(mission, spec, g, flying, out.budget_j, cost, &dropped);
     route = flying.nodes;
@@ -215,7 +242,8 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   out.plan = detail::describe_route(mission, spec, route, location, out.budget_j, legs);
   out.plan.replan_basis_j = request.replan_basis_j;
   if (flown) {
-    detail::apply_flights(out.plan, *flown, out.budget_j);
+    detail::apply_flights(out.plan, *flown,
+                          detail::route_limits(mission, spec, flying, out.budget_j), flying, legs);
     out.plan.repairs = dropped;
   }
   out.total_s = detail::seconds_since(start);

@@ -19,9 +19,12 @@ SupervisorSettings supervisor_settings(const protocol::Mission& mission,
   s.battery_capacity_j = vehicle.launch_energy_j();
   s.battery_capacity_std_j = vehicle.launch_energy_std_j();
   s.limit_voltage_v = vehicle.vessel.battery.limit_voltage_v;
+  s.state_of_charge = vehicle.state_of_charge;
+  s.checks = mission.planner.checks;
   s.delta_b = mission.planner.delta_b;
   s.delta_p = mission.planner.delta_p;
   s.delta_t = mission.planner.delta_t;
+  s.delta_r = mission.planner.delta_r;
   return s;
 }
 
@@ -31,6 +34,11 @@ PlannedTask planned_task(const protocol::Task& task) {
 }
 
 }  // namespace
+
+double replan_basis(const protocol::Mission& mission, const VehiclePlan& plan) {
+  return mission.planner.checks == protocol::SupervisorChecks::kBelief ? plan.budget_j
+                                                                       : plan.energy_mean_j;
+}
 
 double RouteLegs::mean(int a, int b) const {
   return a == kLocation ? location_row->mean_j[static_cast<std::size_t>(b)]
@@ -81,7 +89,7 @@ VehiclePlan describe_route(const protocol::Mission& mission, const protocol::Veh
     }
   }
   plan.energy_std_j = std::sqrt(variance);
-  plan.replan_basis_j = plan.energy_mean_j;
+  plan.replan_basis_j = replan_basis(mission, plan);
   if (route.empty()) return plan;
   plan.p_exceed_gaussian =
       plan.energy_std_j > 0.0

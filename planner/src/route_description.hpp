@@ -23,8 +23,14 @@ struct RouteLegs {
   std::string node_id(int node) const;  // "location" for kLocation
 };
 
+// What a replan's energy left is measured from: the paper's mu_Hp of the route (paper checks:
+// the vehicle never gets more than the plan expected it to spend), or the operator's budget
+// (belief checks: the vehicle's own belief and usable energy keep it safe, and the budget is
+// what it may spend).
+double replan_basis(const protocol::Mission& mission, const VehiclePlan& plan);
+
 // The plan of `vehicle` flying `route` (group nodes, ending at home) from `start` within
-// `budget_j`. replan_basis_j is the route's mean; a replan overrides it.
+// `budget_j`. replan_basis_j is replan_basis(); a replan overrides it.
 VehiclePlan describe_route(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
                            const std::vector<int>& route, const protocol::Position& start,
                            double budget_j, const RouteLegs& legs);

@@ -1,6 +1,7 @@
 #include "route_plan.hpp"
 
 #include "waverley/core/normal.hpp"
+#include "waverley/energy_model/battery_model.hpp"
 #include "waverley/flight_model/flight_matrix.hpp"
 #include "waverley/solver/replan.hpp"
 #include "waverley/solver/risk.hpp"
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 namespace waverley::planner::detail {
 namespace {
@@ -23,37 +26,56 @@ protocol::LocalPoint node_position(const GroupState& g, const GroupRoute& route,
              : g.nodes[static_cast<std::size_t>(node)].position;
 }
 
-std::vector<double> finite(const std::vector<double>& x) {
-  std::vector<double> out;
-  for (double v : x) {
-    if (std::isfinite(v)) out.push_back(v);
+// What the vehicle learned of each scenario of `e`: its weight (normalised; a world the vehicle
+// did not weigh gets the mean of those it did), and the scale on its energies with its spread
+// (the vehicle's overall scale where it said none). All alike when nothing was learned.
+struct LearnedWorlds {
+  std::vector<double> weight, scale, scale_std;
+};
+LearnedWorlds learned_worlds(const flight::RouteEvaluation& e, const VehicleBelief& b) {
+  const auto n = static_cast<std::size_t>(e.scenarios);
+  LearnedWorlds out{std::vector<double>(n, 1.0), std::vector<double>(n, b.energy_scale),
+                    std::vector<double>(n, b.energy_scale_std)};
+  if (!b.worlds.empty()) {
+    double mean = 0.0;
+    for (const auto& [world, w] : b.worlds) mean += w.weight;
+    mean /= static_cast<double>(b.worlds.size());
+    for (std::size_t s = 0; s < n; ++s) {
+      const auto it = b.worlds.find(static_cast<int>(s));
+      if (it == b.worlds.end()) {
+        out.weight[s] = mean;
+        continue;
+      }
+      out.weight[s] = it->second.weight;
+      out.scale[s] = it->second.scale;
+      out.scale_std[s] = it->second.scale_std;
+    }
   }
+  double total = 0.0;
+  for (double x : out.weight) total += x;
+  for (double& x : out.weight) x = total > 0.0 ? x / total : 1.0 / static_cast<double>(n);
   return out;
 }
 
-// The route's energy and both risk figures from its flights. A flight that did not finish
-// exceeds any budget: it counts in P(exceed) as such, and the Gaussian is fitted to the others.
-struct FlownRisk {
-  flight::SampleSummary route;  // over the finished flights
-  double incomplete = 0.0;      // fraction of flights that did not finish
-  double p_exceed_gaussian = 0.0, p_exceed_scenarios = 0.0;
-};
+// Weighted mean and standard deviation of the finite values.
+std::pair<double, double> weighted_moments(const std::vector<double>& x,
+                                           const std::vector<double>& w) {
+  double sw = 0.0, mean = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) sw += w[i], mean += w[i] * x[i];
+  }
+  if (!(sw > 0.0)) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+  mean /= sw;
+  double var = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::isfinite(x[i])) var += w[i] * (x[i] - mean) * (x[i] - mean);
+  }
+  return {mean, std::sqrt(var / sw)};
+}
 
-FlownRisk flown_risk(const flight::RouteEvaluation& e, double budget) {
-  FlownRisk r;
-  r.route = flight::summarise(finite(e.route_j));
-  const double n = std::max(1, e.scenarios);
-  r.incomplete = e.incomplete / n;
-  const double gaussian = r.route.count == 0 ? 1.0
-                          : r.route.std > 0.0
-                              ? core::normal_survival((budget - r.route.mean) / r.route.std)
-                              : (r.route.mean > budget ? 1.0 : 0.0);
-  r.p_exceed_gaussian = gaussian * (1.0 - r.incomplete) + r.incomplete;
-  r.p_exceed_scenarios =
-      static_cast<double>(std::count_if(e.route_j.begin(), e.route_j.end(),
-                                        [&](double x) { return !(x <= budget); })) /
-      n;
-  return r;
+// P(X > 0) for X ~ N(mean, std^2); a step at mean when std = 0.
+double gaussian_above(double mean, double std) {
+  return std > 0.0 ? core::normal_survival(-mean / std) : (mean > 0.0 ? 1.0 : 0.0);
 }
 
 double reward_of(const GroupState& g, int node) {
@@ -81,7 +103,7 @@ GroupRoute without(GroupRoute route, std::size_t k) {
 // matrix) among those whose removal lets the route fit on `probe` worlds; 0 when none does.
 std::size_t least_reward_fitting_removal(const protocol::Mission& mission,
                                          const protocol::Vehicle& vehicle, const GroupState& g,
-                                         const GroupRoute& route, double budget,
+                                         const GroupRoute& route, const RouteLimits& limits,
                                          const LegCost& cost, int probe) {
   std::vector<std::size_t> order;
   for (std::size_t k = 1; k + 1 < route.nodes.size(); ++k) {
@@ -93,7 +115,7 @@ std::size_t least_reward_fitting_removal(const protocol::Mission& mission,
     return removal_saving(route, x, cost) > removal_saving(route, y, cost);
   });
   for (std::size_t k : order) {
-    if (fits(fly(mission, vehicle, g, without(route, k), probe), budget, mission.planner.risk)) {
+    if (fits(fly(mission, vehicle, g, without(route, k), probe), limits)) {
       return k;
     }
   }
@@ -117,7 +139,8 @@ std::size_t most_saving_per_reward(const GroupState& g, const GroupRoute& route,
 }  // namespace
 
 flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
-                            const GroupState& g, const GroupRoute& route, int scenarios) {
+                            const GroupState& g, const GroupRoute& route, int scenarios,
+                            bool home_legs) {
   std::vector<flight::RouteStop> stops;
   for (std::size_t k = 1; k < route.nodes.size(); ++k) {
     const int node = route.nodes[k];
@@ -131,26 +154,84 @@ flight::RouteEvaluation fly(const protocol::Mission& mission, const protocol::Ve
   options.threads = mission.planner.threads;
   options.flight.navigation_from_start = route.mission_start;
   options.state_of_charge = route.state_of_charge;
+  options.home_legs = home_legs;
   if (g.calibration) options.flight.navigation_error = g.calibration->navigation;
   const Eigen::Vector2d from = at(node_position(g, route, route.nodes.front()));
   const energy::VesselState start =
       flight::at_rest_facing(from, stops.empty() ? from : stops.front().position_m);
   return flight::evaluate_route(flight::at_speed(vehicle.vessel, vehicle.speed_mps()),
-                                mission.environment, start, stops, options);
+                                route.weather.value_or(mission.environment), start, stops, options);
 }
 
-bool fits(const flight::RouteEvaluation& e, double budget, const protocol::RiskOptions& risk) {
+RouteLimits route_limits(const protocol::Mission& mission, const protocol::Vehicle& vehicle,
+                         const GroupRoute& route, double budget_j) {
+  return {budget_j,
+          mission.planner.risk,
+          energy::battery_model(vehicle.vessel.battery),
+          route.state_of_charge,
+          vehicle.vessel.hotel.mean_w,
+          route.learned};
+}
+
+FlownRisk flown_risk(const flight::RouteEvaluation& e, const RouteLimits& limits) {
+  FlownRisk r;
+  const LearnedWorlds learned = learned_worlds(e, limits.learned);
+  const std::vector<double>& w = learned.weight;
+  const auto n = static_cast<std::size_t>(e.scenarios);
+  std::vector<double> route(n), margin(n);
+  std::vector<double> usable(n, std::numeric_limits<double>::quiet_NaN());
+  double over_budget = 0.0, out = 0.0, scale_var = 0.0;
+  for (std::size_t s = 0; s < n; ++s) {
+    route[s] = learned.scale[s] * e.route_j[s];
+    if (!std::isfinite(route[s])) {
+      r.incomplete += w[s];
+      margin[s] = route[s] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    ++r.finished;
+    usable[s] = limits.learned.usable_j.value_or(
+        limits.battery.usable_energy_j(limits.state_of_charge, limits.cutoff_load_w));
+    margin[s] = usable[s] - route[s];
+    if (route[s] > limits.budget_j) over_budget += w[s];
+    if (margin[s] < 0.0) out += w[s];
+    // The scale's own spread in this world, on its energy.
+    const double spread = learned.scale_std[s] * e.route_j[s];
+    scale_var += w[s] * spread * spread;
+  }
+  const double finished = 1.0 - r.incomplete;
+  std::tie(r.mean_j, r.std_j) = weighted_moments(route, w);
+  if (r.finished == 0) {
+    r.p_exceed_gaussian = r.p_exceed_scenarios = r.p_run_out = 1.0;
+    return r;
+  }
+  r.usable_j = weighted_moments(usable, w).first;
+  // The capacity's spread, (soc - cutoff) x sigma_C, or the vehicle's own estimate's.
+  r.usable_std_j = limits.learned.usable_std_j.value_or(r.usable_j / limits.battery.capacity_j *
+                                                        limits.battery.capacity_std_j);
+  const double scale_std = std::sqrt(scale_var / finished);
+  r.p_exceed_gaussian = r.incomplete + finished * gaussian_above(r.mean_j - limits.budget_j,
+                                                                 std::hypot(r.std_j, scale_std));
+  r.p_exceed_scenarios = r.incomplete + over_budget;
+  const auto [margin_mean, margin_std] = weighted_moments(margin, w);
+  const double spread =
+      std::sqrt(margin_std * margin_std + scale_std * scale_std + r.usable_std_j * r.usable_std_j);
+  r.p_run_out = r.incomplete + std::max(finished * gaussian_above(-margin_mean, spread), out);
+  return r;
+}
+
+bool fits(const flight::RouteEvaluation& e, const RouteLimits& limits) {
   if (e.scenarios == 0) return true;
-  const FlownRisk r = flown_risk(e, budget);
-  switch (risk.mode) {
+  const FlownRisk r = flown_risk(e, limits);
+  if (limits.risk.run_out_alpha > 0.0 && r.p_run_out > limits.risk.run_out_alpha) return false;
+  switch (limits.risk.mode) {
     case protocol::RiskMode::kExpected:
       // A flight that did not finish has no energy to average: more than a few of them and the
       // route is not one to send.
-      return r.incomplete <= 0.05 && r.route.count > 0 && r.route.mean <= budget;
+      return r.incomplete <= 0.05 && r.finished > 0 && r.mean_j <= limits.budget_j;
     case protocol::RiskMode::kGaussian:
-      return r.p_exceed_gaussian <= risk.alpha;
+      return r.p_exceed_gaussian <= limits.risk.alpha;
     case protocol::RiskMode::kScenarios:
-      return r.p_exceed_scenarios <= risk.alpha;
+      return r.p_exceed_scenarios <= limits.risk.alpha;
   }
   return false;
 }
@@ -161,24 +242,24 @@ flight::RouteEvaluation fly_and_repair(const protocol::Mission& mission,
                                        int* dropped) {
   const int full = mission.planner.route_scenarios;
   const int probe = std::min(full, kProbeScenarios);
+  const RouteLimits limits = route_limits(mission, vehicle, route, budget);
   *dropped = 0;
-  flight::RouteEvaluation e = fly(mission, vehicle, g, route, full);
-  while (!fits(e, budget, mission.planner.risk) && route.nodes.size() > 2) {
+  flight::RouteEvaluation e = fly(mission, vehicle, g, route, full, true);
+  while (!fits(e, limits) && route.nodes.size() > 2) {
     // One task out if one is enough (the least reward lost, not the most energy saved: a route
     // just over its budget keeps its best task); else the task saving the most per reward, and
     // look again.
-    std::size_t k = least_reward_fitting_removal(mission, vehicle, g, route, budget, cost, probe);
+    std::size_t k = least_reward_fitting_removal(mission, vehicle, g, route, limits, cost, probe);
     bool probe_fits = k != 0;
     if (!probe_fits) {
       k = most_saving_per_reward(g, route, cost);
       if (k == 0) break;
       // The shorter route may fit already: probe it before taking out more.
-      probe_fits =
-          fits(fly(mission, vehicle, g, without(route, k), probe), budget, mission.planner.risk);
+      probe_fits = fits(fly(mission, vehicle, g, without(route, k), probe), limits);
     }
     route = without(route, k);
     ++*dropped;
-    if (probe_fits || route.nodes.size() <= 2) e = fly(mission, vehicle, g, route, full);
+    if (probe_fits || route.nodes.size() <= 2) e = fly(mission, vehicle, g, route, full, true);
   }
   return e;
 }
@@ -188,6 +269,7 @@ int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& veh
                   std::vector<int>& candidates, flight::RouteEvaluation& e) {
   const int full = mission.planner.route_scenarios;
   const int probe = std::min(full, kProbeScenarios);
+  const RouteLimits limits = route_limits(mission, vehicle, route, budget);
   int added = 0;
   std::vector<int> tried;
   for (int attempt = 0; attempt < mission.planner.fill_attempts; ++attempt) {
@@ -207,9 +289,9 @@ int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& veh
     tried.push_back(best);
     GroupRoute longer = route;
     longer.nodes.insert(longer.nodes.begin() + static_cast<std::ptrdiff_t>(best_at), best);
-    if (!fits(fly(mission, vehicle, g, longer, probe), budget, mission.planner.risk)) continue;
-    flight::RouteEvaluation confirmed = fly(mission, vehicle, g, longer, full);
-    if (!fits(confirmed, budget, mission.planner.risk)) continue;
+    if (!fits(fly(mission, vehicle, g, longer, probe), limits)) continue;
+    flight::RouteEvaluation confirmed = fly(mission, vehicle, g, longer, full, true);
+    if (!fits(confirmed, limits)) continue;
     route = std::move(longer);
     e = std::move(confirmed);
     candidates.erase(std::find(candidates.begin(), candidates.end(), best));
@@ -218,11 +300,47 @@ int fill_leftover(const protocol::Mission& mission, const protocol::Vehicle& veh
   return added;
 }
 
-void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double budget) {
+namespace {
+
+// The worlds of the completed flights, for the onboard belief.
+protocol::RouteWorlds route_worlds(const flight::RouteEvaluation& e, const GroupRoute& route,
+                                   const RouteLegs& legs) {
+  protocol::RouteWorlds w;
+  const std::size_t n_legs = route.nodes.size() - 1;
+  if (e.leg_j.size() != n_legs) return w;  // a route with no leg to fly (home to home)
+  w.leg_j.resize(n_legs);
+  w.leg_s.resize(n_legs);
+  w.home_j.resize(n_legs);
+  for (std::size_t s = 0; s < static_cast<std::size_t>(e.scenarios); ++s) {
+    if (!std::isfinite(e.route_j[s])) continue;
+    w.index.push_back(static_cast<int>(s));
+    w.wind_east_mps.push_back(e.wind_east_mps[s]);
+    w.wind_north_mps.push_back(e.wind_north_mps[s]);
+    for (std::size_t k = 0; k < n_legs; ++k) {
+      w.leg_j[k].push_back(e.leg_j[k][s]);
+      w.leg_s[k].push_back(e.leg_s[k][s]);
+      // Home from the leg's start: flown where the evaluation flew it (the last leg is its own
+      // way home); else the matrix's same world (its scenario s is the route flights' world s).
+      const int from = route.nodes[k];
+      const double flown =
+          e.home_j.empty() ? std::numeric_limits<double>::quiet_NaN() : e.home_j[k][s];
+      w.home_j[k].push_back(std::isfinite(flown) ? flown
+                            : k + 1 == n_legs    ? e.leg_j[k][s]
+                            : from == 0          ? 0.0
+                                                 : static_cast<double>(legs.samples(from, 0)[s]));
+    }
+  }
+  return w;
+}
+
+}  // namespace
+
+void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, const RouteLimits& limits,
+                   const GroupRoute& route, const RouteLegs& legs) {
   plan.evaluation = "route_flights";
   plan.route_scenarios = e.scenarios;
-  const std::size_t legs = std::min(plan.legs.size(), e.leg_j.size());
-  for (std::size_t k = 0; k < legs; ++k) {
+  const std::size_t n_legs = std::min(plan.legs.size(), e.leg_j.size());
+  for (std::size_t k = 0; k < n_legs; ++k) {
     PlannedLeg& leg = plan.legs[k];
     const flight::SampleSummary s = flight::summarise(e.leg_j[k]);
     leg.scenarios_j = e.leg_j[k];
@@ -234,11 +352,18 @@ void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double b
     leg.p50_j = s.p50;
     leg.p95_j = s.p95;
   }
-  const FlownRisk r = flown_risk(e, budget);
-  if (r.route.count > 0) {
-    plan.energy_mean_j = r.route.mean;
-    plan.energy_std_j = r.route.std;
+  // The route's figures are its flights' (the worlds as the physics flies them); its risk
+  // figures are what the limits make of them (a replan's: with what the vehicle learned).
+  std::vector<double> finished;
+  for (double x : e.route_j) {
+    if (std::isfinite(x)) finished.push_back(x);
   }
+  const flight::SampleSummary flown = flight::summarise(finished);
+  if (flown.count > 0) {
+    plan.energy_mean_j = flown.mean;
+    plan.energy_std_j = flown.std;
+  }
+  const FlownRisk r = flown_risk(e, limits);
   std::vector<double> all = e.route_j;  // the unfinished flights at +infinity, in the quantiles
   std::sort(all.begin(), all.end());
   plan.energy_p05_j = flight::quantile_sorted(all, 0.05);
@@ -248,6 +373,10 @@ void apply_flights(VehiclePlan& plan, const flight::RouteEvaluation& e, double b
   plan.route_scenarios_j = e.route_j;
   plan.p_exceed_gaussian = r.p_exceed_gaussian;
   plan.p_exceed_scenarios = r.p_exceed_scenarios;
+  plan.p_run_out = r.p_run_out;
+  plan.supervisor.usable_j = r.usable_j;
+  plan.supervisor.usable_std_j = r.usable_std_j;
+  plan.worlds = route_worlds(e, route, legs);
 }
 
 }  // namespace waverley::planner::detail

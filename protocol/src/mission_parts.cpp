@@ -261,11 +261,19 @@ PlannerOptions parse_planner(const JsonReader& r) {
       p.risk.mode = mode->named<RiskMode>();
     }
     p.risk.alpha = k.number_or("alpha", p.risk.alpha, Bound::open(0.0, 1.0));
+    if (const auto run_out = k.optional("run_out_alpha")) {
+      p.risk.run_out_alpha = run_out->number(Bound::closed_open(-1.0, 1.0));
+      if (p.risk.run_out_alpha == 0.0) {
+        run_out->fail("expected a probability in (0, 1), or < 0 to leave running out unbounded");
+      }
+    }
     k.finish();
   }
+  if (const auto checks = o.optional("checks")) p.checks = checks->named<SupervisorChecks>();
   p.delta_b = o.number_or("delta_b", p.delta_b, Bound::closed(-1.0, 1.0));
   p.delta_p = o.number_or("delta_p", p.delta_p, Bound::closed(-1.0, 1.0));
   p.delta_t = o.number_or("delta_t", p.delta_t, Bound::closed(-1.0, 1.0));
+  p.delta_r = o.number_or("delta_r", p.delta_r, Bound::closed(-1.0, 1.0));
   p.expected_turn_rad =
       o.number_or("expected_turn_rad", p.expected_turn_rad, Bound::closed(0.0, kPi));
   o.finish();

@@ -48,10 +48,15 @@ json planner_to_json(const PlannerOptions& p) {
           {"seed", p.seed},
           {"threads", p.threads},
           {"time_limit_s", p.time_limit_s},
-          {"risk", {{"mode", to_string(p.risk.mode)}, {"alpha", p.risk.alpha}}},
+          {"risk",
+           {{"mode", to_string(p.risk.mode)},
+            {"alpha", p.risk.alpha},
+            {"run_out_alpha", p.risk.run_out_alpha}}},
+          {"checks", to_string(p.checks)},
           {"delta_b", p.delta_b},
           {"delta_p", p.delta_p},
           {"delta_t", p.delta_t},
+          {"delta_r", p.delta_r},
           {"expected_turn_rad", p.expected_turn_rad}};
 }
 

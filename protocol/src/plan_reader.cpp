@@ -4,7 +4,10 @@
 #include "waverley/protocol/plan.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
+#include <set>
+#include <utility>
 
 namespace waverley::protocol {
 namespace {
@@ -16,6 +19,12 @@ double number_or_nan(ObjectReader& o, std::string_view key) {
   const auto v = o.optional(key);
   if (!v || v->json().is_null()) return kNaN;
   return v->number();
+}
+
+double non_negative_or_nan(ObjectReader& o, std::string_view key) {
+  const auto v = o.optional(key);
+  if (!v || v->json().is_null()) return kNaN;
+  return v->number(Bound::non_negative());
 }
 
 Position position(const JsonReader& r) {
@@ -74,10 +83,59 @@ void read_supervisor(ObjectReader& v, SupervisorSettings& s) {
   s.battery_capacity_j = b.number("capacity_j", Bound::positive());
   s.battery_capacity_std_j = b.number("capacity_std_j", Bound::non_negative());
   s.limit_voltage_v = b.number_or("limit_voltage_v", 0.0);
+  s.state_of_charge = b.number_or("state_of_charge", 1.0, Bound::open_closed(0.0, 1.0));
+  s.usable_j = non_negative_or_nan(b, "usable_j");
+  s.usable_std_j = non_negative_or_nan(b, "usable_std_j");
   ObjectReader t = v.required("thresholds").object();
+  if (auto checks = t.optional("checks")) s.checks = checks->named<SupervisorChecks>();
   s.delta_b = t.number("delta_b", Bound::at_most(1));
   s.delta_p = t.number("delta_p", Bound::at_most(1));
   s.delta_t = t.number("delta_t", Bound::at_most(1));
+  // An older document has no delta_r: the belief's safe-return check at the planner's default.
+  s.delta_r = t.number_or("delta_r", PlannerOptions{}.delta_r, Bound::at_most(1));
+}
+
+// One array per world, each value finite and >= 0.
+std::vector<double> per_world(ObjectReader& o, std::string_view key, std::size_t worlds,
+                              const Bound& bound) {
+  const JsonReader r = o.required(key);
+  if (r.array_size() != worlds) {
+    r.fail("expected " + std::to_string(worlds) + " values, one per world, got " +
+           std::to_string(r.array_size()));
+  }
+  return r.numbers(bound);
+}
+
+// The worlds' arrays must agree with each other and with the route: the onboard belief weighs
+// them against what the vehicle measures, so a plan whose worlds are inconsistent is refused.
+void read_worlds(ObjectReader& v, VehiclePlan& p) {
+  const auto worlds = v.optional("worlds");
+  if (!worlds) return;
+  ObjectReader w = worlds->object();
+  const JsonReader index = w.required("index");
+  std::set<std::int64_t> seen;
+  for (const JsonReader& i : index.elements()) {
+    const std::int64_t world = i.integer(0, 1'000'000);
+    if (!seen.insert(world).second) i.fail("world " + std::to_string(world) + " listed twice");
+    p.worlds.index.push_back(static_cast<int>(world));
+  }
+  if (p.worlds.index.empty()) index.fail("expected at least one world");
+  const std::size_t n = p.worlds.index.size();
+  p.worlds.wind_east_mps = per_world(w, "wind_east_mps", n, Bound::closed(-100.0, 100.0));
+  p.worlds.wind_north_mps = per_world(w, "wind_north_mps", n, Bound::closed(-100.0, 100.0));
+  const JsonReader legs = w.required("legs");
+  if (legs.array_size() != p.legs.size()) {
+    legs.fail("expected " + std::to_string(p.legs.size()) +
+              " legs, one per leg of the route, got " + std::to_string(legs.array_size()));
+  }
+  for (const JsonReader& leg : legs.elements()) {
+    ObjectReader l = leg.object();
+    p.worlds.leg_j.push_back(per_world(l, "energy_j", n, Bound::non_negative()));
+    p.worlds.leg_s.push_back(per_world(l, "duration_s", n, Bound::non_negative()));
+    p.worlds.home_j.push_back(per_world(l, "home_j", n, Bound::non_negative()));
+    l.finish();
+  }
+  w.finish();
 }
 
 void read_replan(ObjectReader& v, VehiclePlan& p) {
@@ -131,9 +189,11 @@ VehiclePlan parse_vehicle_plan(const nlohmann::json& vehicle, const std::string&
   p.energy_std_j = v.number("energy_std_j", Bound::non_negative());
   p.p_exceed_gaussian = number_or_nan(v, "p_exceed_gaussian");
   p.p_exceed_scenarios = number_or_nan(v, "p_exceed_scenarios");
+  p.p_run_out = number_or_nan(v, "p_run_out");
   p.replan_basis_j = v.number_or("replan_basis_j", p.energy_mean_j, Bound::non_negative());
   p.cruise_speed_mps = v.number_or("cruise_speed_mps", 0.0, Bound::closed(0.0, 100.0));
   read_energy(v, p);
+  read_worlds(v, p);
   read_replan(v, p);
   return p;
 }

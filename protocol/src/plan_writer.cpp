@@ -9,6 +9,27 @@ namespace {
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
 
+// Rounded to `step`: the worlds' thousands of numbers at the precision they carry, so that the
+// document stays small (0.1 J against legs of kilojoules).
+nlohmann::json rounded(const std::vector<double>& values, double step) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : values) out.push_back(std::round(v / step) * step);
+  return out;
+}
+
+nlohmann::json worlds_json(const RouteWorlds& w) {
+  nlohmann::json legs = nlohmann::json::array();
+  for (std::size_t k = 0; k < w.leg_j.size(); ++k) {
+    legs.push_back({{"energy_j", rounded(w.leg_j[k], 0.1)},
+                    {"duration_s", rounded(w.leg_s[k], 0.01)},
+                    {"home_j", rounded(w.home_j[k], 0.1)}});
+  }
+  return {{"index", w.index},
+          {"wind_east_mps", rounded(w.wind_east_mps, 0.001)},
+          {"wind_north_mps", rounded(w.wind_north_mps, 0.001)},
+          {"legs", std::move(legs)}};
+}
+
 }  // namespace
 
 nlohmann::json to_json(const Position& p) {
@@ -48,27 +69,36 @@ nlohmann::json to_json(const VehiclePlan& v) {
     energy["p95_j"] = number_or_null(v.energy_p95_j);
     energy["duration_mean_s"] = number_or_null(v.duration_mean_s);
   }
-  nlohmann::json j = {
-      {"id", v.vehicle},
-      {"budget_j", v.budget_j},
-      {"tasks", v.tasks},
-      {"ordered_tasks", stops},
-      {"reward", v.reward},
-      {"energy_mean_j", v.energy_mean_j},
-      {"energy_std_j", v.energy_std_j},
-      {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
-      {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
-      {"legs", legs},
-      {"start", to_json(v.start)},
-      {"home", to_json(v.home)},
-      {"battery",
-       {{"capacity_j", s.battery_capacity_j},
-        {"capacity_std_j", s.battery_capacity_std_j},
-        {"limit_voltage_v", s.limit_voltage_v}}},
-      {"thresholds", {{"delta_b", s.delta_b}, {"delta_p", s.delta_p}, {"delta_t", s.delta_t}}},
-      {"replan_basis_j", v.replan_basis_j},
-      {"cruise_speed_mps", v.cruise_speed_mps},
-      {"energy", energy}};
+  nlohmann::json j = {{"id", v.vehicle},
+                      {"budget_j", v.budget_j},
+                      {"tasks", v.tasks},
+                      {"ordered_tasks", stops},
+                      {"reward", v.reward},
+                      {"energy_mean_j", v.energy_mean_j},
+                      {"energy_std_j", v.energy_std_j},
+                      {"p_exceed_gaussian", number_or_null(v.p_exceed_gaussian)},
+                      {"p_exceed_scenarios", number_or_null(v.p_exceed_scenarios)},
+                      {"p_run_out", number_or_null(v.p_run_out)},
+                      {"legs", legs},
+                      {"start", to_json(v.start)},
+                      {"home", to_json(v.home)},
+                      {"battery",
+                       {{"capacity_j", s.battery_capacity_j},
+                        {"capacity_std_j", s.battery_capacity_std_j},
+                        {"limit_voltage_v", s.limit_voltage_v},
+                        {"state_of_charge", s.state_of_charge},
+                        {"usable_j", number_or_null(s.usable_j)},
+                        {"usable_std_j", number_or_null(s.usable_std_j)}}},
+                      {"thresholds",
+                       {{"checks", std::string(to_string(s.checks))},
+                        {"delta_b", s.delta_b},
+                        {"delta_p", s.delta_p},
+                        {"delta_t", s.delta_t},
+                        {"delta_r", s.delta_r}}},
+                      {"replan_basis_j", v.replan_basis_j},
+                      {"cruise_speed_mps", v.cruise_speed_mps},
+                      {"energy", energy}};
+  if (!v.worlds.empty()) j["worlds"] = worlds_json(v.worlds);
   if (v.replanned) {
     j["completed"] = v.completed;
     j["skipped"] = v.skipped;

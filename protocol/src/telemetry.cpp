@@ -64,6 +64,24 @@ nlohmann::json parse_forecast(const JsonReader& r) {
   return out;
 }
 
+nlohmann::json parse_belief(const JsonReader& r) {
+  if (r.json().is_null()) return nullptr;
+  ObjectReader o = r.object();
+  nlohmann::json out = nlohmann::json::object();
+  const Bound energy = Bound::closed(0, 1e12);
+  for (const char* key : {"remaining_j", "low_j", "high_j", "home_j", "usable_j", "usable_std_j"}) {
+    out[key] = o.number(key, energy);
+  }
+  if (out["low_j"].get<double>() > out["high_j"].get<double>()) {
+    throw_invalid(o.field_path("low_j"), "the band's low_j must be <= high_j");
+  }
+  for (const char* key : {"p_home", "p_fit", "soc"}) out[key] = o.number(key, Bound::closed(0, 1));
+  out["ess"] = o.number("ess", Bound::closed(0, 1e6));
+  out["scale"] = o.number("scale", Bound::open_closed(0, 100));
+  o.finish();
+  return out;
+}
+
 nlohmann::json parse_events(const JsonReader& r) {
   const std::size_t n = r.array_size();
   if (n > kMaxEventsPerSample) {
@@ -111,6 +129,7 @@ TelemetryRecord parse_sample(const JsonReader& r) {
   optional_number(o, j, "voltage_v", Bound::closed(0, 1000));
   if (auto v = o.optional("forecast")) j["forecast"] = parse_forecast(*v);
   if (auto v = o.optional("survival")) j["survival"] = parse_survival(*v);
+  if (auto v = o.optional("belief")) j["belief"] = parse_belief(*v);
   if (auto v = o.optional("mode")) j["mode"] = bounded_string(*v, 64);
   if (auto v = o.optional("task")) {
     j["task"] = v->json().is_null() ? nlohmann::json() : nlohmann::json(bounded_string(*v, 128));
@@ -179,6 +198,20 @@ nlohmann::json to_json(const TelemetrySample& s) {
       f["low_j"] = *s.forecast->low_j;
       f["high_j"] = *s.forecast->high_j;
     }
+  }
+  if (s.belief) {
+    const TelemetrySample::Belief& b = *s.belief;
+    j["belief"] = {{"remaining_j", b.remaining_j},
+                   {"low_j", b.low_j},
+                   {"high_j", b.high_j},
+                   {"home_j", b.home_j},
+                   {"p_home", b.p_home},
+                   {"p_fit", b.p_fit},
+                   {"ess", b.ess},
+                   {"scale", b.scale},
+                   {"usable_j", b.usable_j},
+                   {"usable_std_j", b.usable_std_j},
+                   {"soc", b.soc}};
   }
   if (!s.events.empty()) j["events"] = s.events;
   return j;

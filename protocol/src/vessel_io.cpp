@@ -152,6 +152,10 @@ Battery parse_battery(ObjectReader o) {
   b.nominal_voltage_v = o.number("nominal_voltage_v", Bound::positive());
   b.warn_voltage_v = o.number("warn_voltage_v", Bound::open_closed(0.0, b.nominal_voltage_v));
   b.limit_voltage_v = o.number("limit_voltage_v", Bound::open_closed(0.0, b.warn_voltage_v));
+  b.internal_resistance_ohm =
+      o.number_or("internal_resistance_ohm", b.internal_resistance_ohm, Bound::closed(0.0, 10.0));
+  b.supply_floor_v =
+      o.number_or("supply_floor_v", b.warn_voltage_v, Bound::closed(0.0, b.nominal_voltage_v));
   o.finish();
   return b;
 }
@@ -370,7 +374,9 @@ json to_json(const Vessel& v) {
                 {"capacity_std_j", v.battery.capacity_std_j},
                 {"nominal_voltage_v", v.battery.nominal_voltage_v},
                 {"warn_voltage_v", v.battery.warn_voltage_v},
-                {"limit_voltage_v", v.battery.limit_voltage_v}}},
+                {"limit_voltage_v", v.battery.limit_voltage_v},
+                {"internal_resistance_ohm", v.battery.internal_resistance_ohm},
+                {"supply_floor_v", v.battery.supply_floor_v}}},
               {"control",
                {{"rate_hz", c.rate_hz},
                 {"cruise_speed_mps", c.cruise_speed_mps},

@@ -38,6 +38,13 @@ const WorldSpec& validated(const WorldSpec& world, double step_s) {
   return world;
 }
 
+// The vessel's battery with the world's capacity (the plant's truth, or the planner's).
+energy::BatteryModel battery_with_capacity(const protocol::Vessel& vessel, double capacity_j) {
+  energy::BatteryModel model = energy::battery_model(vessel.battery);
+  model.capacity_j = capacity_j;
+  return model;
+}
+
 }  // namespace
 
 WeatherOptions WeatherOptions::from(const protocol::Environment& env) {
@@ -78,7 +85,7 @@ VesselPhysics::VesselPhysics(const protocol::Vessel& vessel, const WorldSpec& wo
       gust_(world.weather.wind_speed_mps, world.weather.gust_std_mps,
             world.weather.gust_time_constant_s, step_s, world.gust_seed, world.gust_stream),
       thrusters_(vessel, step_s),
-      battery_(world.battery_capacity_j, vessel.battery.nominal_voltage_v, world.battery) {
+      battery_(battery_with_capacity(vessel, world.battery_capacity_j), world.battery) {
   environment_ = energy::EnvironmentState::nominal(as_environment(world.weather));
   const double wind_to = energy::compass_to_enu(world.weather.wind_from_deg + 180.0);
   wind_to_east_ = std::cos(wind_to);

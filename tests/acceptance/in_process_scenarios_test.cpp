@@ -60,9 +60,10 @@ TEST(Acceptance, C_LikeRun22TaskSkipsAndStillHome) {
 }
 
 TEST(Acceptance, E_BatterySurvivalBelowDeltaBReturnsHome) {
-  // The vessel's usable capacity H_b is small (the battery keeps a reserve the supervisor does
-  // not count on); only the battery check is on.
+  // The paper's checks: the vessel's usable capacity H_b is small (the battery keeps a reserve
+  // the supervisor does not count on); only the battery check is on.
   nlohmann::json m = paper_planned(medium());
+  m["planner"]["checks"] = "paper";
   std::ifstream in(std::string(WAVERLEY_SOURCE_DIR) + "/examples/vessels/waverley-asv.json");
   nlohmann::json vessel = nlohmann::json::parse(in);
   vessel["battery"]["capacity_j"] = 30000;

@@ -131,6 +131,7 @@ TEST_F(ServerScenario, B_LikeRun7ReplansWhenPlanSurvivalFallsHoldsAndReturnsHome
   start_server();
   ASSERT_NO_FATAL_FAILURE(submit(paper_planned(example_mission("waverley-medium"))));
   agent::AgentOptions o;
+  o.checks = protocol::SupervisorChecks::kPaper;  // the trials' plan survival S_p
   o.delta_p = 0.85;
   o.delta_t = -1.0;
   // 6 s of wall time at 100x: a sanitizer build's slower replan must not count as no answer.

@@ -120,16 +120,20 @@ TEST(AgentFailsafe, OptionsOverrideTheSupervisorsDefaults) {
 TEST(AgentFailsafe, LowVoltageReturnsHomeWithItsReason) {
   const protocol::Vessel vessel = test::preset("waverley-asv");
   SilentLink link;
+  // The paper's checks: the voltage failsafe alone (the belief's battery estimate would read
+  // 10.8 V as a nearly empty battery and go home on the safe-return check).
+  AgentOptions paper;
+  paper.checks = protocol::SupervisorChecks::kPaper;
   {
     // 10.8 V: above V_lim, and no low level by default: the vehicle carries on.
     StillVehicle io(10.8);
-    Agent agent(vessel, failsafe_plan(), io, link);
+    Agent agent(vessel, failsafe_plan(), io, link, paper);
     const std::vector<nlohmann::json> events = fly_still(agent);
     EXPECT_TRUE(events_of_kind(events, "return_home").empty());
     EXPECT_EQ(agent.supervisor().mode(), SupervisorMode::kFollowingPlan);
   }
   StillVehicle io(10.8);
-  AgentOptions o;
+  AgentOptions o = paper;
   o.low_voltage_v = 11.0;
   o.low_voltage_timer_s = 5.0;
   Agent agent(vessel, failsafe_plan(), io, link, o);

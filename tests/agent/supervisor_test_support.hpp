@@ -19,8 +19,10 @@ inline SupervisorPlan plan() {
   return p;
 }
 
+// The paper's checks (the belief's are supervisor_belief_test.cpp's).
 inline SupervisorOptions options() {
   SupervisorOptions o;
+  o.checks = protocol::SupervisorChecks::kPaper;
   o.limit_voltage_v = 10.2;
   o.delta_b = 0.6;
   o.delta_p = 0.85;

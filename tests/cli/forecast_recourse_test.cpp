@@ -50,17 +50,20 @@ void expect_earlier_on_the_forecast(const std::string& args, const std::string& 
   EXPECT_LT(f->at("t").get<double>(), m->at("t").get<double>()) << *m << "\n" << *f;
 }
 
+// The belief checks' safe return and its forecast twin.
 TEST(ForecastRecourse, ReturnsHomeEarlierOnTheForecastBattery) {
   expect_earlier_on_the_forecast("--wind 9,0,1.0 --delta-p -1", "return_home");
 }
 
 TEST(ForecastRecourse, AsksForAReplanEarlierOnTheForecastPlan) {
-  expect_earlier_on_the_forecast("--wind 8,0,1.0", "replan_requested");
+  // The paper's plan survival S_p and its forecast twin.
+  expect_earlier_on_the_forecast("--checks paper --wind 9,0,1.0", "replan_requested");
 }
 
 TEST(ForecastRecourse, SkipsEarlierWhenTheForecastTaskCheckIsOn) {
-  expect_earlier_on_the_forecast("--wind 8,0,1.0 --delta-t 0.5 --delta-p -1 --forecast-delta-t 0.5",
-                                 "task_skipped");
+  expect_earlier_on_the_forecast(
+      "--checks paper --wind 8,0,1.0 --delta-t 0.5 --delta-p -1 --forecast-delta-t 0.5",
+      "task_skipped");
 }
 
 TEST(ForecastRecourse, RefusesAForecasterThatIsNotOne) {

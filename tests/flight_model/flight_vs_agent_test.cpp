@@ -71,7 +71,7 @@ TEST_P(FlightVsAgent, TaskEnergyWithinTheStatedResidual) {
     o.plant.seed = 11 + static_cast<std::uint64_t>(run);
     o.plant.draw_true_model = false;
     o.plant.battery.draw_capacity = false;
-    o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = -1.0;
+    o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = o.agent.delta_r = -1.0;
     double task_j = -1.0;
     const mission_sim::MissionSimResult r =
         mission_sim::simulate_mission(mission, o, [&](const nlohmann::json& e) {

@@ -95,7 +95,7 @@ inline protocol::Mission survey_line(const protocol::Vessel& vessel, int count, 
 inline mission_sim::MissionSimResult fly(const protocol::Mission& mission, std::uint64_t seed,
                                          const std::string& log_dir, double noise_scale = 1.0) {
   mission_sim::MissionSimOptions o;
-  o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = -1.0;
+  o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = o.agent.delta_r = -1.0;
   o.agent.shore_range_m = 0.0;
   o.plant.seed = seed;
   o.plant.draw_true_model = false;

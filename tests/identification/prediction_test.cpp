@@ -23,7 +23,7 @@ struct TaskEnergy {
 // The tasks of one held-out flight, in the order flown, with what each cost the battery.
 std::vector<TaskEnergy> fly_held_out(const protocol::Mission& mission, std::uint64_t seed) {
   mission_sim::MissionSimOptions o;
-  o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = -1.0;
+  o.agent.delta_b = o.agent.delta_p = o.agent.delta_t = o.agent.delta_r = -1.0;
   o.agent.shore_range_m = 0.0;
   o.plant.seed = seed;
   o.plant.draw_true_model = false;

@@ -71,11 +71,12 @@ TEST(Replan, DropsCompletedTasksStartsAtTheLocationAndFitsTheBudget) {
   PlannedMission planned = plan_mission_with_state(m);
   const VehiclePlan& before = planned.plan.vehicles[0];
   ASSERT_GE(before.tasks.size(), 3u);
-  EXPECT_DOUBLE_EQ(before.replan_basis_j, before.energy_mean_j);
+  // Belief checks (the default): what is left of the operator's budget.
+  EXPECT_DOUBLE_EQ(before.replan_basis_j, before.budget_j);
   const ReplanRequest r = after_first_task(m, before);
   const ReplanOutcome out = replan_vehicle(m, *planned.state, r);
 
-  EXPECT_NEAR(out.budget_j, before.energy_mean_j - r.energy_consumed_j, 1e-9);
+  EXPECT_NEAR(out.budget_j, before.budget_j - r.energy_consumed_j, 1e-9);
   EXPECT_EQ(out.plan.budget_j, out.budget_j);
   EXPECT_FALSE(out.return_home);
   EXPECT_NE(out.status, protocol::SolveStatus::kInfeasible);
@@ -251,7 +252,20 @@ TEST(PlanJson, VehiclePartsCarryWhatTheSupervisorNeeds) {
   EXPECT_DOUBLE_EQ(v["thresholds"]["delta_t"].get<double>(), m.planner.delta_t);
   EXPECT_DOUBLE_EQ(v["home"]["lat"].get<double>(), m.home_geo.lat_deg);
   EXPECT_DOUBLE_EQ(v["home"]["x_m"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(v["battery"]["state_of_charge"].get<double>(), m.vehicles[0].state_of_charge);
+  EXPECT_EQ(v["thresholds"]["checks"], "belief");
+  EXPECT_DOUBLE_EQ(v["thresholds"]["delta_r"].get<double>(), m.planner.delta_r);
+  EXPECT_DOUBLE_EQ(v["replan_basis_j"].get<double>(), v["budget_j"].get<double>());
+}
+
+// The paper's rule on paper checks: a replan's energy is measured from the plan's mu_Hp.
+TEST(PlanJson, PaperChecksMeasureReplansFromTheRoutesMean) {
+  protocol::Mission m = replan_test_mission(8, 20000.0);
+  m.planner.checks = protocol::SupervisorChecks::kPaper;
+  const nlohmann::json v = to_json(plan_mission(m))["vehicles"][0];
+  EXPECT_EQ(v["thresholds"]["checks"], "paper");
   EXPECT_DOUBLE_EQ(v["replan_basis_j"].get<double>(), v["energy_mean_j"].get<double>());
+  EXPECT_LT(v["replan_basis_j"].get<double>(), v["budget_j"].get<double>());
 }
 
 }  // namespace

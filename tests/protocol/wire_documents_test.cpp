@@ -9,6 +9,7 @@
 #include "waverley/protocol/telemetry.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace waverley::protocol::test {
@@ -34,7 +35,7 @@ TEST(EventKinds, EveryNameReadsBackAndUnknownNamesAreNotKinds) {
     EXPECT_NE(event_name(kind), "unknown");
     EXPECT_EQ(core::parse<EventKind>(event_name(kind)), kind) << event_name(kind);
   }
-  EXPECT_EQ(kinds, 16);
+  EXPECT_EQ(kinds, 17);
   EXPECT_FALSE(core::parse<EventKind>("task_exploded").has_value());
   const json e = event_json(EventKind::kTaskDone, {{"task", "a"}, {"kind", "spoof"}});
   EXPECT_EQ(e["kind"], "task_done");
@@ -54,6 +55,8 @@ TEST(TelemetryDocument, WrittenSampleIsAcceptedWithItsValues) {
   s.task = "a";
   s.voltage_v = 24.6;
   s.forecast = TelemetrySample::Forecast{30.0, 2500.0, 2200.0, 2900.0};
+  s.belief = TelemetrySample::Belief{30000.0, 27000.0, 34000.0, 9000.0, 0.999, 0.97,
+                                     40.5,    1.08,    45000.0, 1500.0, 0.16};
   s.events = {event_json(EventKind::kHoldStarted, {{"task", "a"}, {"hold_s", 20.0}})};
   const std::vector<TelemetryRecord> read = parse_telemetry_batch({{"samples", {to_json(s)}}});
   ASSERT_EQ(read.size(), 1u);
@@ -67,8 +70,43 @@ TEST(TelemetryDocument, WrittenSampleIsAcceptedWithItsValues) {
   EXPECT_DOUBLE_EQ(j["voltage_v"], 24.6);
   EXPECT_DOUBLE_EQ(j["forecast"]["energy_j"], 2500.0);
   EXPECT_DOUBLE_EQ(j["forecast"]["high_j"], 2900.0);
+  EXPECT_DOUBLE_EQ(j["belief"]["remaining_j"], 30000.0);
+  EXPECT_DOUBLE_EQ(j["belief"]["p_home"], 0.999);
+  EXPECT_DOUBLE_EQ(j["belief"]["scale"], 1.08);
+  EXPECT_DOUBLE_EQ(j["belief"]["soc"], 0.16);
   ASSERT_EQ(read[0].events.size(), 1u);
   EXPECT_EQ(read[0].events[0]["kind"], "hold_started");
+}
+
+TEST(TelemetryDocument, BeliefIsCheckedFieldByField) {
+  TelemetrySample s;
+  s.t = 10.0;
+  s.belief = TelemetrySample::Belief{30000.0, 27000.0, 34000.0, 9000.0, 0.999, 0.97,
+                                     40.5,    1.08,    45000.0, 1500.0, 0.16};
+  json j = to_json(s);
+  j["belief"]["p_home"] = 1.5;
+  EXPECT_TRUE(fails_with(
+      [&] {
+        parse_telemetry_batch({{"samples", {j}}});
+      },
+      ErrorCode::kInvalidField, "/samples/0/belief/p_home"));
+  j = to_json(s);
+  j["belief"]["low_j"] = 40000.0;  // above high_j
+  EXPECT_TRUE(fails_with(
+      [&] {
+        parse_telemetry_batch({{"samples", {j}}});
+      },
+      ErrorCode::kInvalidField, "/samples/0/belief/low_j", "<= high_j"));
+  j = to_json(s);
+  j["belief"].erase("ess");
+  EXPECT_TRUE(fails_with(
+      [&] {
+        parse_telemetry_batch({{"samples", {j}}});
+      },
+      ErrorCode::kMissingField, "/samples/0/belief/ess"));
+  j = to_json(s);
+  j["belief"] = nullptr;  // none: accepted
+  EXPECT_TRUE(parse_telemetry_batch({{"samples", {j}}})[0].json["belief"].is_null());
 }
 
 TEST(TelemetryDocument, SampleWithoutPoseOrTaskHasNeither) {
@@ -119,6 +157,50 @@ TEST(ReplanRequestDocument, RoundTripsLocalAndGeoLocations) {
   back = parse_replan_request(to_json(r), m);
   ASSERT_TRUE(back.location_geo.has_value());
   EXPECT_DOUBLE_EQ(back.location_geo->lat_deg, kDatumLat + 1e-4);
+  EXPECT_FALSE(back.belief.has_value());
+}
+
+TEST(ReplanRequestDocument, CarriesWhatTheVehicleLearned) {
+  const Mission m = two_task_mission();
+  ReplanRequest r;
+  r.request_id = "asv-1-10";
+  r.plan_version = 1;
+  VehicleBelief b;
+  b.energy_scale = 1.3;
+  b.energy_scale_std = 0.1;
+  b.worlds = {{2, {0.75, 1.25, 0.05}}, {9, {0.25, 1.5, 0.1}}};
+  b.usable_j = 42000.0;
+  b.usable_std_j = 900.0;
+  b.wind = MeasuredWind{0.5, 6.5, 2.25, 95.0};
+  r.belief = b;
+  const ReplanRequest back = parse_replan_request(to_json(r), m);
+  ASSERT_TRUE(back.belief.has_value());
+  EXPECT_DOUBLE_EQ(back.belief->energy_scale, 1.3);
+  ASSERT_EQ(back.belief->worlds.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.belief->worlds.at(9).weight, 0.25);
+  EXPECT_DOUBLE_EQ(back.belief->worlds.at(9).scale, 1.5);
+  EXPECT_DOUBLE_EQ(back.belief->worlds.at(2).scale_std, 0.05);
+  EXPECT_DOUBLE_EQ(*back.belief->usable_j, 42000.0);
+  ASSERT_TRUE(back.belief->wind.has_value());
+  EXPECT_DOUBLE_EQ(back.belief->wind->north_mps, 6.5);
+  EXPECT_DOUBLE_EQ(back.belief->wind->seconds, 95.0);
+  // Bad beliefs name the field.
+  json j = to_json(r);
+  j["belief"]["energy_scale"] = 0.0;
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(j, m); }, ErrorCode::kInvalidField,
+                         "/belief/energy_scale"));
+  j = to_json(r);
+  j["belief"]["worlds"]["weight"] = {0.0, 0.0};
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(j, m); }, ErrorCode::kInvalidField,
+                         "/belief/worlds/weight", "> 0"));
+  j = to_json(r);
+  j["belief"]["worlds"]["scale"] = {1.0};
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(j, m); }, ErrorCode::kInvalidField,
+                         "/belief/worlds/scale", "one per world"));
+  j = to_json(r);
+  j["belief"]["wind"].erase("seconds");
+  EXPECT_TRUE(fails_with([&] { parse_replan_request(j, m); }, ErrorCode::kMissingField,
+                         "/belief/wind/seconds"));
 }
 
 TEST(ReplanRequestDocument, ErrorsNameTheField) {
@@ -172,7 +254,16 @@ VehiclePlan replanned_part() {
   v.legs[0].p05_j = 80.0;
   v.legs[0].p50_j = 99.0;
   v.legs[0].p95_j = 120.0;
-  v.supervisor = {302400.0, 275.0, 10.2, 0.5, 0.85, -1.0};
+  v.supervisor.battery_capacity_j = 302400.0;
+  v.supervisor.battery_capacity_std_j = 275.0;
+  v.supervisor.limit_voltage_v = 10.2;
+  v.supervisor.state_of_charge = 0.4;
+  v.supervisor.usable_j = 110000.0;
+  v.supervisor.usable_std_j = 110.0;
+  v.supervisor.delta_b = 0.5;
+  v.supervisor.delta_p = 0.85;
+  v.supervisor.delta_t = -1.0;
+  v.supervisor.delta_r = 0.99;
   v.replan_basis_j = 8000.0;
   v.reward = 2.0;
   v.energy_mean_j = 190.0;
@@ -186,6 +277,13 @@ VehiclePlan replanned_part() {
   v.energy_p95_j = kNaN;
   v.duration_mean_s = 61.0;
   v.cruise_speed_mps = 1.2;
+  v.p_run_out = 2e-4;
+  v.worlds.index = {0, 3, 7};
+  v.worlds.wind_east_mps = {1.5, 2.0, -0.5};
+  v.worlds.wind_north_mps = {0.0, 0.25, 3.0};
+  v.worlds.leg_j = {{100.5, 98.0, 110.25}, {90.0, 88.5, 95.0}};
+  v.worlds.leg_s = {{30.0, 29.5, 31.25}, {25.0, 24.0, 26.5}};
+  v.worlds.home_j = {{40.0, 39.5, 42.0}, {90.0, 88.5, 95.0}};
   v.replanned = true;
   v.completed = {"a"};
   v.task_energies_j = {{"a", 400.0}};
@@ -224,6 +322,33 @@ TEST(PlanDocument, PartsNeverReplannedHaveNoReplanFields) {
     EXPECT_FALSE(j.contains(key)) << key;
   }
   EXPECT_FALSE(parse_vehicle_plan(j).replanned);
+}
+
+// The onboard belief weighs the worlds against what the vehicle measures: a document whose
+// worlds do not agree with each other or with the route is refused, naming the field.
+TEST(PlanDocument, InconsistentWorldsAreRefusedByField) {
+  const json good = to_json(replanned_part());
+  EXPECT_EQ(parse_vehicle_plan(good).worlds.size(), 3u);
+  const auto refused = [&](const std::function<void(json&)>& spoil, const std::string& field,
+                           const std::string& words) {
+    json j = good;
+    spoil(j);
+    return fails_with([&] { parse_vehicle_plan(j); }, ErrorCode::kInvalidField, field, words);
+  };
+  EXPECT_TRUE(refused([](json& j) { j["worlds"]["legs"][1]["energy_j"].erase(2); },
+                      "/worlds/legs/1/energy_j", "expected 3 values"));
+  EXPECT_TRUE(refused([](json& j) { j["worlds"]["legs"][0]["home_j"][1] = -5.0; },
+                      "/worlds/legs/0/home_j/1", ">= 0"));
+  EXPECT_TRUE(refused([](json& j) { j["worlds"]["legs"][0]["duration_s"][0] = nullptr; },
+                      "/worlds/legs/0/duration_s/0", "number"));
+  EXPECT_TRUE(
+      refused([](json& j) { j["worlds"]["legs"].erase(1); }, "/worlds/legs", "expected 2 legs"));
+  EXPECT_TRUE(
+      refused([](json& j) { j["worlds"]["index"][2] = 3; }, "/worlds/index/2", "listed twice"));
+  EXPECT_TRUE(refused([](json& j) { j["worlds"]["wind_north_mps"].push_back(1.0); },
+                      "/worlds/wind_north_mps", "one per world"));
+  EXPECT_TRUE(
+      refused([](json& j) { j["worlds"]["legs"][0]["spare"] = 1; }, "/worlds/legs/0/spare", ""));
 }
 
 TEST(PlanDocument, TasksMustMatchTheOrderedTasks) {

@@ -79,14 +79,15 @@ TEST(ServerReplan, CompletedTaskLeavesTheRouteWhichStartsAtTheLocation) {
   EXPECT_EQ(v["ordered_tasks"].size(), v["tasks"].size());
   for (const char* key : {"battery", "thresholds", "home"}) EXPECT_TRUE(v.contains(key)) << key;
 
-  // Budget: mu_Hp of the route planned - E(k).
-  const double mu_hp = before["vehicle"]["energy_mean_j"];
+  // Budget (belief checks): the vehicle's budget - E(k).
+  const double basis = before["vehicle"]["budget_j"];
+  EXPECT_EQ(before["vehicle"]["replan_basis_j"].get<double>(), basis);
   const double used = request["energy_consumed_j"];
   const nlohmann::json& replan = j["replan"];
   EXPECT_EQ(replan["request_id"], "r-1");
-  EXPECT_NEAR(replan["budget_j"].get<double>(), mu_hp - used, 1e-6);
-  EXPECT_NEAR(v["budget_j"].get<double>(), mu_hp - used, 1e-6);
-  EXPECT_LE(v["energy_mean_j"].get<double>(), mu_hp - used + 1e-6);
+  EXPECT_NEAR(replan["budget_j"].get<double>(), basis - used, 1e-6);
+  EXPECT_NEAR(v["budget_j"].get<double>(), basis - used, 1e-6);
+  EXPECT_LE(v["energy_mean_j"].get<double>(), basis - used + 1e-6);
   EXPECT_NE(replan["status"], "infeasible");
   EXPECT_FALSE(replan["return_home"].get<bool>());
   EXPECT_GE(replan["solve_s"].get<double>(), 0.0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace waverley::simulation {
 namespace {
@@ -26,6 +27,71 @@ TEST(SlaCurve, FullToTenPercentWithAKneeTowardsEmpty) {
   const double slope_mid =
       (sla_open_circuit_voltage_v(0.6) - sla_open_circuit_voltage_v(0.4)) / 0.2;
   EXPECT_GT(slope_low, 5.0 * slope_mid);
+}
+
+TEST(SlaCurve, StateOfChargeInvertsTheCurve) {
+  for (int k = 0; k <= 100; ++k) {
+    const double soc = k / 100.0;
+    EXPECT_NEAR(energy::sla_state_of_charge(sla_open_circuit_voltage_v(soc)), soc, 1e-12) << k;
+  }
+  EXPECT_EQ(energy::sla_state_of_charge(9.0), 0.0);
+  EXPECT_EQ(energy::sla_state_of_charge(13.5), 1.0);
+  EXPECT_NEAR(energy::sla_slope_v(0.02), (11.40 - 10.50) / 0.05, 1e-12);
+  EXPECT_NEAR(energy::sla_slope_v(0.55), (12.32 - 12.22) / 0.1, 1e-12);
+}
+
+TEST(BatteryModel, UsableEnergyEndsWhereTheLoadMeetsTheCutOff) {
+  energy::BatteryModel m = energy::BatteryModel::sla(kCapacity, 12.0);
+  m.supply_floor_v = 0.0;
+  EXPECT_EQ(m.cutoff_voltage_v(), 0.0);
+  EXPECT_EQ(m.cutoff_state_of_charge(140.0), 0.0);  // no cut-off: all of it
+  m.limit_voltage_v = 10.2;
+  EXPECT_EQ(m.cutoff_voltage_v(), 10.2);
+  const double cutoff = m.cutoff_state_of_charge(140.0);
+  // At the cut-off the load's operating point is at V_lim.
+  const auto op = m.operating_point(cutoff, 140.0);
+  EXPECT_NEAR(op.voltage_v, 10.2, 1e-9);
+  EXPECT_NEAR(op.voltage_v * op.current_a, 140.0, 1e-9);
+  // About 2 % of the charge on this curve at a cruise load.
+  EXPECT_GT(cutoff, 0.015);
+  EXPECT_LT(cutoff, 0.03);
+  // A larger load stops sooner; none leaves what is above V_lim at rest (all of this curve).
+  EXPECT_GT(m.cutoff_state_of_charge(400.0), cutoff);
+  EXPECT_NEAR(m.cutoff_state_of_charge(0.0), 0.0, 1e-12);  // V_oc(0) = 10.5 > 10.2
+  EXPECT_NEAR(m.usable_energy_j(0.2, 140.0), (0.2 - cutoff) * kCapacity, 1e-6);
+  EXPECT_EQ(m.usable_energy_j(0.5 * cutoff, 140.0), 0.0);
+  m.capacity_std_j = 275.0;
+  EXPECT_NEAR(m.usable_energy_std_j(0.2, 140.0), (0.2 - cutoff) * 275.0, 1e-9);
+  // The ESCs' floor above V_lim is the cut-off: the trial ASV's hotel load alone meets it at
+  // about 0.6 % of the charge.
+  m.supply_floor_v = 10.5;
+  EXPECT_EQ(m.cutoff_voltage_v(), 10.5);
+  EXPECT_NEAR(m.operating_point(m.cutoff_state_of_charge(23.78), 23.78).voltage_v, 10.5, 1e-9);
+  EXPECT_GT(m.cutoff_state_of_charge(23.78), 0.004);
+  EXPECT_LT(m.cutoff_state_of_charge(23.78), 0.008);
+}
+
+TEST(BatteryModel, TheVesselsBatteryIsTheModel) {
+  protocol::Battery b;
+  b.capacity_j = kCapacity;
+  b.capacity_std_j = 275.0;
+  b.nominal_voltage_v = 24.0;
+  b.limit_voltage_v = 20.4;
+  b.internal_resistance_ohm = 0.08;
+  b.supply_floor_v = 21.0;
+  const energy::BatteryModel m = energy::battery_model(b);
+  EXPECT_EQ(m.capacity_j, kCapacity);
+  EXPECT_EQ(m.internal_resistance_ohm, 0.08);
+  EXPECT_EQ(m.supply_floor_v, 21.0);
+  EXPECT_DOUBLE_EQ(m.open_circuit_voltage_v(1.0), 25.6);
+  Battery plant(m);
+  EXPECT_EQ(plant.supply_floor_v(), 21.0);
+  EXPECT_NEAR(plant.operating_point(100.0).voltage_v, m.operating_point(1.0, 100.0).voltage_v,
+              1e-12);
+  std::string why;
+  b.internal_resistance_ohm = -1.0;
+  EXPECT_FALSE(energy::battery_model(b).IsValid(&why));
+  EXPECT_NE(why.find("internal_resistance_ohm"), std::string::npos);
 }
 
 TEST(Battery, TerminalVoltageFallsWithLoad) {

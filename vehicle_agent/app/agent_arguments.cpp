@@ -36,21 +36,7 @@ void AgentArguments::add_to(CLI::App& app) {
   app.add_option("--los", los,
                  "Guidance law: pure-pursuit (the paper's) or look-ahead (converges onto the leg)")
       ->check(CLI::IsMember({"pure-pursuit", "look-ahead"}));
-  app.add_option("--delta-b", delta_b, "Override the plan's battery threshold (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  app.add_option("--delta-p", delta_p, "Override the plan's replan threshold (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  app.add_option("--delta-t", delta_t, "Override the plan's task-skip threshold (< 0 disables)")
-      ->check(CLI::Range(-1.0, 1.0));
-  app.add_option("--low-voltage", low_voltage_v,
-                 "Low-voltage failsafe in volts: below it for --low-voltage-timer, return home "
-                 "(default: off; <= 0 disables; must be above the plan's limit voltage)");
-  app.add_option("--low-voltage-timer", low_voltage_timer_s,
-                 "Seconds the voltage must stay below --low-voltage before it acts (default 10)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--gaussian-survival", gaussian_survival,
-               "Survivals from the legs' Gaussians even when they carry scenario samples (the "
-               "paper's policy)");
+  supervisor.add_to(app);
   forecast.add_to(app);
   app.add_option("--max-duration", max_duration_s, "Mission time limit, agent seconds")
       ->check(CLI::PositiveNumber);
@@ -102,12 +88,7 @@ AgentOptions AgentArguments::agent_options() const {
   AgentOptions o;
   o.shore_range_m = shore_range_m;
   o.los_law = los == "look-ahead" ? LosLaw::kLookAhead : LosLaw::kPurePursuit;
-  o.delta_b = delta_b;
-  o.delta_p = delta_p;
-  o.delta_t = delta_t;
-  o.low_voltage_v = low_voltage_v;
-  o.low_voltage_timer_s = low_voltage_timer_s;
-  if (gaussian_survival) o.use_scenarios = false;
+  supervisor.apply(o);
   forecast.apply(o);
   o.telemetry_epoch_s =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();

@@ -6,6 +6,7 @@
 #include "waverley/agent/agent_runner.hpp"
 #include "waverley/agent/forecast_arguments.hpp"
 #include "waverley/agent/http_link.hpp"
+#include "waverley/agent/supervisor_arguments.hpp"
 #include "waverley/simulation/plant.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,9 +26,8 @@ struct AgentArguments {
   std::string log_dir;
   double shore_range_m = 55.0;
   std::string los = "pure-pursuit";
-  std::optional<double> delta_b, delta_p, delta_t, battery_soc;
-  std::optional<double> low_voltage_v, low_voltage_timer_s;
-  bool gaussian_survival = false;
+  std::optional<double> battery_soc;
+  SupervisorArguments supervisor;
   double max_duration_s = 7200.0;
   double plan_timeout_s = 120.0;
   bool nominal_plant = false;

@@ -18,9 +18,11 @@ using protocol::EventKind;
 
 SupervisorOptions supervisor_options(const OnboardPlan& plan, const AgentOptions& o) {
   SupervisorOptions s;
+  s.checks = o.checks.value_or(plan.checks);
   s.delta_b = o.delta_b.value_or(plan.delta_b);
   s.delta_p = o.delta_p.value_or(plan.delta_p);
   s.delta_t = o.delta_t.value_or(plan.delta_t);
+  s.delta_r = o.delta_r.value_or(plan.delta_r);
   s.limit_voltage_v = o.limit_voltage_v.value_or(plan.limit_voltage_v);
   s.low_voltage_v = o.low_voltage_v.value_or(s.low_voltage_v);
   s.low_voltage_timer_s = o.low_voltage_timer_s.value_or(s.low_voltage_timer_s);
@@ -69,9 +71,10 @@ bool AgentOptions::IsValid(std::string* error) const {
         std::isfinite(replan_backoff_max_s))) {
     return invalid(error, "replan back-off: 0 < replan_backoff_initial_s <= replan_backoff_max_s");
   }
-  for (const auto& d : {delta_b, delta_p, delta_t}) {
+  for (const auto& d : {delta_b, delta_p, delta_t, delta_r}) {
     if (d && !(std::isfinite(*d) && *d <= 1.0)) {
-      return invalid(error, "delta_b, delta_p, delta_t must be <= 1 (< 0 disables the check)");
+      return invalid(error,
+                     "delta_b, delta_p, delta_t, delta_r must be <= 1 (< 0 disables the check)");
     }
   }
   for (const auto& d : {forecast_delta_b, forecast_delta_p, forecast_delta_t}) {
@@ -130,6 +133,7 @@ Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document
       plan_(parse_onboard_plan(plan_document)),
       energy_planned_j_(plan_.energy_mean_j),
       supervisor_(to_supervisor_plan(plan_), supervisor_options(plan_, options_)),
+      battery_(energy::battery_model(vessel.battery), plan_.state_of_charge),
       pilot_(at_plan_speed(vessel, plan_), options_.los_law),
       replan_(link, replan_options(options_), random_request_prefix()),
       reporter_(link, log, protocol::LocalFrame(plan_.home_geo), report_options(options_)) {
@@ -157,17 +161,36 @@ std::string Agent::current_task_id() const {
 }
 
 AgentStatus Agent::status(double t_s) const {
-  return {
-      t_s,    activity(),      current_task_id(), navigator_, monitor_, supervisor_, last_decision_,
-      pilot_, banded_forecast_};
+  return {t_s,
+          activity(),
+          current_task_id(),
+          navigator_,
+          monitor_,
+          battery_,
+          supervisor_,
+          last_decision_,
+          pilot_,
+          banded_forecast_,
+          battery_.usable_energy_j(vessel_.hotel.mean_w),
+          battery_.usable_energy_std_j(vessel_.hotel.mean_w)};
 }
 
 void Agent::tick(double t_s) {
   if (!running()) return;
   t_ = t_s;
   const SensorFrame frame = io_.read(t_s);
-  for (const PowerSample& p : frame.power) monitor_.add_sample(p.t_s, p.voltage_v, p.current_a);
+  for (const PowerSample& p : frame.power) {
+    monitor_.add_sample(p.t_s, p.voltage_v, p.current_a);
+    battery_.add_sample(p.t_s, p.voltage_v, p.current_a);
+  }
   navigator_.update(frame, t_s);
+  if (const auto& wind = navigator_.wind(); wind && activity() != Activity::kStarting) {
+    wind_sum_ += *wind * dt_;
+    const double speed = wind->norm();
+    wind_speed_sum_ += speed * dt_;
+    wind_speed2_sum_ += speed * speed * dt_;
+    wind_seconds_ += dt_;
+  }
   if (activity() == Activity::kStarting) {
     if (navigator_.initialized()) start(t_s);
   } else {
@@ -366,6 +389,10 @@ void Agent::supervise(double t_s) {
   in.trajectory_length_m = (target() - leg_from_).norm();
   in.forecast_energy_j =
       forecaster_ != nullptr ? forecast_energy_j_ : std::numeric_limits<double>::quiet_NaN();
+  // The battery's usable energy down to its cut-off at the hotel load, as the plan counts it.
+  in.usable_j = battery_.usable_energy_j(vessel_.hotel.mean_w);
+  in.usable_std_j = battery_.usable_energy_std_j(vessel_.hotel.mean_w);
+  if (wind_seconds_ > 0.0) in.mean_wind_mps = wind_sum_ / wind_seconds_;
   const SupervisorDecision d = supervisor_.tick(in);
   last_decision_ = d;
   switch (d.recourse) {
@@ -383,6 +410,14 @@ void Agent::supervise(double t_s) {
              {{"reason", to_string(d.return_reason)},
               {"voltage_v", in.voltage_v},
               {"below_s", d.low_voltage_s}});
+      } else if (d.return_reason == ReturnReason::kSafeReturn) {
+        emit(t_s, EventKind::kReturnHome,
+             with_forecast(d,
+                           {{"reason", to_string(d.return_reason)},
+                            {"p_home", d.s_b},
+                            {"home_j", d.belief->home_mean_j},
+                            {"usable_j", in.usable_j}},
+                           "p_home_forecast", d.s_b_forecast));
       } else {
         emit(t_s, EventKind::kReturnHome,
              with_forecast(d, {{"reason", to_string(d.return_reason)}, {"s_b", d.s_b}},
@@ -392,11 +427,18 @@ void Agent::supervise(double t_s) {
       break;
     case Recourse::kReplan: {
       const double from_shore = (position() - options_.shore_station_m).norm();
+      nlohmann::json fields = {{"s_p", d.s_p}, {"from_shore_m", from_shore}};
+      if (d.belief) {
+        fields["reason"] = to_string(d.replan_reason);
+        fields["remaining_j"] = d.belief->remaining_mean_j;
+        fields["usable_j"] = in.usable_j;
+      }
       emit(t_s, EventKind::kReplanRequested,
-           with_forecast(d, {{"s_p", d.s_p}, {"from_shore_m", from_shore}}, "s_p_forecast",
-                         d.s_p_forecast));
+           with_forecast(d, std::move(fields), "s_p_forecast", d.s_p_forecast));
       if (options_.shore_range_m > 0.0 && from_shore > options_.shore_range_m) {
-        fail_replan(t_s, {{"reason", "beyond shore range"}}, "shore unreachable");
+        if (!shorten_route(t_s)) {
+          fail_replan(t_s, {{"reason", "beyond shore range"}}, "shore unreachable");
+        }
         break;
       }
       // The supervisor's mode says holding for a replan; what follows starts a leg.
@@ -429,7 +471,27 @@ void Agent::request_replan(double t_s) {
   }
   request.location_local = {position().x(), position().y()};
   request.energy_consumed_j = monitor_.battery_energy_j();
+  request.belief = supervisor_.belief_report();
+  if (request.belief) request.belief->wind = measured_wind();
   replan_.request(plan_.vehicle, std::move(request), t_s);
+}
+
+std::optional<protocol::MeasuredWind> Agent::measured_wind() const {
+  if (!(wind_seconds_ > 0.0)) return std::nullopt;
+  const Eigen::Vector2d mean = wind_sum_ / wind_seconds_;
+  const double speed = wind_speed_sum_ / wind_seconds_;
+  const double gust = std::sqrt(std::max(0.0, wind_speed2_sum_ / wind_seconds_ - speed * speed));
+  return protocol::MeasuredWind{mean.x(), mean.y(), gust, wind_seconds_};
+}
+
+bool Agent::shorten_route(double t_s) {
+  const Supervisor::ShortenedRoute shortened = supervisor_.shorten_route();
+  if (shortened.dropped.empty()) return false;
+  // The supervisor keeps the tasks up to the last that fits; so does guidance.
+  plan_.tasks.resize(supervisor_.plan().tasks.size());
+  emit(t_s, EventKind::kRouteShortened,
+       {{"dropped", shortened.dropped}, {"tasks", task_ids(plan_)}, {"p_fit", shortened.p_fit}});
+  return true;
 }
 
 void Agent::fail_replan(double t_s, nlohmann::json fields, const std::string& home_reason) {

@@ -36,9 +36,25 @@ protocol::TelemetrySample telemetry_sample(const AgentStatus& s, const protocol:
                                                   std::min(100.0, nu.head<2>().norm())};
   }
   sample.task = s.task;
-  sample.survival_b = s.supervisor.battery_survival(s.energy.battery_energy_j());
   sample.survival_p = s.decision.s_p;
   sample.survival_t = s.decision.s_t;
+  if (const auto& b = s.supervisor.belief()) {
+    // Belief checks: b is the safe return's probability, whatever the vehicle is doing.
+    sample.survival_b = b->p_home;
+    sample.belief = protocol::TelemetrySample::Belief{b->remaining_mean_j,
+                                                      b->remaining_p05_j,
+                                                      b->remaining_p95_j,
+                                                      b->home_mean_j,
+                                                      b->p_home,
+                                                      b->p_fit,
+                                                      b->ess,
+                                                      b->scale_mean,
+                                                      s.usable_j,
+                                                      s.usable_std_j,
+                                                      s.battery.state_of_charge()};
+  } else {
+    sample.survival_b = s.supervisor.battery_survival(s.energy.battery_energy_j());
+  }
   if (s.energy.has_samples()) sample.voltage_v = s.energy.voltage_v();
   if (s.forecast) {
     sample.forecast = protocol::TelemetrySample::Forecast{

@@ -42,6 +42,11 @@ OnboardPlan parse_onboard_plan(const nlohmann::json& document) {
   p.energy_mean_j = v.energy_mean_j;
   p.energy_std_j = v.energy_std_j;
   p.replan_basis_j = v.replan_basis_j;
+  p.budget_j = v.budget_j;
+  p.state_of_charge = v.supervisor.state_of_charge;
+  p.checks = v.supervisor.checks;
+  p.delta_r = v.supervisor.delta_r;
+  p.worlds = v.worlds;
   p.battery_capacity_j = v.supervisor.battery_capacity_j;
   p.battery_capacity_std_j = v.supervisor.battery_capacity_std_j;
   p.limit_voltage_v = v.supervisor.limit_voltage_v;
@@ -61,13 +66,23 @@ Eigen::Vector3d launch_pose(const OnboardPlan& plan) {
 }
 
 SupervisorPlan to_supervisor_plan(const OnboardPlan& plan) {
+  // Each leg's energy in the route's worlds, where the plan has them: the paper checks' scenario
+  // survivals (common random numbers keep the legs' correlation), the belief's worlds.
+  const auto leg = [&](std::size_t k) {
+    LegBelief b{plan.legs[k].mean_j, plan.legs[k].std_j, {}};
+    if (!plan.worlds.empty()) {
+      b.scenarios_j.assign(plan.worlds.leg_j[k].begin(), plan.worlds.leg_j[k].end());
+    }
+    return b;
+  };
   SupervisorPlan s;
   for (std::size_t i = 0; i < plan.tasks.size(); ++i) {
-    s.tasks.push_back(
-        {plan.tasks[i].id, plan.tasks[i].reward, {plan.legs[i].mean_j, plan.legs[i].std_j, {}}});
+    s.tasks.push_back({plan.tasks[i].id, plan.tasks[i].reward, leg(i)});
   }
-  s.home_leg = {plan.legs.back().mean_j, plan.legs.back().std_j, {}};
+  s.home_leg = leg(plan.legs.size() - 1);
   s.battery = {plan.battery_capacity_j, plan.battery_capacity_std_j};
+  s.worlds = plan.worlds;
+  s.budget_j = plan.budget_j;
   return s;
 }
 

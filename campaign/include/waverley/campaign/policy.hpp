@@ -5,10 +5,10 @@
 //                 battery failsafe in ArduPilot's manner, a low voltage (the vessel's warn voltage,
 //                 10 s below it) returns home and the critical one (V_lim) cuts the motors; no
 //                 survival checks.
-//   paper         the paper's method: paper-mode matrix, Gaussian survival functions, the
-//                 trials' thresholds (delta_b 0.5, delta_p 0.85, delta_t off).
-//   waverley      the product at its defaults (flight mode, scenario survival, the mission's
-//                 planner settings).
+//   paper         the paper's method: paper-mode matrix, the paper's checks on Gaussian survival
+//                 functions, the trials' thresholds (delta_b 0.5, delta_p 0.85, delta_t off).
+//   waverley      the product at its defaults (flight mode, P(run out) <= 0.001, the belief
+//                 checks, the mission's planner settings).
 //   hindsight     an upper bound: planned with the run's true vessel and weather (flight mode,
 //                 nothing uncertain but gusts and sensor noise), flown like waverley. It plans
 //                 on waverley's plan (hindsight_basis): the legs are the truth's own paper legs

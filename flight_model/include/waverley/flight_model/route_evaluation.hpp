@@ -27,6 +27,10 @@ struct RouteEvaluationOptions {
   // The battery's state of charge where the route starts, (0, 1]: a partly charged battery sags
   // further, and the ESCs' current limit then cuts thrust sooner.
   double state_of_charge = 1.0;
+  // Also fly, in every world, straight home from the start of every leg (the route's start, and
+  // where each leg before the last ended, at the heading, speed and charge the vehicle has
+  // there): what turning home there would cost (RouteEvaluation::home_j).
+  bool home_legs = false;
 
   bool IsValid(std::string* why) const;
 };
@@ -36,11 +40,18 @@ struct RouteEvaluation {
   // [leg][scenario]: the energy of each leg of the route (home last). NaN where the flight
   // ended before the leg (battery depleted, or a leg that could not be flown).
   std::vector<std::vector<double>> leg_j;
+  std::vector<std::vector<double>> leg_s;  // [leg][scenario]: each leg's duration, NaN as above
+  // [leg][scenario], with home_legs: the energy straight home from the leg's start (the last
+  // leg's own energy); NaN where not flown, or home could not be reached. Empty otherwise.
+  std::vector<std::vector<double>> home_j;
   // [scenario]: the route's energy; +infinity when the flight did not complete (it exceeds any
   // budget).
   std::vector<double> route_j;
   std::vector<double> duration_s;  // [scenario], of the completed flights (NaN otherwise)
   int incomplete = 0;              // flights that did not complete
+  // [scenario]: the world's mean wind, where the air moves to (east, north, m/s): what an
+  // anemometer on the vehicle would read there, gusts averaged out.
+  std::vector<double> wind_east_mps, wind_north_mps;
 };
 
 // The vessel flown is `vessel` with its control.cruise_speed_mps as given (the caller sets the

@@ -1,7 +1,7 @@
 // The shore without a network, for `waverley sim` and campaigns: plan fetches and replans are
 // answered at once by the planner in this process, on the planning state kept from planning, in
 // the same documents the server sends. Telemetry is counted and dropped (the agent's own logs
-// keep it); operator commands can be scripted.
+// keep it), or kept for a test to read; operator commands can be scripted.
 #pragma once
 
 #include "waverley/agent/shore_link.hpp"
@@ -39,6 +39,9 @@ class InProcessLink : public agent::ShoreLink {
   // Replans answer kUnreachable while false (a shore that is down).
   void set_available(bool available) { available_ = available; }
   std::size_t telemetry_received() const { return telemetry_received_; }
+  // Keeps every telemetry sample from now on (telemetry()).
+  void keep_telemetry(bool keep) { keep_telemetry_ = keep; }
+  const std::vector<nlohmann::json>& telemetry() const { return telemetry_; }
   int replans() const { return replans_; }
 
  private:
@@ -55,6 +58,8 @@ class InProcessLink : public agent::ShoreLink {
   int next_seq_ = 1;
   bool available_ = true;
   std::size_t telemetry_received_ = 0;
+  bool keep_telemetry_ = false;
+  std::vector<nlohmann::json> telemetry_;
   int replans_ = 0;
 };
 

@@ -21,6 +21,8 @@
 
 namespace waverley::planner {
 
+using protocol::VehicleBelief;
+
 // One solve of the initial planning: vehicles that share a vessel and speed, on one matrix of
 // home (node 0), the group's tasks (1 .. first_start - 1) and the starts away from home.
 // Immutable once built; not movable (the solver problem views the matrix's samples).
@@ -89,6 +91,9 @@ struct ReplanRequest {
   protocol::LocalPoint location_local;
   double energy_consumed_j = 0.0;  // E(k), since the mission start
   double replan_basis_j = 0.0;     // VehiclePlan::replan_basis_j of the current plan
+  // What the vehicle learned (its scale on the worlds' energies, their weights, its usable
+  // energy left): the new route's flights are priced and checked with it. Empty: the plan's.
+  std::optional<VehicleBelief> belief;
 };
 
 struct ReplanOptions {

@@ -16,13 +16,15 @@ enum class EventKind {
   kPlanStarted,       // navigation ready, the first plan begins: plan_version, tasks
   kTaskDone,          // task, reward, energy_j (measured), predicted_j
   kTaskSkipped,       // task, s_t, energy_budget_j, reward_counted (Alg. 1)
+  kRouteShortened,    // dropped (task ids), p_fit: out of the shore's range, what still fits
   kHoldStarted,       // a station-keeping task: task, hold_s
   kReplanRequested,   // s_p, from_shore_m
   kReplanRetry,       // request_id
   kReplanUnanswered,  // status, error, retry_in_s
   kReplanFailed,      // reason (and http_status, error when refused)
   kReplanReceived,    // plan_version, tasks, energy_mean_j, return_home, held_s
-  kReturnHome,        // reason (battery: s_b; low_voltage: voltage_v, below_s; replan, operator)
+  kReturnHome,        // reason (battery: s_b; safe_return: p_home, home_j, usable_j; low_voltage:
+                      // voltage_v, below_s; replan, operator, shore unreachable)
   kCommand,           // an operator command: command, seq (ignored: why, when not applied)
   kGotoReached,       // x, y
   kResumed,           // reason
@@ -36,6 +38,7 @@ inline constexpr core::EnumName<EventKind> kEventKindNames[] = {
     {EventKind::kPlanStarted, "plan_started"},
     {EventKind::kTaskDone, "task_done"},
     {EventKind::kTaskSkipped, "task_skipped"},
+    {EventKind::kRouteShortened, "route_shortened"},
     {EventKind::kHoldStarted, "hold_started"},
     {EventKind::kReplanRequested, "replan_requested"},
     {EventKind::kReplanRetry, "replan_retry"},

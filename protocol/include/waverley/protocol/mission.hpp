@@ -74,10 +74,22 @@ struct Environment {
 // and speed-ramp profiles (the earlier model; kept for comparison).
 enum class TrajectoryMode { kPaper, kRealistic, kFlight };
 enum class RiskMode { kExpected, kGaussian, kScenarios };
+// The onboard supervisor's checks: kBelief (the default) on a belief of the remaining route's
+// energy that learns from what the vehicle measures, with a point of safe return and the
+// battery's usable energy; kPaper the paper's survival functions S_b, S_p, S_t (to reproduce
+// the trials). vehicle_agent/README.md says what each check does.
+enum class SupervisorChecks { kBelief, kPaper };
 
+// What a route must keep. The budget, the operator's: its expected energy within it (kExpected,
+// the default) or P(route energy > budget) <= alpha (kGaussian, kScenarios). And, in flight
+// mode, running out: P(route energy > the battery's usable energy) <= run_out_alpha, the usable
+// energy being what the battery delivers before its terminal voltage under the hotel load
+// reaches the cut-off (V_lim or the ESCs' floor; energy_model/battery_model.hpp), with the
+// thrust the ESCs throttle near it flown in the route flights; < 0 leaves it unbounded.
 struct RiskOptions {
   RiskMode mode = RiskMode::kExpected;
   double alpha = 0.05;  // max P(route energy > budget)
+  double run_out_alpha = 0.001;
 };
 
 struct PlannerOptions {
@@ -95,8 +107,11 @@ struct PlannerOptions {
   int threads = 0;  // 0 = hardware concurrency
   double time_limit_s = 2.0;
   RiskOptions risk;
-  // Supervisor thresholds carried with the plan (negative disables a check).
-  double delta_b = 0.5, delta_p = 0.85, delta_t = -1.0;
+  // Supervisor settings carried with the plan (negative disables a check): delta_b, delta_p,
+  // delta_t as in the paper; delta_r the point of safe return (belief checks: home when
+  // P(usable energy left >= the energy home from here) < delta_r).
+  SupervisorChecks checks = SupervisorChecks::kBelief;
+  double delta_b = 0.5, delta_p = 0.85, delta_t = -1.0, delta_r = 0.99;
   // Expected heading change at the start of a leg in realistic mode (unknown to a matrix entry:
   // pi/2 is the mean turn for uniformly distributed incoming headings).
   double expected_turn_rad = 1.5707963267948966;
@@ -128,10 +143,14 @@ inline constexpr core::EnumName<RiskMode> kRiskModeNames[] = {{RiskMode::kExpect
                                                               {RiskMode::kGaussian, "gaussian"},
                                                               {RiskMode::kScenarios, "scenarios"}};
 constexpr const auto& enum_names(RiskMode) { return kRiskModeNames; }
+inline constexpr core::EnumName<SupervisorChecks> kSupervisorChecksNames[] = {
+    {SupervisorChecks::kBelief, "belief"}, {SupervisorChecks::kPaper, "paper"}};
+constexpr const auto& enum_names(SupervisorChecks) { return kSupervisorChecksNames; }
 
 inline std::string_view to_string(TaskKind k) { return core::name_of(k); }
 inline std::string_view to_string(TrajectoryMode m) { return core::name_of(m); }
 inline std::string_view to_string(RiskMode m) { return core::name_of(m); }
+inline std::string_view to_string(SupervisorChecks c) { return core::name_of(c); }
 // The mode named `name` on the wire ("paper", "realistic", "flight"), if any.
 inline std::optional<TrajectoryMode> trajectory_mode(std::string_view name) {
   return core::parse<TrajectoryMode>(name);

@@ -6,11 +6,13 @@
 // JSON: {"mission", "status", "method", "reward", "reward_available", "vehicles": [vehicle...],
 // "unassigned", "matrix": {samples, scenarios, normality_rejected_fraction}, "timings"}; per
 // vehicle: id, budget_j, tasks (ids, visiting order), ordered_tasks (objects: id, lat, lon, x_m,
-// y_m, reward, kind, hold_s), reward, energy_mean_j / energy_std_j (mu_Hp, sigma_Hp), both risk
-// figures (null when not computed), legs, start and home ({lat, lon, x_m, y_m}), battery
-// {capacity_j, capacity_std_j, limit_voltage_v}, thresholds {delta_b, delta_p, delta_t},
-// replan_basis_j, cruise_speed_mps, energy {evaluation, route_scenarios, repairs, quantiles}; after
-// a replan also completed, skipped, task_energies_j, route_version, return_home, replan_status.
+// y_m, reward, kind, hold_s), reward, energy_mean_j / energy_std_j (mu_Hp, sigma_Hp), the risk
+// figures p_exceed_gaussian, p_exceed_scenarios and p_run_out (null when not computed), legs,
+// start and home ({lat, lon, x_m, y_m}), battery {capacity_j, capacity_std_j, limit_voltage_v,
+// state_of_charge, usable_j, usable_std_j}, thresholds {checks, delta_b, delta_p, delta_t,
+// delta_r}, replan_basis_j, cruise_speed_mps, energy {evaluation, route_scenarios, repairs,
+// quantiles}, worlds (flight mode, RouteWorlds); after a replan also completed, skipped,
+// task_energies_j, route_version, return_home, replan_status.
 // One vehicle's plan as served to it: {"mission", "plan_version", "status", "method", "vehicle"}.
 #pragma once
 
@@ -74,12 +76,36 @@ struct PlannedTask {
   double hold_s = 0.0;
 };
 
-// What the onboard supervisor (SPEC §3) needs besides the route: H_b and the thresholds.
+// What the onboard supervisor (SPEC §3) needs besides the route: H_b, the battery's charge at
+// launch and its usable energy, the checks and their thresholds.
 struct SupervisorSettings {
-  double battery_capacity_j = 0.0;      // mu_eb
+  double battery_capacity_j = 0.0;      // mu_eb: the energy in the battery at launch
   double battery_capacity_std_j = 0.0;  // sigma_eb
   double limit_voltage_v = 0.0;         // V_lim
+  double state_of_charge = 1.0;         // at launch
+  // The battery's usable energy where the route starts (at launch; a replan's at its location):
+  // down to its cut-off at the hotel load (energy_model/battery_model.hpp), and its spread; NaN
+  // when not computed (not in flight mode, an older document).
+  double usable_j = std::numeric_limits<double>::quiet_NaN();
+  double usable_std_j = std::numeric_limits<double>::quiet_NaN();
+  SupervisorChecks checks = SupervisorChecks::kBelief;
   double delta_b = 0.0, delta_p = 0.0, delta_t = 0.0;
+  double delta_r = -1.0;
+};
+
+// The route's Monte Carlo worlds, as the onboard belief needs them (flight mode): the worlds
+// whose flights completed, by index (the matrix's draw: world i is the same vessel and weather
+// in every plan and replan of the mission), and for each leg its energy and duration there and
+// the energy of going straight home from the leg's start there, with each world's mean wind
+// (where the air moves to: what the vehicle's anemometer would read, gusts averaged out).
+// On the wire: "worlds": {"index", "wind_east_mps", "wind_north_mps", "legs": [{"energy_j",
+// "duration_s", "home_j"}, ...]} (one per leg, in the legs' order, each array one per world).
+struct RouteWorlds {
+  std::vector<int> index;
+  std::vector<double> wind_east_mps, wind_north_mps;
+  std::vector<std::vector<double>> leg_j, leg_s, home_j;  // [leg][world]
+  bool empty() const { return index.empty(); }
+  std::size_t size() const { return index.size(); }
 };
 
 struct VehiclePlan {
@@ -93,8 +119,9 @@ struct VehiclePlan {
   protocol::Position start;        // where the route begins (the start, or a replan location)
   protocol::Position home;
   SupervisorSettings supervisor;
-  // The mu_Hp that a replan request's energy_consumed_j (energy used since the mission start)
-  // is measured against: energy_mean_j of the vehicle's initial route, kept by every replan.
+  // What a replan request's energy_consumed_j (energy used since the mission start) is measured
+  // against, kept by every replan: the vehicle's budget (belief checks), or energy_mean_j of its
+  // initial route (paper checks, the paper's mu_Hp).
   double replan_basis_j = 0.0;
   double reward = 0.0;
   double energy_mean_j = 0.0;
@@ -112,7 +139,10 @@ struct VehiclePlan {
   double energy_p95_j = std::numeric_limits<double>::quiet_NaN();
   double duration_mean_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> route_scenarios_j;  // per scenario (+infinity: the flight did not finish)
-  int repairs = 0;  // tasks dropped because the flown route broke the budget or the risk bound
+  // Flight mode: P(route energy > the battery's usable energy), from the flights; NaN otherwise.
+  double p_run_out = std::numeric_limits<double>::quiet_NaN();
+  RouteWorlds worlds;  // flight mode; empty otherwise
+  int repairs = 0;     // tasks dropped because the flown route broke the budget or the risk bound
   double cruise_speed_mps = 0.0;  // the vehicle's speed set-point the plan was flown at
 
   // Set by a replan (planner/replan.hpp apply_replan) and written only then: what the vehicle

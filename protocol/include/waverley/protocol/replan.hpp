@@ -5,7 +5,8 @@
 // "completed": [task id], "skipped": [task id] (cumulative since the mission start, each task at
 // most once over both), "task_energies": {task id: E_t measured, J} (optional), "location":
 // {"x", "y"} local metres or {"lat", "lon"} WGS-84, within kMaxReplanDistanceKm of home,
-// "energy_consumed_j": E(k) since the mission start}. No other keys.
+// "energy_consumed_j": E(k) since the mission start, "belief": VehicleBelief (optional)}. No
+// other keys.
 //
 // Answer: the vehicle's plan document (plan.hpp vehicle_plan_document, its part marked as
 // replanned) and "replan": ReplanSummary.
@@ -27,6 +28,36 @@ namespace waverley::protocol {
 // A location or goto target farther than this from home is a typo, not a position.
 inline constexpr double kMaxReplanDistanceKm = 50.0;
 
+// What the vehicle learned on the way (its belief checks, vehicle_agent/README.md), for the
+// replan to price the remaining legs with, so that the new plan does not repeat the first one's
+// optimism: {"energy_scale": what its legs cost over what the plan's worlds said (> 0),
+// "energy_scale_std" (>= 0), "worlds": {"index": [world], "weight": [>= 0], "scale": [> 0],
+// "scale_std": [>= 0]} (how likely it finds each of the plan's worlds, not all 0, and the scale
+// it learned in each: a world whose legs were cheap needs more of it), "usable_j",
+// "usable_std_j": its estimate of the usable energy left in its battery, "wind": {"east_mps",
+// "north_mps": the mean wind its anemometer measured (where the air moves to), "gust_mps": the
+// spread of its speed, "seconds": over how long}}; each key optional, "scale" and "scale_std"
+// within "worlds" too (energy_scale's when absent). With a wind measured over at least
+// kMinMeasuredWindS the replan flies its legs in that wind instead of the forecast's, and the
+// scales and weights (learned against the forecast's worlds) are not applied.
+struct WorldBelief {
+  double weight = 1.0;
+  double scale = 1.0, scale_std = 0.0;
+};
+struct MeasuredWind {
+  double east_mps = 0.0, north_mps = 0.0;  // where the air moves to
+  double gust_mps = 0.0;                   // the standard deviation of its speed
+  double seconds = 0.0;                    // measured over
+};
+inline constexpr double kMinMeasuredWindS = 30.0;
+struct VehicleBelief {
+  double energy_scale = 1.0;
+  double energy_scale_std = 0.0;
+  std::map<int, WorldBelief> worlds;  // by world index; empty: all alike, energy_scale's
+  std::optional<double> usable_j, usable_std_j;
+  std::optional<MeasuredWind> wind;
+};
+
 struct ReplanRequest {
   std::string request_id;  // a retry repeats it: the server answers it once
   int plan_version = 0;
@@ -36,9 +67,12 @@ struct ReplanRequest {
   std::optional<LatLon> location_geo;
   LocalPoint location_local;
   double energy_consumed_j = 0.0;
+  std::optional<VehicleBelief> belief;
 };
 
 nlohmann::json to_json(const ReplanRequest& request);
+nlohmann::json to_json(const VehicleBelief& belief);
+VehicleBelief parse_vehicle_belief(const nlohmann::json& belief, const std::string& path);
 // Validates against the mission (its task ids, its home's UTM zone). Throws waverley::Error
 // naming the field.
 ReplanRequest parse_replan_request(const nlohmann::json& body, const Mission& mission);

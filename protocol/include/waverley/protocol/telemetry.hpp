@@ -14,7 +14,14 @@
 //                  next horizon_s, "low_j", "high_j": its band (both or neither, low <= high)}:
 //                  the onboard forecaster's (issue 13); may be null
 //   "survival"     {"b", "p", "t"}: the supervisor's survival probabilities, each in [0, 1] or
-//                  null; the object itself may be null
+//                  null; the object itself may be null (belief checks: b = P(safe return),
+//                  p = P(the route fits the usable energy), t = the leg's survival)
+//   "belief"       the supervisor's belief (belief checks): {"remaining_j": the remaining
+//                  route's expected energy, "low_j", "high_j": its 90 % band (low <= high),
+//                  "home_j": straight home from here, "p_home", "p_fit" in [0, 1], "ess": the
+//                  worlds' effective sample size, "scale": the learned overrun (> 0),
+//                  "usable_j", "usable_std_j": the battery's usable energy left, "soc": its
+//                  estimated state of charge in [0, 1]}, all required; may be null
 //   "mode"         string, 1-64 characters (what the vehicle is doing: "transit", ...)
 //   "task"         the task being worked on: string of 1-128 characters, or null
 //   "events"       [{"kind": string (1-64 characters), ...free fields}] (events.hpp), at most
@@ -66,6 +73,12 @@ struct TelemetrySample {
   };
   std::optional<Forecast> forecast;
   double survival_b = 0.0, survival_p = 0.0, survival_t = 0.0;
+  struct Belief {
+    double remaining_j = 0.0, low_j = 0.0, high_j = 0.0, home_j = 0.0;
+    double p_home = 1.0, p_fit = 1.0, ess = 0.0, scale = 1.0;
+    double usable_j = 0.0, usable_std_j = 0.0, soc = 0.0;
+  };
+  std::optional<Belief> belief;
   std::string mode;                    // empty: left out
   std::string task;                    // empty: null (no current task)
   std::vector<nlohmann::json> events;  // events.hpp, at most kMaxEventsPerSample

@@ -105,6 +105,11 @@ struct Battery {
   double nominal_voltage_v = 0.0;
   double warn_voltage_v = 0.0;
   double limit_voltage_v = 0.0;  // V_lim: emergency power save below this
+  // The battery model's (energy_model/battery_model.hpp): the internal resistance (0.05 ohm when
+  // the file gives none: a 7 Ah SLA's DC resistance with its harness), and the voltage the ESCs'
+  // current limit holds the bus at (the warn voltage when the file gives none; 0: no limit).
+  double internal_resistance_ohm = 0.05;
+  double supply_floor_v = 0.0;
 };
 
 struct HotelLoad {

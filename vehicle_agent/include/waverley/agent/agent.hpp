@@ -23,6 +23,7 @@
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/agent/agent_telemetry.hpp"
 #include "waverley/agent/allocation.hpp"
+#include "waverley/agent/battery_estimator.hpp"
 #include "waverley/agent/ekf.hpp"
 #include "waverley/agent/energy_forecaster.hpp"
 #include "waverley/agent/energy_monitor.hpp"
@@ -65,7 +66,8 @@ struct AgentOptions {
   double replan_backoff_initial_s = 1.0;  // first retry delay; doubles up to the max
   double replan_backoff_max_s = 8.0;
   // Overrides of the plan's supervisor settings (the plan's values when empty).
-  std::optional<double> delta_b, delta_p, delta_t, limit_voltage_v;
+  std::optional<protocol::SupervisorChecks> checks;
+  std::optional<double> delta_b, delta_p, delta_t, delta_r, limit_voltage_v;
   // The low-voltage failsafe (SupervisorOptions::low_voltage_v, low_voltage_timer_s). The plan
   // document carries no low level: empty means disabled, and the default 10 s timer.
   std::optional<double> low_voltage_v, low_voltage_timer_s;
@@ -131,6 +133,7 @@ class Agent {
   const OnboardPlan& plan() const { return plan_; }
   const Supervisor& supervisor() const { return supervisor_; }
   const EnergyMonitor& energy() const { return monitor_; }
+  const BatteryEstimator& battery() const { return battery_; }
   const Ekf& navigation() const { return navigator_.ekf(); }
   // Every event is also handed to this sink as it happens (e.g. printed by the binary).
   void set_event_sink(EventSink sink) { reporter_.set_sink(std::move(sink)); }
@@ -158,6 +161,9 @@ class Agent {
                                const char* survival_key, double survival) const;
 
   void request_replan(double t_s);
+  // Belief checks, a replan out of the shore's range: fly on with the tasks that still fit.
+  // False when none do (the caller goes home).
+  bool shorten_route(double t_s);
   void plan_received(const nlohmann::json& document, double t_s);
   // The supervisor could not get a plan: report why and go home.
   void fail_replan(double t_s, nlohmann::json fields, const std::string& home_reason);
@@ -195,6 +201,13 @@ class Agent {
   double completed_reward_ = 0.0;
   Supervisor supervisor_;
   EnergyMonitor monitor_;
+  BatteryEstimator battery_;
+  // The anemometer's wind since launch, integrated over time (and its speed and the speed's
+  // square): the belief's mean wind, and what a replan request reports of it.
+  Eigen::Vector2d wind_sum_ = Eigen::Vector2d::Zero();
+  double wind_speed_sum_ = 0.0, wind_speed2_sum_ = 0.0;
+  double wind_seconds_ = 0.0;
+  std::optional<protocol::MeasuredWind> measured_wind() const;
   Navigator navigator_;
   Pilot pilot_;
   ReplanClient replan_;

@@ -7,6 +7,7 @@
 #include "waverley/agent/activity.hpp"
 #include "waverley/agent/agent_log.hpp"
 #include "waverley/agent/allocation.hpp"
+#include "waverley/agent/battery_estimator.hpp"
 #include "waverley/agent/energy_monitor.hpp"
 #include "waverley/agent/forecast_band.hpp"
 #include "waverley/agent/navigator.hpp"
@@ -35,10 +36,12 @@ struct AgentStatus {
   std::string task;  // the current task's id; empty: none (going home)
   const Navigator& navigator;
   const EnergyMonitor& energy;
+  const BatteryEstimator& battery;
   const Supervisor& supervisor;
   const SupervisorDecision& decision;  // the last supervisor tick's
   const Pilot& pilot;
   const std::optional<BandedForecast>& forecast;  // the last forecast, while the plan is flown
+  double usable_j = 0.0, usable_std_j = 0.0;      // the battery's usable energy left
 };
 
 // t is agent time plus epoch_s (see AgentOptions::telemetry_epoch_s); no events.

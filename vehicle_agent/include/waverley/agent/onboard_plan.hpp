@@ -5,6 +5,7 @@
 
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/protocol/geo.hpp"
+#include "waverley/protocol/plan.hpp"
 #include "waverley/protocol/vessel.hpp"
 
 #include <Eigen/Core>
@@ -40,11 +41,15 @@ struct OnboardPlan {
   double energy_mean_j = 0.0;   // mu_Hp
   double energy_std_j = 0.0;    // sigma_Hp
   double replan_basis_j = 0.0;  // what energy_consumed_j is measured against
+  double budget_j = 0.0;        // the energy the route was planned against, from its start
   double battery_capacity_j = 0.0;
   double battery_capacity_std_j = 0.0;
   double limit_voltage_v = 0.0;
-  double delta_b = -1.0, delta_p = -1.0, delta_t = -1.0;
-  bool return_home = false;  // a replan found no task affordable: the route is home only
+  double state_of_charge = 1.0;  // at launch
+  protocol::SupervisorChecks checks = protocol::SupervisorChecks::kBelief;
+  double delta_b = -1.0, delta_p = -1.0, delta_t = -1.0, delta_r = -1.0;
+  protocol::RouteWorlds worlds;  // flight mode: the route's worlds, for the belief
+  bool return_home = false;      // a replan found no task affordable: the route is home only
   // The speed set-point the plan was flown at by the planner (the mission may override the
   // vessel's); 0: the vessel's own.
   double cruise_speed_mps = 0.0;

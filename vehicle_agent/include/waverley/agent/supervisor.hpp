@@ -1,6 +1,22 @@
 // The onboard supervisor (SPEC §3): a state machine of measured values and the plan, with no
 // I/O, so that the simulator and the real agent drive the same code. Every tick checks the
-// recourse actions in subsumption order (highest first):
+// recourse actions in subsumption order (highest first). Two sets of checks (options.checks):
+//
+// Belief checks (the default; vehicle_agent/README.md): a belief of the remaining route's energy
+// that learns from the flight (mission_belief.hpp) against the battery's usable energy left
+// (the onboard battery estimator's, SupervisorInput::usable_j):
+//   1.  V_m < V_lim            -> emergency power save (latched: motors off for good)
+//   1b. V_m < V_low for T_low  -> return home (ArduPilot's BATT_LOW_VOLT / BATT_LOW_TIMER)
+//   2.  P(home from here <= usable left) < delta_r -> return home: the point of safe return
+//   3.  P(remaining route <= usable left) < delta_p, or the expected energy of the plan beyond
+//       its budget (by budget_tolerance) -> replan request (the caller: hold and ask the shore; out
+//       of its range, shorten_route() and fly on with what still fits, or go home)
+//   4.  S_t(E_t) < delta_t on the belief's leg -> task-skip heuristic (Alg. 1)
+//   5.  otherwise continue.
+// The belief is evaluated every belief_period_s (and at once after an event); the checks run on
+// its latest evaluation. Its summary is in every decision (telemetry, events).
+//
+// Paper checks (the trials'):
 //   1.  V_m < V_lim           -> emergency power save (latched: motors off for good)
 //   1b. V_m < V_low for T_low -> return home (ArduPilot's BATT_LOW_VOLT / BATT_LOW_TIMER: the
 //                                low-voltage failsafe; the timer filters out load sag)
@@ -10,10 +26,11 @@
 //   5.  otherwise continue.
 // With a forecast (SupervisorInput::forecast_energy_j: what the forecaster expects the vehicle to
 // draw over its horizon H, or to the end of the current leg when sooner), checks 2-4 also run on
-// the energies H ahead, S(E + forecast), each right after its measured twin and with its own
-// threshold (see SupervisorOptions): the recourse is taken before the measured survival
-// crosses. The decision says which fired (forecast_triggered).
-// A threshold < 0 disables its check (V_lim <= 0 and V_low <= 0 likewise). Survival checks (2-4)
+// the energies H ahead (paper: S(E + forecast); belief: the belief with the forecast energy
+// spent on the leg and gone from the usable energy), each right after its measured twin and
+// with its own threshold (see SupervisorOptions): the recourse is taken before the measured
+// check fires. The decision says which fired (forecast_triggered).
+// In both, a threshold < 0 disables its check (V_lim <= 0 and V_low <= 0 likewise). Checks 2-4
 // pause while holding for a replan; the voltage checks (1, 1b) never pause. On the final leg home
 // there is nothing to replan or skip, so checks 3 and 4 do not apply there.
 // The caller acts on a decision: kTaskSkip -> mark o_t and steer for the next task; kReplan ->
@@ -26,8 +43,13 @@
 // current leg's samples.
 #pragma once
 
+#include "waverley/agent/mission_belief.hpp"
 #include "waverley/agent/survival.hpp"
 #include "waverley/agent/task_skip.hpp"
+#include "waverley/protocol/mission.hpp"
+#include "waverley/protocol/plan.hpp"
+
+#include <Eigen/Core>
 
 #include <limits>
 #include <optional>
@@ -52,10 +74,15 @@ struct SupervisorPlan {
   std::vector<SupervisedTask> tasks;  // visiting order, home excluded
   LegBelief home_leg;                 // last task (or the start) -> home
   Gaussian battery;                   // H_b: usable capacity mu_eb, sigma_eb (J)
+  // The belief checks': the route's worlds (empty: a Gaussian belief of the legs), the energy
+  // the route was planned against from the plan's start (NaN: none).
+  protocol::RouteWorlds worlds;
+  double budget_j = std::numeric_limits<double>::quiet_NaN();
   bool IsValid(std::string* error) const;
 };
 
 struct SupervisorOptions {
+  protocol::SupervisorChecks checks = protocol::SupervisorChecks::kBelief;
   double limit_voltage_v = 10.2;  // V_lim (trial ASV); <= 0 disables
   // V_low: V_m below it continuously for low_voltage_timer_s -> return home. <= 0 disables (the
   // default: the plan document carries no low level). When both are enabled it must be above
@@ -65,6 +92,13 @@ struct SupervisorOptions {
   double delta_b = 0.5;               // < 0 disables
   double delta_p = 0.85;              // < 0 disables
   double delta_t = -1.0;              // < 0 disables
+  double delta_r = 0.99;              // belief checks: the point of safe return; < 0 disables
+  // Belief checks: the plan's expected energy may exceed its budget by this fraction before a
+  // replan is asked (the plan fills its budget in expectation; the route's energy is
+  // calibrated to 1-2 % in the weather it was told, so less would replan on noise).
+  double budget_tolerance = 0.02;
+  BeliefOptions belief;
+  double belief_period_s = 1.0;  // > 0
   // The thresholds of the forecast checks (< 0 disables). Empty: the measured delta_b and
   // delta_p, and the task check off. The task check is off by default because Alg. 1 then runs
   // at the leg's start on a forecast of the whole leg, a harsher question than the measured
@@ -83,6 +117,11 @@ struct SupervisorInput {
   double task_energy_j = 0.0;         // E_t
   double distance_remaining_m = 0.0;  // S_bc of the current leg
   double trajectory_length_m = 0.0;   // S_ac of the current leg
+  // Belief checks: the battery's usable energy left and its spread (the onboard estimator's;
+  // NaN: the plan's H_b less E_b), the anemometer's mean wind since launch (none: no wind).
+  double usable_j = std::numeric_limits<double>::quiet_NaN();
+  double usable_std_j = std::numeric_limits<double>::quiet_NaN();
+  std::optional<Eigen::Vector2d> mean_wind_mps;
   // The forecaster's energy over its horizon (J); NaN: no forecast, the forecast checks skipped.
   double forecast_energy_j = std::numeric_limits<double>::quiet_NaN();
 };
@@ -90,12 +129,17 @@ struct SupervisorInput {
 enum class SupervisorMode { kFollowingPlan, kHoldingForReplan, kReturningHome, kEmergency, kDone };
 enum class Recourse { kContinue, kTaskSkip, kReplan, kReturnHome, kEmergency };
 
-// Why kReturnHome fired (the return_home event's "reason"): battery (S_b) or low_voltage.
-enum class ReturnReason { kNone, kBattery, kLowVoltage };
+// Why kReturnHome fired (the return_home event's "reason"): battery (S_b), safe_return (the
+// belief's point of safe return) or low_voltage.
+enum class ReturnReason { kNone, kBattery, kSafeReturn, kLowVoltage };
+// Why kReplan fired on belief checks: usable (the route may not fit the usable energy left) or
+// budget (its expected energy is beyond the plan's budget).
+enum class ReplanReason { kNone, kUsable, kBudget };
 
 const char* to_string(SupervisorMode mode);
 const char* to_string(Recourse recourse);
 const char* to_string(ReturnReason reason);
+const char* to_string(ReplanReason reason);
 
 struct SupervisorDecision {
   Recourse recourse = Recourse::kContinue;               // what this tick triggered
@@ -107,6 +151,10 @@ struct SupervisorDecision {
   std::optional<TaskSkipResult> skip;                // when Alg. 1 ran
   std::string skipped_task;                          // the task given up (kTaskSkip)
   ReturnReason return_reason = ReturnReason::kNone;  // set with kReturnHome
+  ReplanReason replan_reason = ReplanReason::kNone;  // set with kReplan (belief checks)
+  // Belief checks: the latest evaluation of the belief (while it is evaluated: following the
+  // plan, holding for a replan, returning home).
+  std::optional<BeliefSummary> belief;
   // How long V_m has been below V_low up to this tick; NaN when not below (or disabled).
   double low_voltage_s = std::numeric_limits<double>::quiet_NaN();
   // The survivals at the forecast energies (E + forecast); NaN where not evaluated.
@@ -137,16 +185,32 @@ class Supervisor {
   void leg_completed(double task_energy_j);
   // A new plan after a replan (the caller marks o_p and o_t); resumes following it.
   void replan_received(SupervisorPlan plan);
+  // Belief checks, after a kReplan the shore cannot answer (out of range): keeps the tasks up to
+  // the last one after which going home still fits with P >= delta_p, drops the rest and
+  // follows the plan again. Returns the ids dropped and the P(fit) of the route kept; no ids
+  // when none can be kept (the caller goes home).
+  struct ShortenedRoute {
+    std::vector<std::string> dropped;
+    double p_fit = 0.0;
+  };
+  ShortenedRoute shorten_route();
+  // The belief at the last tick, as a replan request carries it (belief checks; empty else).
+  std::optional<protocol::VehicleBelief> belief_report() const;
   // The shore could not be reached (out of range, timeouts): return home instead.
   void replan_failed();
   // Operator's abort-home command.
   void return_home();
   // While the operator holds the vehicle (pause, go to a waypoint), the plan and task checks
   // (3, 4) pause: the plan is not being flown. The voltage and battery checks still run.
-  void set_operator_hold(bool hold) { operator_hold_ = hold; }
+  void set_operator_hold(bool hold) {
+    operator_hold_ = hold;
+    if (hold) leg_as_planned_ = false;  // the leg resumes from wherever the operator left it
+  }
   bool operator_hold() const { return operator_hold_; }
 
   SupervisorMode mode() const { return mode_; }
+  // Belief checks: the latest evaluation (none before the first tick, or on paper checks).
+  const std::optional<BeliefSummary>& belief() const { return belief_summary_; }
   // Index of the current task in the plan; == tasks.size() on the leg home.
   int current_index() const { return current_; }
   bool on_home_leg() const { return current_ >= static_cast<int>(plan_.tasks.size()); }
@@ -163,6 +227,21 @@ class Supervisor {
  private:
   void load(SupervisorPlan plan);
   const LegBelief& current_leg() const;
+  bool belief_checks() const { return options_.checks == protocol::SupervisorChecks::kBelief; }
+  // The tick's checks after the voltage's (2-5), on paper or belief checks.
+  void paper_checks(const SupervisorInput& in, SupervisorDecision& d);
+  void belief_checks(const SupervisorInput& in, SupervisorDecision& d);
+  // Sets the mode and the recourse of the decision.
+  void decide(SupervisorDecision& d, SupervisorMode mode, Recourse recourse);
+  // Alg. 1 at the task energy `e_t`, with the remaining tasks' expected costs `cost(i)`.
+  template <typename Cost>
+  void run_task_skip(const SupervisorInput& in, double e_t, Cost cost, SupervisorDecision& d);
+  BeliefQuery belief_query(const SupervisorInput& in, double ahead_j) const;
+  void update_belief(const SupervisorInput& in);
+  // The belief's route from plan_ (its worlds, or the Gaussian legs).
+  BeliefRoute belief_route() const;
+  // Belief checks, going home from here: the belief's route becomes the leg home.
+  void belief_goes_home();
 
   SupervisorOptions options_;
   SupervisorPlan plan_;
@@ -175,6 +254,12 @@ class Supervisor {
   bool scenarios_ = false;
   EmpiricalSurvival plan_scenarios_;
   std::vector<EmpiricalSurvival> leg_scenarios_;  // tasks..., home
+  // Belief checks.
+  MissionBelief belief_;
+  std::optional<BeliefSummary> belief_summary_;
+  std::optional<SupervisorInput> last_input_;
+  double next_belief_s_ = -std::numeric_limits<double>::infinity();
+  bool leg_as_planned_ = true;  // the current leg is flown from its planned start
 };
 
 }  // namespace waverley::agent
