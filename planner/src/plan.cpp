@@ -210,11 +210,12 @@ struct FlownRoutes {
 // Vehicle k's route as flown at the mission's start: from its start, with its launch charge.
 detail::GroupRoute launch_route(const protocol::Mission& mission, const GroupState& g,
                                 std::size_t k, std::vector<int> nodes) {
-  return detail::GroupRoute{std::move(nodes),
-                            g.nodes[static_cast<std::size_t>(g.start_node[k])].position,
-                            true,
-                            mission.vehicles[g.vehicles[k]].state_of_charge,
-                            {}};
+  detail::GroupRoute route;
+  route.nodes = std::move(nodes);
+  route.from = g.nodes[static_cast<std::size_t>(g.start_node[k])].position;
+  route.mission_start = true;
+  route.state_of_charge = mission.vehicles[g.vehicles[k]].state_of_charge;
+  return route;
 }
 
 // Each basis route that promises more reward than its vehicle's flown one, and shares no task
