@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +22,14 @@ struct BenchRegistrar {
     bench_registry().push_back({std::move(name), std::move(add)});
   }
 };
+
+// This thread's CPU time in seconds: what an onboard computation costs, whatever else the machine
+// runs.
+inline double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 #define WAVERLEY_REGISTER_BENCH(name, fn) \
   static const ::waverley::bench::BenchRegistrar waverley_bench_registrar_##fn { name, fn }

@@ -11,6 +11,7 @@
 // the planner did not know of.
 #include "bench_commands.hpp"
 #include "calibration_report.hpp"
+#include "example_flights.hpp"
 #include "waverley/core/threads.hpp"
 #include "waverley/energy_model/parallel_for.hpp"
 #include "waverley/energy_model/scenario.hpp"
@@ -39,27 +40,6 @@ struct CalibrationArgs {
   std::string out;      // JSON report
   std::string svg_dir;  // PIT plots
 };
-
-std::string mission_path(const std::string& name) {
-  if (std::filesystem::exists(name)) return name;
-  return std::string(WAVERLEY_SOURCE_DIR) + "/examples/missions/waverley-" + name + ".geojson";
-}
-
-// Streams of the truth's weather draw (the plant draws the vessel from its own seed).
-constexpr std::uint64_t kWeatherStream = 0x5745'4154'0000ULL;
-
-struct WeatherCase {
-  std::string name;
-  double extra_wind_mps = 0.0, wind_turn_deg = 0.0;
-};
-
-protocol::Environment true_weather(const protocol::Environment& forecast, const WeatherCase& c,
-                                   std::uint64_t seed) {
-  protocol::Environment truth = forecast;
-  truth.wind_speed_mps += c.extra_wind_mps;
-  truth.wind_from_deg += c.wind_turn_deg;
-  return energy::drawn_environment(truth, energy::draw_scenario(seed, kWeatherStream));
-}
 
 struct FlightRecord {
   std::map<std::string, double> task_j;  // task id -> energy the agent's monitor counted
@@ -176,16 +156,12 @@ nlohmann::json operations(const planner::VehiclePlan& plan,
 }
 
 void run_calibration(const CalibrationArgs& a) {
-  const WeatherCase cases[] = {{"forecast", 0.0, 0.0}, {"drift", 2.0, 45.0}};
+  const WeatherCase cases[] = {kForecastWeather, kDriftWeather};
   const int threads = core::resolve_threads(a.threads);
   nlohmann::json report = {{"flights", a.flights}, {"reward_flights", a.reward_flights}};
   nlohmann::json missions = nlohmann::json::array();
   for (const std::string& name : a.missions) {
-    protocol::MissionParseOptions parse;
-    parse.resolve_vessel =
-        protocol::default_vessel_resolver(WAVERLEY_SOURCE_DIR "/examples/missions");
-    protocol::Mission m =
-        protocol::parse_mission(protocol::read_json_file(mission_path(name)), parse);
+    protocol::Mission m = read_example(name);
     if (!a.mode.empty()) m.planner.mode = *protocol::trajectory_mode(a.mode);
     auto mission = std::make_shared<const protocol::Mission>(m);
     const auto start = std::chrono::steady_clock::now();

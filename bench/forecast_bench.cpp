@@ -11,7 +11,6 @@
 #include "waverley/simulation/vessel_physics.hpp"
 
 #include <cstdio>
-#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -23,12 +22,6 @@ struct ForecastBenchArgs {
   int steps = 150;
   int repeats = 2000;
 };
-
-double thread_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 void run_forecast_bench(const ForecastBenchArgs& a) {
   const protocol::Vessel vessel =

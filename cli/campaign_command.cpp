@@ -71,7 +71,12 @@ void run_campaign_command(const CampaignArguments& a) {
       std::cout << m.name << "  " << campaign::to_string(s.policy) << ": reward " << s.reward.mean
                 << " [" << s.reward.ci95.low << ", " << s.reward.ci95.high << "], stranded "
                 << s.stranded << "/" << s.runs << " [" << s.stranded_wilson95.low << ", "
-                << s.stranded_wilson95.high << "], reward home " << s.reward_home.mean << "\n";
+                << s.stranded_wilson95.high << "], reward home " << s.reward_home.mean;
+      if (s.belief.boundaries > 0) {
+        std::cout << ", belief 90 % band held " << s.belief_coverage90 << " of "
+                  << s.belief.boundaries << " boundaries";
+      }
+      std::cout << "\n";
     }
   }
   std::cout << "outputs in " << a.out << "\n";

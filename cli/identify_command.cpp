@@ -1,8 +1,9 @@
 // `waverley identify`: fit a vessel's uncertain coefficients (power-curve scale, hotel load, hull
-// damping and added mass where the logs excite them) from logged missions with Ceres, write the
-// identified vessel file (values, their covariance as uncertainty.identified, provenance), and
-// print the report: every coefficient's prior, estimate and sigma, what was not identified and
-// why, and the fit's residuals.
+// damping and added mass where the logs excite them, and the battery's capacity and internal
+// resistance) from logged missions with Ceres, write the identified vessel file (values, their
+// covariance as uncertainty.identified, the battery block, provenance), and print the report:
+// every coefficient's prior, estimate and sigma, what was not identified and why, and the fit's
+// residuals.
 #include "commands.hpp"
 #include "mission_loading.hpp"
 #include "progress.hpp"
@@ -107,13 +108,21 @@ void add_identify_command(CLI::App& app) {
   const auto [c, args] = add_command<IdentifyArguments>(
       app, "identify",
       "Identify a vessel's coefficients from logged missions (Ceres): power-curve scale, hotel "
-      "load, surge/sway/yaw damping and added mass where the logs excite them. Writes the "
-      "vessel file with their covariance as its uncertainty; prints a JSON report of each "
-      "coefficient's prior, estimate and sigma, and of what was not identified and why. "
-      "Assumes calm water.",
+      "load, surge/sway/yaw damping and added mass where the logs excite them; and the "
+      "battery's capacity and internal resistance (shared by the logs; each log's starting "
+      "charge fitted too) from the logged voltage V, current I and energy E against the "
+      "vessel's open-circuit curve, V = V_oc(soc_0 - E / C) - I R. The capacity needs logs that "
+      "span enough charge to move the open-circuit voltage (0.1 V per 12 V: a long discharge, "
+      "or one from low charge into the lead-acid curve's knee below 10 %), the resistance a "
+      "current that varies; otherwise the prior's values are kept and the report says why. "
+      "Writes the vessel file with their covariance as its uncertainty and the battery block; "
+      "prints a JSON report of each coefficient's prior, estimate and sigma (the battery's "
+      "under \"battery\"), and of what was not identified and why. Assumes calm water.",
       run_identify);
   c->add_option("--logs", args->logs,
-                "Log directories (the agent's --log / waverley sim --out: timeseries.csv), pooled")
+                "Log directories (the agent's --log / waverley sim --out: timeseries.csv with "
+                "t, u, v, r, duty_i, P, V, mode; I and E for the battery, else P / V and V I "
+                "integrated), pooled")
       ->required()
       ->expected(1, -1);
   c->add_option("--vessel", args->vessel,

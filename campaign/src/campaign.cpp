@@ -43,6 +43,9 @@ void add_flight(RunRecord& r, const mission_sim::MissionSimResult& flight,
   r.returns_home += event_count(s, "return_home");
   r.emergencies += event_count(s, "emergency");
   r.min_state_of_charge = std::min(r.min_state_of_charge, flight.final_state_of_charge);
+  r.belief.boundaries += s.belief.boundaries;
+  r.belief.covered90 += s.belief.covered90;
+  for (std::size_t i = 0; i < r.belief.pit.size(); ++i) r.belief.pit[i] += s.belief.pit[i];
   r.duration_s = std::max(r.duration_s, s.duration_s);
 }
 
@@ -70,7 +73,8 @@ RunRecord fly_run(const NamedMission& real, const PreparedPolicy& prepared, cons
     o.weather_from_mission = false;
     o.plant_vessel =
         vehicle.vessel;  // the truth is drawn from the real vessel, whatever the belief
-    o.run = {0.0, options.max_duration_s, nullptr};
+    o.run.speedup = 0.0;
+    o.run.max_duration_s = options.max_duration_s;
     if (options.forecaster && prepared.policy == Policy::kWaverley) {
       const agent::ForecasterChoice& choice = *options.forecaster;
       o.forecaster = [&choice](const protocol::Vessel& v) { return choice.make(v); };

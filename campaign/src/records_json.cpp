@@ -29,7 +29,8 @@ json record_json(const RunRecord& r) {
            {r.replans_requested, r.replans_received, r.replans_failed, r.returns_home,
             r.emergencies, r.low_voltage_returns}},
           {"min_state_of_charge", r.min_state_of_charge},
-          {"duration_s", r.duration_s}};
+          {"duration_s", r.duration_s},
+          {"belief", {r.belief.boundaries, r.belief.covered90, r.belief.pit}}};
 }
 
 RunRecord record_from(const json& j) {
@@ -63,6 +64,10 @@ RunRecord record_from(const json& j) {
   r.low_voltage_returns = c.at(5);
   r.min_state_of_charge = j.at("min_state_of_charge");
   r.duration_s = j.at("duration_s");
+  const json& b = j.at("belief");
+  r.belief.boundaries = b.at(0);
+  r.belief.covered90 = b.at(1);
+  r.belief.pit = b.at(2).get<std::array<int, 10>>();
   return r;
 }
 

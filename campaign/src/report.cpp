@@ -63,6 +63,10 @@ json policy_json(const PolicySummary& s, const PolicyPlanSummary& plan) {
         {"emergencies", s.emergencies_mean}}},
       {"min_state_of_charge", s.min_state_of_charge},
       {"min_state_of_charge_mean", s.min_state_of_charge_mean},
+      {"belief",
+       {{"boundaries", s.belief.boundaries},
+        {"coverage90", s.belief.boundaries > 0 ? json(s.belief_coverage90) : json(nullptr)},
+        {"pit", s.belief.pit}}},
       {"plan",
        {{"reward_planned", plan.reward_planned}, {"energy_planned_j", plan.energy_planned_j}}}};
   if (s.reward_fraction_of_hindsight) {
@@ -147,6 +151,14 @@ std::vector<PolicySummary> summarise(const MissionCampaign& campaign) {
     s.emergencies_mean = mean_of(runs, [](const RunRecord& r) { return r.emergencies; });
     s.min_state_of_charge_mean =
         mean_of(runs, [](const RunRecord& r) { return r.min_state_of_charge; });
+    for (const RunRecord* r : runs) {
+      s.belief.boundaries += r->belief.boundaries;
+      s.belief.covered90 += r->belief.covered90;
+      for (std::size_t i = 0; i < s.belief.pit.size(); ++i) s.belief.pit[i] += r->belief.pit[i];
+    }
+    s.belief_coverage90 = s.belief.boundaries > 0 ? static_cast<double>(s.belief.covered90) /
+                                                        static_cast<double>(s.belief.boundaries)
+                                                  : std::numeric_limits<double>::quiet_NaN();
     out.push_back(s);
   }
   return out;
@@ -158,7 +170,7 @@ void write_runs_csv(std::ostream& out, const std::vector<MissionCampaign>& missi
          "energy_used_j,budget_j,over_budget,stranded,returned_home,vehicles,vehicles_stranded,"
          "replans_requested,replans_received,replans_failed,returns_home,low_voltage_returns,"
          "emergencies,"
-         "min_state_of_charge,duration_s\n";
+         "min_state_of_charge,duration_s,belief_boundaries,belief_covered90\n";
   for (const MissionCampaign& m : missions) {
     for (const RunRecord& r : m.runs) {
       out << r.mission << ',' << r.run << ',' << to_string(r.policy) << ',' << r.plant_seed << ','
@@ -171,7 +183,8 @@ void write_runs_csv(std::ostream& out, const std::vector<MissionCampaign>& missi
           << (r.returned_home ? 1 : 0) << ',' << r.vehicles << ',' << r.vehicles_stranded << ','
           << r.replans_requested << ',' << r.replans_received << ',' << r.replans_failed << ','
           << r.returns_home << ',' << r.low_voltage_returns << ',' << r.emergencies << ','
-          << csv_number(r.min_state_of_charge) << ',' << csv_number(r.duration_s) << '\n';
+          << csv_number(r.min_state_of_charge) << ',' << csv_number(r.duration_s) << ','
+          << r.belief.boundaries << ',' << r.belief.covered90 << '\n';
     }
   }
 }

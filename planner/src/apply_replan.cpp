@@ -55,6 +55,7 @@ PreparedReplan prepare_replan(const protocol::Mission& mission, PlanState& state
   r.location_local = report.location_local;
   r.energy_consumed_j = report.energy_consumed_j;
   r.belief = report.belief;
+  r.only_if_more_reward = report.reason == protocol::ReplanReason::kSpare;
   r.replan_basis_j = current.replan_basis_j;
   out.outcome = replan_vehicle(mission, state, r, options);
 
@@ -103,6 +104,7 @@ protocol::ReplanSummary replan_summary(const PreparedReplan& replan, const std::
   s.solve_s = o.solve_s;
   s.time_limit_s = o.time_limit_s;
   s.total_s = total_s;
+  s.kept_route = o.kept_route;
   return s;
 }
 

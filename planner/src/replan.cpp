@@ -4,6 +4,7 @@
 #include "route_description.hpp"
 #include "route_plan.hpp"
 
+#include "waverley/energy_model/environment.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/invalid.hpp"
 #include "waverley/solver/replan.hpp"
@@ -145,17 +146,45 @@ std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState
   return result.route_original;
 }
 
-// The forecast with its mean wind replaced by the measured one (speed, direction and gusts);
-// the forecast's uncertainty stays, for the weather still to come.
+// The forecast with its mean wind replaced by the measured one (speed, direction and gusts), and
+// the mean's uncertainty that of a measurement: over T seconds of gusts of standard deviation g
+// with an integral time scale of kGustTimeScaleS, the mean's error is g sqrt(2 tau / T); and the
+// wind to come may differ from the wind so far by kWindPersistence of its speed (both assumed,
+// docs/energy-model.md). The scenarios draw the speed log-normally: its sigma is the one whose
+// 3-sigma upper point is the measurement's (a log-normal with the error's relative size as its
+// sigma would reach far stronger winds than the error allows). The current stays the forecast's.
+constexpr double kGustTimeScaleS = 8.0;  // the simulated plant's, a small lake's 5-15 s
+constexpr double kWindPersistence = 0.05;
 protocol::Environment measured_weather(protocol::Environment forecast,
                                        const protocol::MeasuredWind& wind) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  forecast.wind_speed_mps = std::hypot(wind.east_mps, wind.north_mps);
+  const double speed = std::hypot(wind.east_mps, wind.north_mps);
+  forecast.wind_speed_mps = speed;
   // Meteorological: the compass direction the air comes from, opposite to where it moves.
   const double to_compass = 90.0 - std::atan2(wind.north_mps, wind.east_mps) * kDeg;
   forecast.wind_from_deg = std::fmod(to_compass + 180.0 + 720.0, 360.0);
   forecast.gust_mps = wind.gust_mps;
+  const double mean_error =
+      wind.gust_mps * std::sqrt(2.0 * kGustTimeScaleS / std::max(wind.seconds, 1.0));
+  const double relative = std::hypot(mean_error / std::max(speed, 0.5), kWindPersistence);
+  forecast.wind_speed_sigma = std::log1p(3.0 * relative) / 3.0;
+  forecast.wind_direction_sigma_deg = std::min(180.0, std::atan(relative) * kDeg);
   return forecast;
+}
+
+// Whether the measured mean wind is further from the forecast's mean than twice the forecast's
+// spread of it (and 1 m/s): a wind the forecast's worlds do not hold. Within it the worlds and
+// what the vehicle learned of them are the better description.
+bool outside_forecast(const protocol::Environment& forecast, const protocol::MeasuredWind& wind) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const double to = energy::compass_to_enu(forecast.wind_from_deg + 180.0);
+  const Eigen::Vector2d mean =
+      forecast.wind_speed_mps * Eigen::Vector2d(std::cos(to), std::sin(to));
+  const double spread =
+      forecast.wind_speed_mps *
+      std::hypot(forecast.wind_speed_sigma, forecast.wind_direction_sigma_deg * kDeg);
+  const double away = (Eigen::Vector2d(wind.east_mps, wind.north_mps) - mean).norm();
+  return away > std::max(1.0, 2.0 * spread);
 }
 
 }  // namespace
@@ -225,10 +254,11 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
         kMinStateOfCharge, 1.0);
     if (request.belief) {
       flying.learned = *request.belief;
-      if (const auto& wind = request.belief->wind;
-          wind && wind->seconds >= protocol::kMinMeasuredWindS) {
-        // The wind the vehicle measured is better than the forecast: the legs are flown in it,
-        // and what was learned against the forecast's worlds is not applied again.
+      if (const auto& wind = request.belief->wind; wind &&
+                                                   wind->seconds >= protocol::kMinMeasuredWindS &&
+                                                   outside_forecast(mission.environment, *wind)) {
+        // The vehicle measured a wind the forecast did not hold: the legs are flown in it, and
+        // what was learned against the forecast's worlds is not applied again.
         flying.weather = measured_weather(mission.environment, *wind);
         flying.learned.worlds.clear();
         flying.learned.energy_scale = 1.0;
@@ -238,6 +268,32 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     const detail::LegCost cost = [&](int a, int b) { return legs.mean(a, b); };
     flown = detail::fly_and_repair(mission, spec, g, flying, out.budget_j, cost, &dropped);
     route = flying.nodes;
+  }
+  // A vehicle with energy to spare wants more, not another route that carries no more.
+  if (request.only_if_more_reward) {
+    std::vector<int> kept = {route.front()};
+    for (const std::string& id : request.route) {
+      if (const int node = g.node_of_task(id); node > 0 && !done.count(node)) kept.push_back(node);
+    }
+    kept.push_back(0);
+    const auto reward = [&](const std::vector<int>& nodes) {
+      double sum = 0.0;
+      for (int node : nodes) {
+        if (node > 0) sum += g.problem.rewards[static_cast<std::size_t>(node)];
+      }
+      return sum;
+    };
+    if (reward(kept) >= reward(route)) {
+      route = kept;
+      out.kept_route = true;
+      out.status = protocol::SolveStatus::kFeasible;
+      out.return_home = false;
+      dropped = 0;
+      if (flown) {
+        flying.nodes = kept;
+        flown = detail::fly(mission, spec, g, flying, mission.planner.route_scenarios, true);
+      }
+    }
   }
   out.plan = detail::describe_route(mission, spec, route, location, out.budget_j, legs);
   out.plan.replan_basis_j = request.replan_basis_j;

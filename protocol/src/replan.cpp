@@ -162,6 +162,7 @@ ReplanRequest parse_replan_request(const nlohmann::json& body, const Mission& mi
   if (auto belief = o.optional("belief")) {
     r.belief = parse_vehicle_belief(belief->json(), belief->path());
   }
+  if (auto reason = o.optional("reason")) r.reason = reason->named<ReplanReason>();
   o.finish();
   return r;
 }
@@ -179,6 +180,7 @@ nlohmann::json to_json(const ReplanRequest& r) {
                       {"location", std::move(location)},
                       {"energy_consumed_j", r.energy_consumed_j}};
   if (r.belief) j["belief"] = to_json(*r.belief);
+  if (r.reason != ReplanReason::kNone) j["reason"] = std::string(core::name_of(r.reason));
   return j;
 }
 
@@ -194,7 +196,8 @@ nlohmann::json to_json(const ReplanSummary& s) {
           {"row_s", s.row_s},
           {"solve_s", s.solve_s},
           {"time_limit_s", s.time_limit_s},
-          {"total_s", s.total_s}};
+          {"total_s", s.total_s},
+          {"kept_route", s.kept_route}};
 }
 
 }  // namespace waverley::protocol

@@ -7,13 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace waverley::acceptance {
 namespace {
 
 using mission_sim::MissionSimOptions;
 using mission_sim::MissionSimResult;
 
-TEST(Acceptance, A_CalmWaterAmpleBatteryEveryTaskNoRecourse) {
+TEST(Acceptance, A_CalmWaterAmpleBatteryEveryTaskAndOnlyAsksForMore) {
   nlohmann::json m = medium();
   m["environment"] = nlohmann::json::object();  // calm, and the plant gets the same
   m["vehicles"][0]["budget_j"] = 120000;
@@ -24,14 +26,22 @@ TEST(Acceptance, A_CalmWaterAmpleBatteryEveryTaskNoRecourse) {
   const Outcome run = fly(m, o);
   const auto& planned = run.result.plan.vehicles.at(0).tasks;
   ASSERT_GE(planned.size(), 8u);
-  EXPECT_EQ(run.result.summary.tasks_completed, planned) << run.events.dump();
+  // Every planned task is done; the only replans are asks for more, with energy to spare.
+  const auto& done = run.result.summary.tasks_completed;
+  for (const std::string& task : planned) {
+    EXPECT_NE(std::find(done.begin(), done.end(), task), done.end()) << task << run.events.dump();
+  }
   EXPECT_TRUE(run.result.summary.returned_home);
   EXPECT_FALSE(run.result.summary.stranded);
-  for (const char* recourse :
-       {"replan_requested", "task_skipped", "return_home", "emergency", "stopped"}) {
+  for (const char* recourse : {"task_skipped", "return_home", "emergency", "stopped"}) {
     EXPECT_EQ(run.events.count(recourse), 0) << recourse << "\n" << run.events.dump();
   }
-  EXPECT_EQ(run.events.count("task_done"), static_cast<int>(planned.size()));
+  for (const auto& e : run.events.list) {
+    if (e["kind"] == "replan_requested") {
+      EXPECT_EQ(e["reason"], "spare") << e;
+    }
+  }
+  EXPECT_EQ(run.events.count("task_done"), static_cast<int>(done.size()));
   // What it used is within the plan's spread of what it expected (the turns are priced).
   EXPECT_LT(run.result.summary.energy_used_j, run.result.plan.vehicles[0].energy_mean_j * 1.1);
 }

@@ -1,6 +1,7 @@
 // Flight mode's plans: the numbers of a plan are its routes flown in every scenario, and a route
 // whose flights break the budget or the risk bound is repaired until they hold.
 #include "planner_test_support.hpp"
+#include "waverley/energy_model/battery_model.hpp"
 #include "waverley/flight_model/route_evaluation.hpp"
 #include "waverley/planner/plan.hpp"
 #include "waverley/planner/replan.hpp"
@@ -94,6 +95,55 @@ TEST(FlightPlan, RepairedPlansMeetBudgetAndAlphaWhenFlown) {
   }
   // The matrix cannot know each turn, so some of these routes needed the repair.
   EXPECT_GT(repairs, 0);
+}
+
+// Near the battery the route must keep P(run out) <= alpha against the battery's usable energy
+// (its cut-off at the hotel load), not only the budget; the plan ships its worlds whole.
+TEST(FlightPlan, NearTheBatteryTheRouteKeepsTheRunOutBoundAndShipsItsWorlds) {
+  protocol::Mission m = test::spiral_mission("battery", 10, 30000.0, 1, 3);
+  m.planner.route_scenarios = 48;
+  m.planner.threads = 2;
+  // A battery with 1.05 x the budget in it: the budget alone would let the route run it flat.
+  m.vehicles[0].state_of_charge = 1.05 * 30000.0 / m.vehicles[0].vessel.battery.capacity_j;
+  const Plan bounded = plan_mission(m);
+  m.planner.risk.run_out_alpha = -1.0;
+  const Plan unbounded = plan_mission(m);
+  const VehiclePlan& v = bounded.vehicles[0];
+  ASSERT_TRUE(std::isfinite(v.p_run_out));
+  EXPECT_LE(v.p_run_out, 0.001);
+  EXPECT_LE(bounded.reward, unbounded.reward);
+  EXPECT_GT(unbounded.vehicles[0].p_run_out, 0.001);  // the bound changed the route
+  // The usable energy is below the charge's: the bottom of the battery cannot be spent.
+  const energy::BatteryModel battery = energy::battery_model(m.vehicles[0].vessel.battery);
+  EXPECT_LT(v.supervisor.usable_j, v.supervisor.state_of_charge * battery.capacity_j);
+  EXPECT_NEAR(
+      v.supervisor.usable_j,
+      battery.usable_energy_j(v.supervisor.state_of_charge, m.vehicles[0].vessel.hotel.mean_w),
+      1e-6 * v.supervisor.usable_j);
+  // The worlds: one per completed flight, each leg's energy the flight's, home from the last
+  // task the leg home itself.
+  const protocol::RouteWorlds& w = v.worlds;
+  ASSERT_EQ(w.leg_j.size(), v.legs.size());
+  ASSERT_EQ(w.size(), 48u);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const auto s = static_cast<std::size_t>(w.index[i]);
+    for (std::size_t k = 0; k < v.legs.size(); ++k) {
+      EXPECT_DOUBLE_EQ(w.leg_j[k][i], v.legs[k].scenarios_j[s]);
+      EXPECT_GT(w.leg_s[k][i], 0.0);
+    }
+    EXPECT_DOUBLE_EQ(w.home_j.back()[i], w.leg_j.back()[i]);
+    EXPECT_DOUBLE_EQ(w.home_j.front()[i], 0.0);  // the route starts at home
+    // Going home from a task costs less than the rest of the route from it (it skips tasks).
+    for (std::size_t k = 1; k + 1 < v.legs.size(); ++k) {
+      double rest = 0.0;
+      for (std::size_t l = k; l < v.legs.size(); ++l) rest += w.leg_j[l][i];
+      EXPECT_LT(w.home_j[k][i], rest) << "leg " << k << ", world " << s;
+    }
+  }
+  // Written and read back, the worlds are the document's (rounded to 0.1 J).
+  const protocol::VehiclePlan back = protocol::parse_vehicle_plan(protocol::to_json(v));
+  ASSERT_EQ(back.worlds.size(), w.size());
+  EXPECT_NEAR(back.worlds.leg_j[1][7], w.leg_j[1][7], 0.05);
 }
 
 protocol::Mission medium_mission() {

@@ -67,6 +67,32 @@ TEST(NativeMission, FillAttemptsRoundTrip) {
   EXPECT_EQ(parse(to_json(m)).planner.fill_attempts, 0);
 }
 
+TEST(NativeMission, SupervisorChecksAndTheRunningOutBoundRoundTrip) {
+  json j = native_mission();
+  Mission m = parse(j);
+  EXPECT_EQ(m.planner.checks, SupervisorChecks::kBelief);  // the defaults
+  EXPECT_DOUBLE_EQ(m.planner.risk.run_out_alpha, 0.001);
+  EXPECT_DOUBLE_EQ(m.planner.delta_r, 0.99);
+  j["planner"]["checks"] = "paper";
+  j["planner"]["delta_r"] = 0.95;
+  j["planner"]["risk"]["run_out_alpha"] = -1;
+  m = parse(j);
+  EXPECT_EQ(m.planner.checks, SupervisorChecks::kPaper);
+  EXPECT_DOUBLE_EQ(m.planner.delta_r, 0.95);
+  EXPECT_DOUBLE_EQ(m.planner.risk.run_out_alpha, -1.0);
+  const Mission back = parse(to_json(m));
+  EXPECT_EQ(back.planner.checks, SupervisorChecks::kPaper);
+  EXPECT_DOUBLE_EQ(back.planner.delta_r, 0.95);
+  EXPECT_DOUBLE_EQ(back.planner.risk.run_out_alpha, -1.0);
+  // A bound of 0 is no bound anyone can keep: say so, naming the field.
+  j["planner"]["risk"]["run_out_alpha"] = 0;
+  EXPECT_TRUE(fails_with([&] { parse(j); }, ErrorCode::kInvalidField, "/planner/risk/run_out_alpha",
+                         "(0, 1)"));
+  j["planner"]["risk"]["run_out_alpha"] = 0.001;
+  j["planner"]["checks"] = "hunch";
+  EXPECT_TRUE(fails_with([&] { parse(j); }, ErrorCode::kInvalidField, "/planner/checks"));
+}
+
 TEST(NativeMission, ReserveFractionGivesBudget) {
   json j = native_mission();
   j["vehicles"][0].erase("budget_j");

@@ -103,23 +103,26 @@ bool AgentOptions::IsValid(std::string* error) const {
 }
 
 nlohmann::json AgentSummary::to_json() const {
-  return {{"tasks_completed", tasks_completed},
-          {"tasks_skipped", tasks_skipped},
-          {"reward", reward},
-          {"energy_planned_j", energy_planned_j},
-          {"energy_used_j", energy_used_j},
-          {"replans", replans},
-          {"returned_home", returned_home},
-          {"stranded", stranded},
-          {"events", events},
-          {"duration_s", duration_s},
-          {"final_voltage_v", final_voltage_v},
-          {"telemetry_samples", telemetry_samples},
-          {"telemetry_backlog", telemetry_backlog},
-          {"forecasts_resolved", forecasts_resolved},
-          {"forecast_band_hit_rate", std::isfinite(forecast_band_hit_rate)
-                                         ? nlohmann::json(forecast_band_hit_rate)
-                                         : nlohmann::json(nullptr)}};
+  return {
+      {"tasks_completed", tasks_completed},
+      {"tasks_skipped", tasks_skipped},
+      {"reward", reward},
+      {"energy_planned_j", energy_planned_j},
+      {"energy_used_j", energy_used_j},
+      {"replans", replans},
+      {"returned_home", returned_home},
+      {"stranded", stranded},
+      {"events", events},
+      {"duration_s", duration_s},
+      {"final_voltage_v", final_voltage_v},
+      {"telemetry_samples", telemetry_samples},
+      {"telemetry_backlog", telemetry_backlog},
+      {"forecasts_resolved", forecasts_resolved},
+      {"forecast_band_hit_rate", std::isfinite(forecast_band_hit_rate)
+                                     ? nlohmann::json(forecast_band_hit_rate)
+                                     : nlohmann::json(nullptr)},
+      {"belief_calibration",
+       {{"boundaries", belief.boundaries}, {"covered90", belief.covered90}, {"pit", belief.pit}}}};
 }
 
 Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document, VehicleIo& io,
@@ -134,6 +137,7 @@ Agent::Agent(const protocol::Vessel& vessel, const nlohmann::json& plan_document
       energy_planned_j_(plan_.energy_mean_j),
       supervisor_(to_supervisor_plan(plan_), supervisor_options(plan_, options_)),
       battery_(energy::battery_model(vessel.battery), plan_.state_of_charge),
+      weather_(at_plan_speed(vessel, plan_)),
       pilot_(at_plan_speed(vessel, plan_), options_.los_law),
       replan_(link, replan_options(options_), random_request_prefix()),
       reporter_(link, log, protocol::LocalFrame(plan_.home_geo), report_options(options_)) {
@@ -276,6 +280,7 @@ void Agent::start(double t_s) {
   emit(t_s, EventKind::kPlanStarted,
        {{"plan_version", plan_.plan_version}, {"tasks", task_ids(plan_)}});
   monitor_.mark_plan_start();
+  boundary_due_ = true;
   start_leg();
 }
 
@@ -299,8 +304,14 @@ void Agent::start_transit(Phase phase) {
 
 void Agent::go_home(double t_s, const std::string& reason) {
   supervisor_.return_home();
+  calibration_.route_changed();
   emit(t_s, EventKind::kReturnHome, {{"reason", reason}});
-  start_leg();  // the leg home now that the supervisor returns home
+  start_leg_home();
+}
+
+void Agent::start_leg_home() {
+  monitor_.mark_task_start();  // E_t counts the leg home from here (the belief's leg)
+  start_leg();
 }
 
 void Agent::apply_commands(double t_s) {
@@ -337,6 +348,7 @@ void Agent::operator_takes_over() {
     resume_phase_ = phase_;
   }
   supervisor_.set_operator_hold(true);
+  calibration_.route_changed();
 }
 
 void Agent::pause() {
@@ -393,8 +405,22 @@ void Agent::supervise(double t_s) {
   in.usable_j = battery_.usable_energy_j(vessel_.hotel.mean_w);
   in.usable_std_j = battery_.usable_energy_std_j(vessel_.hotel.mean_w);
   if (wind_seconds_ > 0.0) in.mean_wind_mps = wind_sum_ / wind_seconds_;
+  correct_for_weather(t_s);
+  in.leg_weather_extra_j = weather_.leg_extra_j();
+  in.whole_leg_weather_extra_j = weather_.whole_leg_extra_j();
+  in.home_weather_extra_j = weather_.home_extra_j();
+  in.weather_known = weather_.ready();
+  in.shore_in_range = options_.shore_range_m <= 0.0 ||
+                      (position() - options_.shore_station_m).norm() <= options_.shore_range_m;
   const SupervisorDecision d = supervisor_.tick(in);
   last_decision_ = d;
+  if (d.recourse != Recourse::kContinue) {
+    calibration_.route_changed();
+  } else if (boundary_due_ && d.belief && supervisor_.mode() == SupervisorMode::kFollowingPlan) {
+    calibration_.boundary(in.battery_energy_j,
+                          supervisor_.belief_quantiles(BeliefCalibration::probabilities()));
+    boundary_due_ = false;
+  }
   switch (d.recourse) {
     case Recourse::kContinue:
       break;
@@ -423,7 +449,7 @@ void Agent::supervise(double t_s) {
              with_forecast(d, {{"reason", to_string(d.return_reason)}, {"s_b", d.s_b}},
                            "s_b_forecast", d.s_b_forecast));
       }
-      start_leg();
+      start_leg_home();
       break;
     case Recourse::kReplan: {
       const double from_shore = (position() - options_.shore_station_m).norm();
@@ -443,7 +469,7 @@ void Agent::supervise(double t_s) {
       }
       // The supervisor's mode says holding for a replan; what follows starts a leg.
       hold_here(Phase::kOnLeg);
-      request_replan(t_s);
+      request_replan(t_s, d.replan_reason);
       break;
     }
     case Recourse::kTaskSkip:
@@ -460,7 +486,7 @@ void Agent::supervise(double t_s) {
   }
 }
 
-void Agent::request_replan(double t_s) {
+void Agent::request_replan(double t_s, ReplanReason reason) {
   const RecourseRecord& r = supervisor_.record();
   protocol::ReplanRequest request;
   request.plan_version = plan_.plan_version;
@@ -473,7 +499,34 @@ void Agent::request_replan(double t_s) {
   request.energy_consumed_j = monitor_.battery_energy_j();
   request.belief = supervisor_.belief_report();
   if (request.belief) request.belief->wind = measured_wind();
+  request.reason = reason;
+  replan_reason_ = reason;
   replan_.request(plan_.vehicle, std::move(request), t_s);
+}
+
+void Agent::correct_for_weather(double t_s) {
+  if (supervisor_.options().checks != protocol::SupervisorChecks::kBelief) return;
+  const Activity a = activity();
+  if (!(a == Activity::kTransit || a == Activity::kHoldingTask || a == Activity::kReturningHome)) {
+    return;
+  }
+  WeatherCorrectionInput in;
+  in.t_s = t_s;
+  in.worlds = &supervisor_.plan().worlds;
+  in.returning_home = a == Activity::kReturningHome;
+  if (in.returning_home) {
+    in.stops = {leg_from_, plan_.home_m};
+  } else {
+    in.stops.push_back(plan_.start_m);
+    for (const OnboardTask& t : plan_.tasks) in.stops.push_back(t.position_m);
+    in.stops.push_back(plan_.home_m);
+    in.leg = supervisor_.current_index();
+  }
+  in.eta = navigator_.eta();
+  in.nu = navigator_.nu();
+  in.pilot = &pilot_;
+  in.wind = measured_wind();
+  weather_.update(in);
 }
 
 std::optional<protocol::MeasuredWind> Agent::measured_wind() const {
@@ -489,14 +542,22 @@ bool Agent::shorten_route(double t_s) {
   if (shortened.dropped.empty()) return false;
   // The supervisor keeps the tasks up to the last that fits; so does guidance.
   plan_.tasks.resize(supervisor_.plan().tasks.size());
+  calibration_.route_changed();
+  boundary_due_ = true;
   emit(t_s, EventKind::kRouteShortened,
        {{"dropped", shortened.dropped}, {"tasks", task_ids(plan_)}, {"p_fit", shortened.p_fit}});
   return true;
 }
 
 void Agent::fail_replan(double t_s, nlohmann::json fields, const std::string& home_reason) {
-  supervisor_.replan_failed();
   emit(t_s, EventKind::kReplanFailed, std::move(fields));
+  if (replan_reason_ == ReplanReason::kSpare) {
+    // It asked for more, not for a way out: the plan it has still fits.
+    supervisor_.replan_declined();
+    start_leg();
+    return;
+  }
+  supervisor_.replan_failed();
   go_home(t_s, home_reason);
 }
 
@@ -526,10 +587,26 @@ void Agent::poll_replan(double t_s) {
 
 void Agent::plan_received(const nlohmann::json& document, double t_s) {
   OnboardPlan next = parse_onboard_plan(document);
+  const auto summary = document.find("replan");
+  if (summary != document.end() && summary->value("kept_route", false)) {
+    // Asked for more, and nothing carries more: the route stays, and so do the worlds it was
+    // planned in and what the vehicle learned of them; only the version is the shore's new one.
+    plan_.plan_version = next.plan_version;
+    supervisor_.replan_declined();
+    emit(t_s, EventKind::kReplanReceived,
+         {{"plan_version", plan_.plan_version},
+          {"tasks", task_ids(plan_)},
+          {"kept_route", true},
+          {"held_s", t_s - replan_.asked_s()}});
+    start_leg();
+    return;
+  }
   supervisor_.replan_received(to_supervisor_plan(next));
   reporter_.log_plan(t_s, document);
   plan_ = std::move(next);
   ++replans_received_;
+  calibration_.route_changed();
+  boundary_due_ = true;
   monitor_.mark_plan_start();
   monitor_.mark_task_start();
   emit(t_s, EventKind::kReplanReceived,
@@ -573,6 +650,7 @@ void Agent::complete_leg(double t_s) {
           {"energy_j", e_t},
           {"predicted_j", task->leg.mean_j}});
     completed_reward_ += task->reward;
+    boundary_due_ = true;
   }
   supervisor_.leg_completed(e_t);
   monitor_.mark_task_start();
@@ -633,6 +711,7 @@ AgentSummary Agent::summary() const {
   s.final_voltage_v = monitor_.voltage_v();
   s.telemetry_samples = reporter_.telemetry_samples();
   s.telemetry_backlog = link_.telemetry_backlog();
+  s.belief = calibration_.score(s.energy_used_j, s.returned_home);
   s.forecasts_resolved = transit_band_.resolved() + hold_band_.resolved();
   const std::size_t banded = transit_band_.banded() + hold_band_.banded();
   if (banded > 0) {

@@ -43,6 +43,7 @@ double run_agent(Agent& agent, const RunOptions& options) {
                                         std::chrono::duration<double>(t / options.speedup)));
     }
     agent.tick(t);
+    if (options.after_tick) options.after_tick(agent, t);
   }
   return t;
 }

@@ -71,13 +71,27 @@ double p_within(double mean, double std, double usable, double usable_std) {
   return core::normal_cdf((usable - mean) / spread);
 }
 
+// A world's energy corrected by the weather's extra, held to a fifth of it (a tailwind does not
+// make a leg free).
+double corrected(double world_j, double extra_j) {
+  return std::max(0.2 * world_j, world_j + extra_j);
+}
+
+// What is left of the current leg that costs `leg_j` in all: what the world (and its scale) says
+// is left. Not a share by distance: a leg's energy is front-loaded by its turn, and a leg that
+// costs more than the world said has raised the scale already (the censored observation).
+double leg_rest(double leg_j, const BeliefQuery& q) {
+  return std::max(0.0, leg_j - q.leg_energy_j);
+}
+
 }  // namespace
 
 bool BeliefOptions::IsValid(std::string* error) const {
   const std::pair<const char*, double> positive[] = {{"leg_noise", leg_noise},
                                                      {"overrun_sigma", overrun_sigma},
                                                      {"wind_sigma_mps", wind_sigma_mps},
-                                                     {"min_ess", min_ess}};
+                                                     {"min_ess", min_ess},
+                                                     {"home_factor_sigma", home_factor_sigma}};
   for (const auto& [name, value] : positive) {
     if (!(std::isfinite(value) && value > 0.0)) {
       return invalid(error, std::string("belief ") + name + " must be finite and > 0");
@@ -141,13 +155,28 @@ double MissionBelief::leg_noise2(int leg) const {
   return options_.leg_noise * options_.leg_noise + own * own;
 }
 
-void MissionBelief::leg_completed(int leg, double energy_j) {
-  if (leg < 0 || leg >= static_cast<int>(route_.legs.size()) || !(energy_j > 0.0)) return;
+double MissionBelief::leg_j(const BeliefQuery& q, int leg, std::size_t world) const {
+  const auto l = static_cast<std::size_t>(leg);
+  return corrected(route_.legs[l].energy_j[world],
+                   l < q.leg_extra_j.size() ? q.leg_extra_j[l] : 0.0);
+}
+
+double MissionBelief::own_noise2(int leg) const {
+  const double own = route_.legs[static_cast<std::size_t>(leg)].relative_std;
+  return own * own;
+}
+
+void MissionBelief::leg_completed(int leg, double energy_j, double weather_extra_j) {
+  if (leg < 0 || leg >= static_cast<int>(route_.legs.size()) || !(energy_j > 0.0) ||
+      !std::isfinite(weather_extra_j)) {
+    return;
+  }
   const BeliefLeg& l = route_.legs[static_cast<std::size_t>(leg)];
   const double s2 = leg_noise2(leg);
   for (std::size_t i = 0; i < route_.worlds.size(); ++i) {
-    if (!(l.energy_j[i] > 0.0)) continue;
-    const double r = std::log(energy_j / l.energy_j[i]);
+    const double world_j = corrected(l.energy_j[i], weather_extra_j);
+    if (!(world_j > 0.0)) continue;
+    const double r = std::log(energy_j / world_j);
     Evidence& e = evidence_[route_.worlds[i]];
     if (!route_.wind.empty()) e.wind = route_.wind[i];
     e.a += r * r / s2;
@@ -175,12 +204,21 @@ MissionBelief::Mixture MissionBelief::mixture(const BeliefQuery& q) const {
     log_l1[i] = -0.5 * (e.a - log_k[i] * log_k[i] * precision + std::log(tau2 * precision));
     // The current leg costs at least what it has cost so far (a censored observation).
     if (on_leg && q.leg_energy_j > 0.0) {
-      const double world_j = route_.legs[static_cast<std::size_t>(q.leg)].energy_j[i];
+      const double world_j = leg_j(q, q.leg, i);
       if (world_j > 0.0) {
         const double r = std::log(q.leg_energy_j / world_j);
         const double s2 = leg_noise2(q.leg);
         log_l0[i] += log_normal_survival(r / std::sqrt(s2));
-        log_l1[i] += log_normal_survival((r - log_k[i]) / std::sqrt(s2 + log_k_var[i]));
+        const double spread = std::sqrt(s2 + log_k_var[i]);
+        const double alpha = (r - log_k[i]) / spread;
+        log_l1[i] += log_normal_survival(alpha);
+        // And k given it, log k + noise >= r: the moments of the truncated Gaussian (a skew
+        // normal), so that a leg well beyond the world's raises k and narrows it.
+        const double lambda = std::exp(-0.5 * alpha * alpha - 0.5 * kLog2Pi -
+                                       log_normal_survival(alpha));  // phi / (1 - Phi)
+        const double gain = log_k_var[i] / spread;
+        log_k[i] += gain * lambda;
+        log_k_var[i] *= std::max(1e-6, 1.0 - gain / spread * lambda * (lambda - alpha));
       }
     }
     if (wind_ && !route_.wind.empty()) {
@@ -221,12 +259,8 @@ MissionBelief::Mixture MissionBelief::mixture(const BeliefQuery& q) const {
 double MissionBelief::remaining(const BeliefQuery& q, std::size_t i, double k) const {
   const int legs = static_cast<int>(route_.legs.size());
   if (q.leg >= legs) return 0.0;
-  const double leg = k * route_.legs[static_cast<std::size_t>(q.leg)].energy_j[i];
-  // The current leg's rest: what its world says is left, and at least its share by distance.
-  double sum = std::max(leg - q.leg_energy_j, leg * (1.0 - q.leg_fraction));
-  for (int l = q.leg + 1; l < legs; ++l) {
-    sum += k * route_.legs[static_cast<std::size_t>(l)].energy_j[i];
-  }
+  double sum = leg_rest(k * leg_j(q, q.leg, i), q);
+  for (int l = q.leg + 1; l < legs; ++l) sum += k * leg_j(q, l, i);
   return sum;
 }
 
@@ -242,6 +276,8 @@ double MissionBelief::home(const BeliefQuery& q, std::size_t i, double k) const 
 }
 
 double MissionBelief::future_noise2(const BeliefQuery& q) const {
+  // A world's flight has its own gusts and navigation noise: the mixture of worlds carries the
+  // legs' noise to come, and only a Gaussian plan's one world adds its legs' spread.
   // Independent legs: the relative variance of a sum is sum(s_l^2 x_l^2) / (sum x_l)^2, with the
   // worlds' mean leg energies as x.
   const int legs = static_cast<int>(route_.legs.size());
@@ -250,8 +286,8 @@ double MissionBelief::future_noise2(const BeliefQuery& q) const {
   for (int l = std::max(q.leg, 0); l < legs; ++l) {
     const std::vector<double>& e = route_.legs[static_cast<std::size_t>(l)].energy_j;
     double x = std::accumulate(e.begin(), e.end(), 0.0) / n;
-    if (l == q.leg) x = std::max(x - q.leg_energy_j, x * (1.0 - q.leg_fraction));
-    num += leg_noise2(l) * x * x;
+    if (l == q.leg) x = leg_rest(x, q);
+    num += own_noise2(l) * x * x;
     den += x;
   }
   return den > 0.0 ? num / (den * den) : 0.0;
@@ -265,7 +301,7 @@ BeliefSummary MissionBelief::evaluate(const BeliefQuery& q) const {
   s.p_outside = m.p_outside;
   const double noise2 = future_noise2(q);
   const double home_noise2 =
-      q.leg < static_cast<int>(route_.legs.size()) ? leg_noise2(std::max(q.leg, 0)) : 0.0;
+      q.leg < static_cast<int>(route_.legs.size()) ? own_noise2(std::max(q.leg, 0)) : 0.0;
   std::vector<double> median(m.weight.size()), spread(m.weight.size());
   double k2 = 0.0;
   s.p_fit = s.p_home = 0.0;
@@ -285,10 +321,36 @@ BeliefSummary MissionBelief::evaluate(const BeliefQuery& q) const {
     s.p_home += w * p_within(h_mean, h_std, q.usable_j, q.usable_std_j);
   }
   s.scale_std = std::sqrt(std::max(0.0, k2 - s.scale_mean * s.scale_mean));
+  if (q.home_extra_j > 0.0) {
+    // The way home in the wind measured: the worlds' energy home at k = 1, corrected.
+    const double s2 = options_.home_factor_sigma * options_.home_factor_sigma;
+    double p = 0.0, mean = 0.0;
+    for (std::size_t c = 0; c < m.weight.size(); ++c) {
+      const double world = m.weight[c];
+      const auto [h_mean, h_std] =
+          log_normal_moments(corrected(home(q, c / 2, 1.0), q.home_extra_j), s2);
+      p += world * p_within(h_mean, h_std, q.usable_j, q.usable_std_j);
+      mean += world * h_mean;
+    }
+    if (p < s.p_home) {
+      s.p_home = p;
+      s.home_mean_j = std::max(s.home_mean_j, mean);
+    }
+  }
   // Sums of weights that are 1 up to rounding.
   s.p_fit = std::clamp(s.p_fit, 0.0, 1.0);
   s.p_home = std::clamp(s.p_home, 0.0, 1.0);
-  // The 90 % band: quantiles of the log-normal mixture, by bisection in log energy.
+  const std::vector<double> band = remaining_quantiles(m, median, spread, {0.05, 0.95});
+  s.remaining_p05_j = band[0];
+  s.remaining_p95_j = band[1];
+  return s;
+}
+
+std::vector<double> MissionBelief::remaining_quantiles(const Mixture& m,
+                                                       const std::vector<double>& median,
+                                                       const std::vector<double>& spread,
+                                                       const std::vector<double>& p) {
+  // Quantiles of the log-normal mixture, by bisection in log energy.
   const auto cdf = [&](double log_x) {
     double f = 0.0;
     for (std::size_t c = 0; c < median.size(); ++c) {
@@ -308,18 +370,32 @@ BeliefSummary MissionBelief::evaluate(const BeliefQuery& q) const {
     lo = std::min(lo, std::log(median[c]) - 6.0 * spread[c]);
     hi = std::max(hi, std::log(median[c]) + 6.0 * spread[c]);
   }
-  const auto quantile = [&](double p) {
-    if (!(lo < hi)) return std::isfinite(lo) ? std::exp(lo) : 0.0;
+  std::vector<double> out;
+  for (double q : p) {
+    if (!(lo < hi)) {
+      out.push_back(std::isfinite(lo) ? std::exp(lo) : 0.0);
+      continue;
+    }
     double a = lo, b = hi;
     for (int k = 0; k < 40; ++k) {
       const double mid = 0.5 * (a + b);
-      (cdf(mid) < p ? a : b) = mid;
+      (cdf(mid) < q ? a : b) = mid;
     }
-    return std::exp(0.5 * (a + b));
-  };
-  s.remaining_p05_j = quantile(0.05);
-  s.remaining_p95_j = quantile(0.95);
-  return s;
+    out.push_back(std::exp(0.5 * (a + b)));
+  }
+  return out;
+}
+
+std::vector<double> MissionBelief::quantiles(const BeliefQuery& q,
+                                             const std::vector<double>& p) const {
+  const Mixture m = mixture(q);
+  const double noise2 = future_noise2(q);
+  std::vector<double> median(m.weight.size()), spread(m.weight.size());
+  for (std::size_t c = 0; c < m.weight.size(); ++c) {
+    median[c] = remaining(q, c / 2, std::exp(m.log_k[c]));
+    spread[c] = std::sqrt(m.log_k_var[c] + noise2);
+  }
+  return remaining_quantiles(m, median, spread, p);
 }
 
 double MissionBelief::p_fit_home_after(const BeliefQuery& q, int home_after) const {
@@ -331,11 +407,8 @@ double MissionBelief::p_fit_home_after(const BeliefQuery& q, int home_after) con
   for (std::size_t c = 0; c < m.weight.size(); ++c) {
     const std::size_t i = c / 2;
     const double k = std::exp(m.log_k[c]);
-    const double leg = k * route_.legs[static_cast<std::size_t>(q.leg)].energy_j[i];
-    double sum = std::max(leg - q.leg_energy_j, leg * (1.0 - q.leg_fraction));
-    for (int l = q.leg + 1; l < home_after; ++l) {
-      sum += k * route_.legs[static_cast<std::size_t>(l)].energy_j[i];
-    }
+    double sum = leg_rest(k * leg_j(q, q.leg, i), q);
+    for (int l = q.leg + 1; l < home_after; ++l) sum += k * leg_j(q, l, i);
     sum += k * route_.legs[static_cast<std::size_t>(home_after)].home_j[i];
     const auto [mean, std] = log_normal_moments(sum, m.log_k_var[c] + noise2);
     p += m.weight[c] * p_within(mean, std, q.usable_j, q.usable_std_j);
@@ -351,8 +424,7 @@ double MissionBelief::leg_survival(const BeliefQuery& q, double energy_j) const 
   const double s2 = leg_noise2(q.leg);
   double p = 0.0;
   for (std::size_t c = 0; c < m.weight.size(); ++c) {
-    const double median =
-        std::exp(m.log_k[c]) * route_.legs[static_cast<std::size_t>(q.leg)].energy_j[c / 2];
+    const double median = std::exp(m.log_k[c]) * leg_j(q, q.leg, c / 2);
     if (!(median > 0.0)) continue;
     p += m.weight[c] *
          core::normal_survival((std::log(std::max(energy_j, 1e-9)) - std::log(median)) /
@@ -366,8 +438,7 @@ double MissionBelief::expected_leg_j(const BeliefQuery& q, int leg) const {
   const Mixture m = mixture(q);
   double mean = 0.0;
   for (std::size_t c = 0; c < m.weight.size(); ++c) {
-    mean += m.weight[c] * std::exp(m.log_k[c] + 0.5 * m.log_k_var[c]) *
-            route_.legs[static_cast<std::size_t>(leg)].energy_j[c / 2];
+    mean += m.weight[c] * std::exp(m.log_k[c] + 0.5 * m.log_k_var[c]) * leg_j(q, leg, c / 2);
   }
   return mean;
 }
@@ -395,6 +466,49 @@ protocol::VehicleBelief MissionBelief::report(const BeliefQuery& q) const {
   b.usable_j = q.usable_j;
   b.usable_std_j = q.usable_std_j;
   return b;
+}
+
+std::vector<EnergyAhead> MissionBelief::energy_ahead(const BeliefQuery& q,
+                                                     const std::vector<double>& horizons) const {
+  std::vector<EnergyAhead> out;
+  const int legs = static_cast<int>(route_.legs.size());
+  if (q.leg < 0 || q.leg >= legs) return out;
+  for (const BeliefLeg& l : route_.legs) {
+    if (l.duration_s.size() != route_.worlds.size()) return out;
+  }
+  // World i's energy over the next h seconds at scale k.
+  const auto ahead = [&](std::size_t i, double k, double h) {
+    const BeliefLeg& current = route_.legs[static_cast<std::size_t>(q.leg)];
+    const double rest_j = leg_rest(k * leg_j(q, q.leg, i), q);
+    const double rest_s = std::max(current.duration_s[i] - q.leg_seconds, 1.0);
+    double energy = rest_j * std::min(1.0, h / rest_s);
+    double t = rest_s;
+    for (int l = q.leg + 1; l < legs && t < h; ++l) {
+      const BeliefLeg& leg = route_.legs[static_cast<std::size_t>(l)];
+      const double d = std::max(leg.duration_s[i], 1e-3);
+      energy += k * leg_j(q, l, i) * std::min(1.0, (h - t) / d);
+      t += d;
+    }
+    return energy;
+  };
+  const Mixture m = mixture(q);
+  const double n = static_cast<double>(route_.worlds.size());
+  for (double h : horizons) {
+    EnergyAhead e;
+    e.horizon_s = h;
+    for (std::size_t c = 0; c < m.weight.size(); ++c) {
+      e.mean_j += m.weight[c] * ahead(c / 2, std::exp(m.log_k[c] + 0.5 * m.log_k_var[c]), h);
+    }
+    double sum = 0.0, sum2 = 0.0;
+    for (std::size_t i = 0; i < route_.worlds.size(); ++i) {
+      const double x = ahead(i, 1.0, h);
+      sum += x;
+      sum2 += x * x;
+    }
+    e.plan_std_j = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+    out.push_back(e);
+  }
+  return out;
 }
 
 std::vector<double> MissionBelief::home_from_here(const BeliefQuery& q) const {

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -48,12 +50,6 @@ constexpr core::EnumName<ReturnReason> kReturnReasonNames[] = {
     {ReturnReason::kLowVoltage, "low_voltage"},
 };
 
-constexpr core::EnumName<ReplanReason> kReplanReasonNames[] = {
-    {ReplanReason::kNone, "none"},
-    {ReplanReason::kUsable, "usable"},
-    {ReplanReason::kBudget, "budget"},
-};
-
 }  // namespace
 
 bool SupervisorPlan::IsValid(std::string* error) const {
@@ -77,8 +73,9 @@ bool SupervisorPlan::IsValid(std::string* error) const {
 }
 
 bool SupervisorOptions::IsValid(std::string* error) const {
-  for (double d : {delta_b, delta_p, delta_t, delta_r, forecast_delta_b.value_or(0.0),
-                   forecast_delta_p.value_or(0.0), forecast_delta_t.value_or(0.0)}) {
+  for (double d :
+       {delta_b, delta_p, delta_t, delta_r, delta_p_en_route, forecast_delta_b.value_or(0.0),
+        forecast_delta_p.value_or(0.0), forecast_delta_t.value_or(0.0)}) {
     if (!std::isfinite(d) || d > 1.0) {
       return invalid(error, "thresholds must be finite and <= 1 (< 0 disables a check)");
     }
@@ -93,6 +90,10 @@ bool SupervisorOptions::IsValid(std::string* error) const {
   }
   if (!(std::isfinite(low_voltage_timer_s) && low_voltage_timer_s >= 0.0)) {
     return invalid(error, "low_voltage_timer_s must be finite and >= 0");
+  }
+  if (!(std::isfinite(spare_legs) && spare_legs >= 0.0) || !std::isfinite(delta_spare) ||
+      delta_spare > 1.0) {
+    return invalid(error, "spare_legs must be >= 0 and delta_spare <= 1 (< 0 disables)");
   }
   if (!(std::isfinite(budget_tolerance) && budget_tolerance >= 0.0)) {
     return invalid(error, "budget_tolerance must be finite and >= 0");
@@ -112,7 +113,6 @@ const char* to_string(Recourse recourse) { return core::name_of(recourse).data()
 constexpr const auto& enum_names(ReturnReason) { return kReturnReasonNames; }
 const char* to_string(ReturnReason reason) { return core::name_of(reason).data(); }
 
-constexpr const auto& enum_names(ReplanReason) { return kReplanReasonNames; }
 const char* to_string(ReplanReason reason) { return core::name_of(reason).data(); }
 
 Supervisor::Supervisor(SupervisorPlan plan, SupervisorOptions options)
@@ -128,6 +128,8 @@ void Supervisor::load(SupervisorPlan plan) {
   plan_ = std::move(plan);
   current_ = 0;
   leg_as_planned_ = true;
+  at_boundary_ = false;
+  leg_started_s_.reset();
   next_belief_s_ = -std::numeric_limits<double>::infinity();
   if (belief_checks()) belief_.set_route(belief_route());
 
@@ -159,8 +161,9 @@ BeliefRoute Supervisor::belief_route() const {
     for (std::size_t i = 0; i < w.size(); ++i) {
       r.wind.emplace_back(w.wind_east_mps[i], w.wind_north_mps[i]);
     }
-    for (std::size_t k = 0; k < w.leg_j.size(); ++k)
-      r.legs.push_back({w.leg_j[k], w.home_j[k], 0.0});
+    for (std::size_t k = 0; k < w.leg_j.size(); ++k) {
+      r.legs.push_back({w.leg_j[k], w.home_j[k], 0.0, w.leg_s[k]});
+    }
     return r;
   }
   // A Gaussian plan: one world of the legs' means, each leg's own spread as its noise. Home
@@ -174,7 +177,7 @@ BeliefRoute Supervisor::belief_route() const {
   for (std::size_t k = legs.size(); k-- > 0;) home[k] = rest += legs[k]->mean_j;
   for (std::size_t k = 0; k < legs.size(); ++k) {
     const double mean = legs[k]->mean_j;
-    r.legs.push_back({{mean}, {home[k]}, mean > 0.0 ? legs[k]->std_j / mean : 0.0});
+    r.legs.push_back({{mean}, {home[k]}, mean > 0.0 ? legs[k]->std_j / mean : 0.0, {}});
   }
   return r;
 }
@@ -244,6 +247,7 @@ SupervisorDecision Supervisor::tick(const SupervisorInput& in) {
     return d;
   }
   last_input_ = in;
+  if (!leg_started_s_) leg_started_s_ = in.time_s;
   if (belief_checks() && mode_ != SupervisorMode::kDone) {
     update_belief(in);
     d.belief = belief_summary_;
@@ -275,6 +279,7 @@ void Supervisor::run_task_skip(const SupervisorInput& in, double e_t, Cost cost,
     d.skipped_task = plan_.tasks[current_].id;
     record_.skipped.push_back(d.skipped_task);
     ++current_;
+    leg_started_s_.reset();
     leg_as_planned_ = false;  // the next leg starts where this one was given up
     next_belief_s_ = -std::numeric_limits<double>::infinity();
   }
@@ -337,6 +342,10 @@ BeliefQuery Supervisor::belief_query(const SupervisorInput& in, double ahead_j) 
   q.usable_j = std::isfinite(in.usable_j) ? in.usable_j : plan_.battery.mean - in.battery_energy_j;
   q.usable_j -= ahead_j;
   q.usable_std_j = std::isfinite(in.usable_std_j) ? in.usable_std_j : plan_.battery.std;
+  q.home_extra_j = in.home_weather_extra_j;
+  if (in.leg_weather_extra_j.size() == belief_.route().legs.size()) {
+    q.leg_extra_j = in.leg_weather_extra_j;
+  }
   return q;
 }
 
@@ -379,17 +388,29 @@ void Supervisor::belief_checks(const SupervisorInput& in, SupervisorDecision& d)
     return;
   }
   if (on_home_leg() || operator_hold_) return;
-  // 3. The plan: does the rest of the route fit the usable energy, and the budget?
-  if (fires(b.p_fit, d.s_p_forecast, options_.delta_p,
-            options_.forecast_delta_p.value_or(options_.delta_p))) {
+  // 3. The plan: does the rest of the route fit the usable energy, and the budget? Asked at a
+  // task boundary, where a leg's whole energy is known and the shore has the task's row; on the
+  // way only when it is urgent (a replan made on half a leg's news takes more than it needs to).
+  const bool boundary = std::exchange(at_boundary_, false);
+  const double delta_p = boundary           ? options_.delta_p
+                         : in.weather_known ? std::min(options_.delta_p, options_.delta_p_en_route)
+                                            : -1.0;
+  if (fires(b.p_fit, d.s_p_forecast, delta_p,
+            std::min(delta_p, options_.forecast_delta_p.value_or(delta_p)))) {
     decide(d, SupervisorMode::kHoldingForReplan, Recourse::kReplan);
     d.replan_reason = ReplanReason::kUsable;
     return;
   }
-  if (options_.delta_p >= 0.0 && std::isfinite(plan_.budget_j) &&
+  if (boundary && options_.delta_p >= 0.0 && std::isfinite(plan_.budget_j) &&
       in.plan_energy_j + b.remaining_mean_j > (1.0 + options_.budget_tolerance) * plan_.budget_j) {
     decide(d, SupervisorMode::kHoldingForReplan, Recourse::kReplan);
     d.replan_reason = ReplanReason::kBudget;
+    return;
+  }
+  // 3b. Energy to spare, once per task boundary.
+  if (boundary && in.shore_in_range && spare(in, b)) {
+    decide(d, SupervisorMode::kHoldingForReplan, Recourse::kReplan);
+    d.replan_reason = ReplanReason::kSpare;
     return;
   }
   // 4. The task, on the belief's leg: Alg. 1 decides, on the energy the check fired on.
@@ -400,6 +421,24 @@ void Supervisor::belief_checks(const SupervisorInput& in, SupervisorDecision& d)
   }
 }
 
+bool Supervisor::spare(const SupervisorInput& in, const BeliefSummary& b) const {
+  // Off with the plan check (delta_p < 0: no replans at all).
+  if (options_.delta_p < 0.0 || options_.delta_spare < 0.0 || b.p_fit < options_.delta_spare) {
+    return false;
+  }
+  const int legs = static_cast<int>(plan_.tasks.size()) + 1;
+  double mean_leg = plan_.home_leg.mean_j;
+  for (const SupervisedTask& t : plan_.tasks) mean_leg += t.leg.mean_j;
+  mean_leg /= legs;
+  const double usable =
+      std::isfinite(in.usable_j) ? in.usable_j : plan_.battery.mean - in.battery_energy_j;
+  double left = usable - b.remaining_p95_j;
+  if (std::isfinite(plan_.budget_j)) {
+    left = std::min(left, plan_.budget_j - in.plan_energy_j - b.remaining_mean_j);
+  }
+  return left > options_.spare_legs * mean_leg;
+}
+
 void Supervisor::belief_goes_home() {
   if (!last_input_) return;
   const BeliefQuery q = belief_query(*last_input_, 0.0);
@@ -408,10 +447,13 @@ void Supervisor::belief_goes_home() {
   home.worlds = belief_.route().worlds;
   home.wind = belief_.route().wind;
   const std::vector<double> from_here = belief_.home_from_here(q);
-  home.legs.push_back(
-      {from_here, from_here, belief_.route().legs[static_cast<std::size_t>(q.leg)].relative_std});
+  home.legs.push_back({from_here,
+                       from_here,
+                       belief_.route().legs[static_cast<std::size_t>(q.leg)].relative_std,
+                       {}});
   belief_.set_route(std::move(home));
   belief_summary_.reset();
+  leg_started_s_.reset();
   next_belief_s_ = -std::numeric_limits<double>::infinity();
 }
 
@@ -451,8 +493,8 @@ Supervisor::ShortenedRoute Supervisor::shorten_route() {
   for (SupervisedTask& t : plan_.tasks) t.leg.scenarios_j.clear();
   scenarios_ = false;
   BeliefRoute shortened = belief_.route();
-  const BeliefLeg home_leg{shortened.legs[k].home_j, shortened.legs[k].home_j,
-                           shortened.legs[k].relative_std};
+  const BeliefLeg home_leg{
+      shortened.legs[k].home_j, shortened.legs[k].home_j, shortened.legs[k].relative_std, {}};
   shortened.legs.resize(k);
   shortened.legs.push_back(home_leg);
   belief_.set_route(std::move(shortened));
@@ -466,6 +508,18 @@ std::optional<protocol::VehicleBelief> Supervisor::belief_report() const {
   return belief_.report(belief_query(*last_input_, 0.0));
 }
 
+std::vector<EnergyAhead> Supervisor::belief_energy_ahead(const std::vector<double>& h) const {
+  if (!belief_checks() || !last_input_) return {};
+  BeliefQuery q = belief_query(*last_input_, 0.0);
+  q.leg_seconds = last_input_->time_s - leg_started_s_.value_or(last_input_->time_s);
+  return belief_.energy_ahead(q, h);
+}
+
+std::vector<double> Supervisor::belief_quantiles(const std::vector<double>& p) const {
+  if (!belief_checks() || !last_input_) return {};
+  return belief_.quantiles(belief_query(*last_input_, 0.0), p);
+}
+
 void Supervisor::leg_completed(double task_energy_j) {
   if (mode_ == SupervisorMode::kEmergency || mode_ == SupervisorMode::kDone) return;
   if (mode_ == SupervisorMode::kReturningHome || on_home_leg()) {
@@ -473,12 +527,21 @@ void Supervisor::leg_completed(double task_energy_j) {
     return;
   }
   if (belief_checks() && leg_as_planned_ && !operator_hold_) {
-    belief_.leg_completed(current_, task_energy_j);
+    // Measured against the whole leg in the weather the vehicle found (none within the worlds').
+    double extra = 0.0;
+    if (last_input_) {
+      const std::vector<double>& whole = last_input_->whole_leg_weather_extra_j;
+      const auto leg = static_cast<std::size_t>(current_);
+      if (whole.size() == belief_.route().legs.size() && leg < whole.size()) extra = whole[leg];
+    }
+    belief_.leg_completed(current_, task_energy_j, extra);
   }
   record_.completed.push_back(plan_.tasks[current_].id);
   record_.completed_energy_j.push_back(task_energy_j);
   ++current_;
   leg_as_planned_ = true;
+  at_boundary_ = !on_home_leg();
+  leg_started_s_.reset();
   next_belief_s_ = -std::numeric_limits<double>::infinity();
 }
 
@@ -492,6 +555,10 @@ void Supervisor::replan_failed() {
   if (mode_ != SupervisorMode::kHoldingForReplan) return;
   if (belief_checks()) belief_goes_home();
   mode_ = SupervisorMode::kReturningHome;
+}
+
+void Supervisor::replan_declined() {
+  if (mode_ == SupervisorMode::kHoldingForReplan) mode_ = SupervisorMode::kFollowingPlan;
 }
 
 void Supervisor::return_home() {

@@ -62,7 +62,7 @@ const followFrom = await page.evaluate(() => {
   return performance.now();
 });
 
-// Each vehicle goes round a circle about home at 0.7 m/s, its energy and survivals moving.
+// Each vehicle goes round a circle about home at 0.7 m/s, its energy, survivals and belief moving.
 const geo = plan.vehicles[0].home;
 const perLon = 111320 * Math.cos((geo.lat * Math.PI) / 180);
 const start = Date.now() / 1000;
@@ -77,6 +77,10 @@ const post = async (vehicle, k) => {
     power_w: 120 + 20 * Math.sin(k / 7), energy_j: 125 * k, voltage_v: 12.6 - 0.0005 * k,
     survival: { b: 1, p: Math.max(0, 1 - k / 2000), t: 0.9 },
     forecast: { horizon_s: 30, energy_j: 3600, low_j: 3300, high_j: 3900 },
+    // The onboard belief (belief checks): the table's rows and the belief plot.
+    belief: { remaining_j: Math.max(0, 45000 - 125 * k), low_j: Math.max(0, 40000 - 125 * k), high_j: Math.max(0, 51000 - 125 * k),
+      home_j: 4000, p_home: 1, p_fit: Math.max(0, 1 - k / 2000), ess: 20, scale: 1.05,
+      usable_j: Math.max(0, 50000 - 125 * k), usable_std_j: 1500, soc: Math.max(0, 0.9 - k / 5000) },
     mode: "transit", task: null,
   };
   if (k % 60 === 59) sample.events = [{ kind: "replan_requested", s_p: sample.survival.p }];

@@ -53,8 +53,8 @@ export const api = {
   plan: (id) => request("GET", `/v1/missions/${id}/plan`),
   planGeojson: (id) => request("GET", `/v1/missions/${id}/plan.geojson`),
   vehiclePlan: (id, vehicle) => request("GET", `/v1/missions/${id}/vehicles/${vehicle}/plan`),
-  telemetry: (id, vehicle) =>
-    request("GET", `/v1/missions/${id}/vehicles/${vehicle}/telemetry?limit=10000`),
+  telemetry: (id, vehicle, since = null) =>
+    request("GET", `/v1/missions/${id}/vehicles/${vehicle}/telemetry?limit=10000` + (since === null ? "" : `&since=${since}`)),
   command: (id, vehicle, command) =>
     request("POST", `/v1/missions/${id}/vehicles/${vehicle}/commands`, { body: command }),
   download: (path) => request("GET", path, { raw: true }),

@@ -4,6 +4,9 @@
 import { api, ApiError, forgetToken, openEventStream, savedToken, saveToken } from "./api.js";
 import { MissionMap } from "./map.js";
 import { VehiclePlots } from "./plots.js";
+import { beliefSection, showBelief, showPlanFacts } from "./belief.js";
+import { reason, when } from "./events.js";
+import { isNumber, percent } from "./format.js";
 import { escapeHtml } from "./text.js";
 
 const SHORE_RANGE_M = 55;  // the agent's default Wi-Fi range (waverley-agent --shore-range)
@@ -14,7 +17,7 @@ const state = {
   session: null,        // {role, vehicle?}
   mission: null,        // the selected mission's id
   stream: null,          // the mission's event stream ({close, drop})
-  vehicles: new Map(),  // id -> {plots, panel, plan, tasks: Map(task -> row)}
+  vehicles: new Map(),  // id -> {plots, panel, plan (no worlds), tasks: Map(task -> row), belief: tbody, ...}
   taskStates: new Map(),  // task -> "completed" | "skipped", as the vehicles reported
   planVersion: null,      // of the plan drawn
   pendingGoto: null,    // vehicle waiting for a map click
@@ -229,23 +232,37 @@ async function loadPlanNow(id) {
   for (const [task, taskState] of state.taskStates) map.setTaskState(task, taskState);
   $("export-geojson").disabled = false;
   // Every vehicle of the plan, those without a route too (they wait at home).
-  const { vehicles } = await api.plan(id);
-  for (const { id: vehicle } of vehicles) {
-    const known = state.vehicles.get(vehicle);
+  const { vehicles, plan_version } = await api.plan(id);
+  if (state.mission !== id) return;
+  for (const part of vehicles) {
+    const plan = pagePlan(part);
+    const known = state.vehicles.get(plan.id);
     if (!known) {
-      await addVehicle(id, vehicle);
+      await addVehicle(id, plan, plan_version);
     } else {  // a new plan version (a replan): its facts; the energies so far stay
-      const { vehicle: plan, plan_version } = await api.vehiclePlan(id, vehicle);
       known.plan = plan;
-      known.panel.querySelector('[data-field="plan"]').textContent =
-        `v${plan_version}: ${plan.tasks.length} tasks, reward ${plan.reward}`;
+      known.panel.querySelector('[data-field="plan"]').textContent = planFacts(plan, plan_version);
+      showPlanFacts(known.belief, plan, known.plots.checks);
     }
   }
   $("export-qgc").disabled = state.vehicles.size === 0;
 }
 
-async function addVehicle(id, vehicle) {
-  const { vehicle: plan, plan_version } = await api.vehiclePlan(id, vehicle);
+// A vehicle's part of the plan as the page keeps it: without its Monte Carlo worlds (per-world
+// arrays for the onboard belief, large), of which only their number is shown.
+function pagePlan(part) {
+  const { worlds, ...plan } = part;
+  plan.worldCount = Array.isArray(worlds?.index) ? worlds.index.length : null;
+  return plan;
+}
+
+function planFacts(plan, planVersion) {
+  const runOut = isNumber(plan.p_run_out) ? `, P(run out) ${percent(plan.p_run_out)}` : "";
+  return `v${planVersion}: ${plan.tasks.length} tasks, reward ${plan.reward}${runOut}`;
+}
+
+async function addVehicle(id, plan, plan_version) {
+  const vehicle = plan.id;
   const html = escapeHtml;
   const panel = document.createElement("section");
   panel.className = "vehicle";
@@ -254,7 +271,7 @@ async function addVehicle(id, vehicle) {
   panel.innerHTML = `
     <h3>${html(vehicle)} <span class="status" data-field="mode"></span></h3>
     <dl class="facts">
-      <dt>plan</dt><dd data-field="plan">v${plan_version}: ${plan.tasks.length} tasks, reward ${plan.reward}</dd>
+      <dt>plan</dt><dd data-field="plan">${html(planFacts(plan, plan_version))}</dd>
       <dt>energy</dt><dd data-field="energy"></dd>
       <dt>power</dt><dd data-field="power"></dd>
       <dt>voltage</dt><dd data-field="voltage"></dd>
@@ -274,7 +291,7 @@ async function addVehicle(id, vehicle) {
     </table>
     <div class="plots"></div>
     <h3>Supervisor events</h3>
-    <ol class="timeline" aria-label="supervisor events of ${html(vehicle)}"></ol>`;
+    <ol class="timeline" tabindex="0" aria-label="supervisor events of ${html(vehicle)}"></ol>`;
   $("vehicle-list").append(panel);
   const tbody = panel.querySelector("tbody");
   const tasks = new Map();
@@ -299,16 +316,36 @@ async function addVehicle(id, vehicle) {
     planned: { mean_j: plan.energy_mean_j, p95_j: plan.energy?.p95_j, budget_j: plan.budget_j },
     limitVoltage: plan.battery?.limit_voltage_v ?? null,
   });
-  const v = { panel, plots, plan, tasks, acks: new Map(), answered: new Set() };
+  const belief = beliefSection();
+  panel.querySelector("table").append(belief);
+  showPlanFacts(belief, plan, plots.checks);
+  // `pending`: what the stream brings while the history loads, applied after it in order.
+  const v = { panel, plots, plan, tasks, belief, checks: plots.checks, acks: new Map(), answered: new Set(), pending: [], lastT: null, filledAt: 0 };
   state.vehicles.set(vehicle, v);
-  // What the vehicle reported before the page opened: its track and plots.
+  // What the vehicle reported before the page opened: its track, plots and events.
+  await loadHistory(id, vehicle, v, null);
+}
+
+// The vehicle's samples after `since` (all: null) from the server, then what the stream brought
+// meanwhile (v.pending).
+async function loadHistory(id, vehicle, v, since) {
   try {
-    const { samples } = await api.telemetry(id, vehicle);
-    for (const s of samples) onTelemetry(vehicle, s);
+    const { samples } = await api.telemetry(id, vehicle, since);
+    if (state.mission === id) for (const s of samples) applyTelemetry(vehicle, v, s);
   } catch (e) {
     if (!(e instanceof ApiError)) throw e;
+  } finally {
+    const pending = v.pending;
+    v.pending = null;
+    for (const apply of pending) apply();
   }
 }
+
+// The stream carries the latest sample of each batch a vehicle posts: after a Wi-Fi dropout the
+// vehicle posts what it kept in one batch, and the page fetches the samples it missed (a gap
+// longer than the vehicle's 1 Hz reports; at most every FILL_EVERY_MS).
+const GAP_S = 1.5;
+const FILL_EVERY_MS = 2000;
 
 // --- live updates --------------------------------------------------------------------------
 
@@ -333,14 +370,35 @@ function onEvent(id, type, data) {
     }
   } else if (type === "replan") {
     const v = state.vehicles.get(data.vehicle);
-    if (v) addTimeline(v, { kind: "replan", t: data.t, reason: data.status ?? "" });
+    // The server's event has no time: the vehicle's latest sample's.
+    if (v) later(v, () => addTimeline(v, { ...data, kind: "replan", t: v.lastT }));
   }
 }
 
+// Applied now, or after the vehicle's history when it is still loading.
+function later(v, apply) {
+  if (v.pending) v.pending.push(apply);
+  else apply();
+}
+
 function onTelemetry(vehicle, s) {
-  if (typeof s.lat === "number") map.moveVehicle(vehicle, s.lat, s.lon, s.heading_deg);
   const v = state.vehicles.get(vehicle);
-  if (!v) return;
+  if (!v) {
+    if (typeof s.lat === "number") map.moveVehicle(vehicle, s.lat, s.lon, s.heading_deg);
+    return;
+  }
+  if (!v.pending && v.lastT !== null && s.t - v.lastT > GAP_S && Date.now() - v.filledAt >= FILL_EVERY_MS) {
+    v.filledAt = Date.now();
+    v.pending = [];
+    loadHistory(state.mission, vehicle, v, v.lastT).catch(() => {});  // the next gap asks again
+  }
+  later(v, () => applyTelemetry(vehicle, v, s));
+}
+
+function applyTelemetry(vehicle, v, s) {
+  if (v.lastT !== null && s.t < v.lastT) return;  // older than what is shown
+  v.lastT = s.t;
+  if (typeof s.lat === "number") map.moveVehicle(vehicle, s.lat, s.lon, s.heading_deg);
   const set = (field, text) => (v.panel.querySelector(`[data-field="${field}"]`).textContent = text);
   set("mode", s.mode ?? "");
   set("energy", `${((s.energy_j ?? 0) / 1000).toFixed(2)} kJ of ${(v.plan.energy_mean_j / 1000).toFixed(1)} planned`);
@@ -353,32 +411,33 @@ function onTelemetry(vehicle, s) {
   const route = v.panel.querySelector("[data-used-route]");
   if (route) route.textContent = ((s.energy_j ?? 0) / 1000).toFixed(1);
   v.plots.add(s);
-  for (const e of s.events ?? []) onVehicleEvent(vehicle, { ...e, t: s.t });
-}
-
-// Why the supervisor acted, in words.
-function reason(e) {
-  const pct = (x) => (typeof x === "number" ? `${(100 * x).toFixed(0)} %` : "");
-  switch (e.kind) {
-    case "task_done": return `${e.task}: ${(e.energy_j / 1000).toFixed(2)} kJ against ${(e.predicted_j / 1000).toFixed(2)} planned`;
-    case "task_skipped": return `${e.task}: S_t ${pct(e.s_t ?? e.s_t_forecast)} below δ_t` + (e.forecast ? " (on the forecast)" : "");
-    case "replan_requested": return `S_p ${pct(e.s_p ?? e.s_p_forecast)} below δ_p` + (e.forecast ? " (on the forecast)" : "");
-    case "replan_received": return `plan v${e.plan_version} after ${e.held_s?.toFixed?.(1) ?? "?"} s holding`;
-    case "replan_failed": return e.reason ?? "";
-    case "return_home": return (e.reason ?? "") + (e.s_b !== undefined ? ` S_b ${pct(e.s_b)}` : "") + (e.forecast ? " (on the forecast)" : "");
-    case "emergency": return e.reason ?? "power save";
-    case "command": return `${e.command} #${e.seq}` + (e.ignored ? ` ignored: ${e.ignored}` : " applied");
-    default: return e.reason ?? "";
+  // The plots tell belief checks from the paper's by the samples (the agent may override the plan).
+  if (v.plots.checks !== v.checks) {
+    v.checks = v.plots.checks;
+    showPlanFacts(v.belief, v.plan, v.checks);
   }
+  showBelief(v.belief, s.belief, { thresholds: v.plan.thresholds ?? {}, worlds: v.plan.worldCount });
+  for (const e of s.events ?? []) addVehicleEvent(v, { ...e, t: s.t });
 }
 
+// What changed the vehicle's course: marked in the events list.
+const RECOURSE = new Set(["task_skipped", "route_shortened", "replan_requested", "replan_failed", "return_home", "emergency"]);
+
+// One event in the vehicle's list, newest first: mission time, kind and why (text, not HTML).
 function addTimeline(v, e) {
   const li = document.createElement("li");
   li.dataset.kind = e.kind;
+  if (RECOURSE.has(e.kind)) li.className = "recourse";
+  const at = document.createElement("span");
+  at.className = "at";
+  at.textContent = when(e, v.plots.t0);
   const kind = document.createElement("span");
   kind.className = "kind";
-  kind.textContent = e.kind.replaceAll("_", " ");
-  li.append(kind, ` ${reason(e)}`);
+  kind.textContent = String(e.kind).replaceAll("_", " ");
+  const why = document.createElement("span");
+  why.className = "why";
+  why.textContent = reason(e);
+  li.append(at, " ", kind, " ", why);
   const list = v.panel.querySelector(".timeline");
   list.prepend(li);
   while (list.children.length > 200) list.lastChild.remove();
@@ -386,7 +445,11 @@ function addTimeline(v, e) {
 
 function onVehicleEvent(vehicle, e) {
   const v = state.vehicles.get(vehicle);
-  if (!v) return;
+  if (v) later(v, () => addVehicleEvent(v, e));
+}
+
+function addVehicleEvent(v, e) {
+  if (v.plots.t0 === null && isNumber(e.t)) v.plots.t0 = e.t;  // mission time from the first report
   const key = `${e.kind}@${e.t}@${e.task ?? e.seq ?? ""}`;
   if (v.acks.has(key)) return;  // the same event from history and from the stream
   v.acks.set(key, true);
@@ -399,6 +462,14 @@ function onVehicleEvent(vehicle, e) {
     if (row) {
       row.querySelector("[data-state]").textContent = done ? "done" : "skipped";
       if (done) row.querySelector("[data-used]").textContent = (e.energy_j / 1000).toFixed(1);
+    }
+  }
+  if (e.kind === "route_shortened" && Array.isArray(e.dropped)) {  // given up: they no longer fit
+    for (const task of e.dropped) {
+      state.taskStates.set(task, "skipped");
+      map.setTaskState(task, "skipped");
+      const row = v.tasks.get(task);
+      if (row) row.querySelector("[data-state]").textContent = "dropped";
     }
   }
   if (e.kind === "command") {

@@ -93,14 +93,14 @@ export async function startServer({ vehicles = ["asv-1"] } = {}) {
   };
 }
 
-// One simulated vehicle flying the mission's plan; `events` collects the events it printed (one
-// JSON object per line on stdout).
-export function startAgent(server, mission, vehicle, { speedup = 10, extra = [] } = {}) {
+// One simulated vehicle flying the mission's plan in `wind` (SPEED,FROM_DEG,GUST); `events`
+// collects the events it printed (one JSON object per line on stdout).
+export function startAgent(server, mission, vehicle, { speedup = 10, wind = "3,270,0.5", extra = [] } = {}) {
   const tokenFile = join(server.dir, `${vehicle}.token`);
   writeFileSync(tokenFile, server.tokens.vehicles[vehicle] + "\n");
   const child = spawn(join(binDir, "waverley-agent"),
     ["--server", server.url, "--token-file", tokenFile, "--mission", mission, "--vehicle", vehicle,
-      "--sim", "--speedup", String(speedup), "--wind", "3,270,0.5", ...extra],
+      "--sim", "--speedup", String(speedup), "--wind", wind, ...extra],
     { stdio: ["ignore", "pipe", "pipe"] });
   const agent = { child, events: [], stderr: "" };
   child.stderr.setEncoding("utf8");
@@ -119,6 +119,7 @@ export function startAgent(server, mission, vehicle, { speedup = 10, extra = [] 
       }
     }
   });
+  agent.exited = new Promise((resolveExit) => child.on("exit", (code, signal) => resolveExit(code ?? signal)));
   agent.stop = () => child.kill("SIGTERM");
   return agent;
 }

@@ -93,6 +93,15 @@ protocol::Vessel identified_vessel(const protocol::Vessel& prior,
     v.hotel.mean_w = result.parameters[hotel].estimate;
     v.hotel.std_w = v.hotel.mean_w * result.parameters[hotel].sigma;
   }
+  // The battery: only what the logs identified replaces the prior's.
+  const BatteryIdentification& battery = result.battery;
+  if (battery.capacity.identified) {
+    v.battery.capacity_j = battery.capacity.estimate;
+    v.battery.capacity_std_j = battery.capacity_std_j;
+  }
+  if (battery.resistance.identified) {
+    v.battery.internal_resistance_ohm = battery.resistance.estimate;
+  }
   v.uncertainty.identified = result.joint;
   nlohmann::json logs_used = nlohmann::json::array();
   for (const VehicleLog& log : logs) logs_used.push_back(log.path);
@@ -103,6 +112,15 @@ protocol::Vessel identified_vessel(const protocol::Vessel& prior,
       identified_names.push_back(e.name);
     } else {
       not_identified[e.name] = e.reason;
+    }
+  }
+  nlohmann::json battery_identified = nlohmann::json::array();
+  nlohmann::json battery_not_identified = nlohmann::json::object();
+  for (const BatteryParameterEstimate* e : {&battery.capacity, &battery.resistance}) {
+    if (e->identified) {
+      battery_identified.push_back(e->name);
+    } else {
+      battery_not_identified[e->name] = e->reason;
     }
   }
   nlohmann::json provenance =
@@ -123,7 +141,17 @@ protocol::Vessel identified_vessel(const protocol::Vessel& prior,
            std::to_string(options.window_s) +
            " s windows; values are the prior's times exp(estimate); uncertainty.identified is "
            "their covariance in log space (ceres::Covariance, inflated for residual "
-           "autocorrelation); calm water assumed"}};
+           "autocorrelation); calm water assumed"},
+      {"battery",
+       {{"identified", battery_identified},
+        {"not_identified", battery_not_identified},
+        {"prior_capacity_j", prior.battery.capacity_j},
+        {"prior_capacity_std_j", prior.battery.capacity_std_j},
+        {"prior_internal_resistance_ohm", prior.battery.internal_resistance_ohm},
+        {"method",
+         "Ceres: V = V_oc(soc_0 - E / C) - I R on the vessel's open-circuit curve, C and R "
+         "shared by the logs, soc_0 per log; capacity_std_j is the prior's and the estimate's "
+         "sigma in quadrature"}}}};
   v.provenance = provenance;
   if (!v.description.empty()) v.description += " ";
   v.description +=

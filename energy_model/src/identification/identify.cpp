@@ -1,5 +1,6 @@
 #include "waverley/energy_model/identification.hpp"
 
+#include "battery_fit.hpp"
 #include "factor_screening.hpp"
 #include "hull_fit.hpp"
 #include "identified_vessel.hpp"
@@ -92,6 +93,11 @@ void check_logs(const std::vector<VehicleLog>& logs, const protocol::Vessel& pri
     const std::size_t n = log.rows();
     if (log.u.size() != n || log.v.size() != n || log.r.size() != n || log.duty.size() != n ||
         log.power_w.size() != n || log.voltage_v.size() != n || log.mode.size() != n) {
+      throw Error(ErrorCode::kInvalidField, "columns of different lengths", where);
+    }
+    // The battery columns are optional: empty, or one value per row.
+    if ((!log.current_a.empty() && log.current_a.size() != n) ||
+        (!log.energy_j.empty() && log.energy_j.size() != n)) {
       throw Error(ErrorCode::kInvalidField, "columns of different lengths", where);
     }
     for (std::size_t k = 0; k < n; ++k) {
@@ -363,6 +369,18 @@ bool IdentificationOptions::IsValid(std::string* error) const {
   if (!(max_factor > 1.0 && std::isfinite(max_factor))) {
     return invalid(error, "max_factor: expected a finite number > 1");
   }
+  if (!(max_capacity_sigma > 0.0 && std::isfinite(max_capacity_sigma))) {
+    return invalid(error, "max_capacity_sigma: expected a positive fraction");
+  }
+  if (!(min_ocv_span_v >= 0.0 && std::isfinite(min_ocv_span_v))) {
+    return invalid(error, "min_ocv_span_v: expected a number of volts >= 0");
+  }
+  if (!(max_resistance_sigma > 0.0 && std::isfinite(max_resistance_sigma))) {
+    return invalid(error, "max_resistance_sigma: expected a positive fraction");
+  }
+  if (!(min_sag_span_v >= 0.0 && std::isfinite(min_sag_span_v))) {
+    return invalid(error, "min_sag_span_v: expected a number of volts >= 0");
+  }
   if (max_iterations < 1) return invalid(error, "max_iterations: expected an integer >= 1");
   if (threads < 1) return invalid(error, "threads: expected an integer >= 1");
   return true;
@@ -378,7 +396,7 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
                 "/options/" + why.substr(0, why.find(':')));
   }
   check_logs(logs, prior);
-  constexpr std::size_t kSteps = 4 + kMaxRounds;
+  constexpr std::size_t kSteps = 5 + kMaxRounds;
   std::size_t step = 0;
   const std::function<void()> advance = [&] {
     if (progress) progress(++step, kSteps);
@@ -392,10 +410,14 @@ IdentificationResult identify_vessel(const std::vector<VehicleLog>& logs,
   }
   const Factors factors = describe(prior);
   advance();
+  // First: it is the quickest, and it refuses battery columns it cannot read before the long
+  // fits.
+  result.battery = identification::fit_battery(logs, prior.battery, options);
+  advance();
   const GroupOutcome power = fit_power(logs, forces, prior, factors, options, &result);
   advance();
   const GroupOutcome hull = fit_hull(logs, forces, prior, factors, options, advance, &result);
-  result.converged = power.converged && hull.converged;
+  result.converged = power.converged && hull.converged && result.battery.converged;
   result.power_report = power.report;
   result.hull_report = hull.report;
   collect_estimates(prior, factors, hull, power, &result);

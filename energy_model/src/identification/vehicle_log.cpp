@@ -69,6 +69,13 @@ VehicleLog read_vehicle_log(const std::string& directory, std::size_t thrusters)
   };
   const std::size_t t = need("t"), u = need("u"), v = need("v"), r = need("r");
   const std::size_t p = need("P"), voltage = need("V"), mode = need("mode");
+  // Older logs and other vehicles' may lack these two: the battery fit can do without.
+  const auto optional_column = [&](const std::string& name) -> std::optional<std::size_t> {
+    const auto it = column.find(name);
+    if (it == column.end()) return std::nullopt;
+    return it->second;
+  };
+  const std::optional<std::size_t> current = optional_column("I"), energy = optional_column("E");
   std::vector<std::size_t> duty;
   for (std::size_t i = 0; i < thrusters; ++i) duty.push_back(need("duty_" + std::to_string(i)));
   if (column.count("duty_" + std::to_string(thrusters)) > 0) {
@@ -122,6 +129,9 @@ VehicleLog read_vehicle_log(const std::string& directory, std::size_t thrusters)
     log.power_w.push_back(number_at(p, false).value_or(std::numeric_limits<double>::quiet_NaN()));
     log.voltage_v.push_back(
         number_at(voltage, false).value_or(std::numeric_limits<double>::quiet_NaN()));
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    if (current) log.current_a.push_back(number_at(*current, false).value_or(none));
+    if (energy) log.energy_j.push_back(number_at(*energy, false).value_or(none));
     log.mode.push_back(m);
   }
   return log;

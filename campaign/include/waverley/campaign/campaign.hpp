@@ -5,6 +5,7 @@
 // not on the threads or the process that flew it, so that runs can be split over processes.
 #pragma once
 
+#include "waverley/agent/belief_calibration.hpp"
 #include "waverley/agent/forecaster_choice.hpp"
 
 #include "waverley/campaign/policy.hpp"
@@ -85,6 +86,9 @@ struct RunRecord {
   int low_voltage_returns = 0;       // of the returns home, those the low-voltage failsafe ordered
   double min_state_of_charge = 1.0;  // of the real battery over the run
   double duration_s = 0.0;           // the longest vehicle's
+  // Belief checks: the belief's predictions of the remaining route scored against what was
+  // spent (agent::BeliefScore, summed over the vehicles).
+  agent::BeliefScore belief;
 };
 
 struct PolicyPlanSummary {

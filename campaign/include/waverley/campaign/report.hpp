@@ -42,6 +42,10 @@ struct PolicySummary {
   double replans_failed_mean = 0.0, returns_home_mean = 0.0, low_voltage_returns_mean = 0.0;
   double emergencies_mean = 0.0;
   double min_state_of_charge = 1.0, min_state_of_charge_mean = 1.0;
+  // Belief checks: the task boundaries scored over the runs, the share whose 90 % band held
+  // what was then spent (NaN: none scored), and the PIT histogram (belief_calibration.hpp).
+  agent::BeliefScore belief;
+  double belief_coverage90 = 0.0;
 };
 
 // Per policy, in the campaign's policy order.

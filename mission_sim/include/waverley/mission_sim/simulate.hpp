@@ -34,7 +34,7 @@ struct MissionSimOptions {
   // with another belief than the mission's vessel (campaigns: every policy flies the same world
   // whatever it planned with). Empty: the mission vehicle's vessel.
   std::optional<protocol::Vessel> plant_vessel;
-  agent::RunOptions run{0.0, 7200.0, nullptr};
+  agent::RunOptions run{0.0, 7200.0, nullptr, {}};
   std::string log_dir;  // empty: no logs
   // The energy forecaster the agent's forecast checks use (agent.hpp, set_forecaster): built
   // for the vehicle's vessel for each run. Empty: none.

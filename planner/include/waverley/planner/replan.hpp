@@ -94,6 +94,9 @@ struct ReplanRequest {
   // What the vehicle learned (its scale on the worlds' energies, their weights, its usable
   // energy left): the new route's flights are priced and checked with it. Empty: the plan's.
   std::optional<VehicleBelief> belief;
+  // The vehicle asks for more (it has energy to spare): unless the new route carries more reward
+  // than what is left of `route`, that route is kept (flown again for its numbers).
+  bool only_if_more_reward = false;
 };
 
 struct ReplanOptions {
@@ -121,6 +124,7 @@ struct ReplanOutcome {
   double solve_s = 0.0;
   double total_s = 0.0;
   double time_limit_s = 0.0;  // what the solver was given
+  bool kept_route = false;    // only_if_more_reward and nothing better: the route asked about
 };
 
 // Throws waverley::Error (kInvalidField / kNotFound) on ids that are not mission tasks or an

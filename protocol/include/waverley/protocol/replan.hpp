@@ -5,8 +5,8 @@
 // "completed": [task id], "skipped": [task id] (cumulative since the mission start, each task at
 // most once over both), "task_energies": {task id: E_t measured, J} (optional), "location":
 // {"x", "y"} local metres or {"lat", "lon"} WGS-84, within kMaxReplanDistanceKm of home,
-// "energy_consumed_j": E(k) since the mission start, "belief": VehicleBelief (optional)}. No
-// other keys.
+// "energy_consumed_j": E(k) since the mission start, "belief": VehicleBelief (optional),
+// "reason": why the vehicle asks (optional; ReplanReason's names)}. No other keys.
 //
 // Answer: the vehicle's plan document (plan.hpp vehicle_plan_document, its part marked as
 // replanned) and "replan": ReplanSummary.
@@ -49,7 +49,7 @@ struct MeasuredWind {
   double gust_mps = 0.0;                   // the standard deviation of its speed
   double seconds = 0.0;                    // measured over
 };
-inline constexpr double kMinMeasuredWindS = 30.0;
+inline constexpr double kMinMeasuredWindS = 60.0;
 struct VehicleBelief {
   double energy_scale = 1.0;
   double energy_scale_std = 0.0;
@@ -57,6 +57,18 @@ struct VehicleBelief {
   std::optional<double> usable_j, usable_std_j;
   std::optional<MeasuredWind> wind;
 };
+
+// Why a vehicle asks (its belief checks; vehicle_agent/README.md): usable (its route may not fit
+// the usable energy left), budget (the route's expected energy is beyond the budget), spare (it
+// has energy to spare: a route that carries no more reward than its own is not wanted), none (not
+// said: the paper's plan survival, or an older vehicle).
+enum class ReplanReason { kNone, kUsable, kBudget, kSpare };
+inline constexpr core::EnumName<ReplanReason> kReplanReasonNames[] = {
+    {ReplanReason::kNone, "none"},
+    {ReplanReason::kUsable, "usable"},
+    {ReplanReason::kBudget, "budget"},
+    {ReplanReason::kSpare, "spare"}};
+constexpr const auto& enum_names(ReplanReason) { return kReplanReasonNames; }
 
 struct ReplanRequest {
   std::string request_id;  // a retry repeats it: the server answers it once
@@ -68,6 +80,7 @@ struct ReplanRequest {
   LocalPoint location_local;
   double energy_consumed_j = 0.0;
   std::optional<VehicleBelief> belief;
+  ReplanReason reason = ReplanReason::kNone;
 };
 
 nlohmann::json to_json(const ReplanRequest& request);
@@ -88,6 +101,7 @@ struct ReplanSummary {
   std::string at_node;  // the node the location was taken as; empty: none (null)
   int row_samples = 0;  // draws behind the legs from the location
   double row_s = 0.0, solve_s = 0.0, time_limit_s = 0.0, total_s = 0.0;
+  bool kept_route = false;  // asked for more (reason spare), nothing better: the route is kept
 };
 nlohmann::json to_json(const ReplanSummary& summary);
 

@@ -24,6 +24,7 @@
 #include "waverley/agent/agent_telemetry.hpp"
 #include "waverley/agent/allocation.hpp"
 #include "waverley/agent/battery_estimator.hpp"
+#include "waverley/agent/belief_calibration.hpp"
 #include "waverley/agent/ekf.hpp"
 #include "waverley/agent/energy_forecaster.hpp"
 #include "waverley/agent/energy_monitor.hpp"
@@ -36,6 +37,7 @@
 #include "waverley/agent/shore_link.hpp"
 #include "waverley/agent/supervisor.hpp"
 #include "waverley/agent/vehicle_io.hpp"
+#include "waverley/agent/weather_correction.hpp"
 #include "waverley/protocol/command.hpp"
 #include "waverley/protocol/events.hpp"
 #include "waverley/protocol/geo.hpp"
@@ -107,6 +109,9 @@ struct AgentSummary {
   // band whose measured energy fell inside it (forecast_band.hpp; NaN, written null: none).
   std::size_t forecasts_resolved = 0;
   double forecast_band_hit_rate = std::numeric_limits<double>::quiet_NaN();
+  // Belief checks: the belief's predictions of the remaining route from each task boundary,
+  // scored against what the vehicle then spent (belief_calibration.hpp).
+  BeliefScore belief;
   nlohmann::json to_json() const;
 };
 
@@ -160,7 +165,7 @@ class Agent {
   nlohmann::json with_forecast(const SupervisorDecision& d, nlohmann::json fields,
                                const char* survival_key, double survival) const;
 
-  void request_replan(double t_s);
+  void request_replan(double t_s, ReplanReason reason);
   // Belief checks, a replan out of the shore's range: fly on with the tasks that still fit.
   // False when none do (the caller goes home).
   bool shorten_route(double t_s);
@@ -177,6 +182,8 @@ class Agent {
   void go_home(double t_s, const std::string& reason);
   // The supervisor's current leg (a task, or home) from where the vehicle is.
   void start_leg() { start_transit(Phase::kOnLeg); }
+  // The supervisor now returns home: the leg home from where the vehicle is.
+  void start_leg_home();
   void start_transit(Phase phase);
   // DP where the vehicle is (at its heading), or at `at` when given.
   void hold_here(Phase phase, const std::optional<Eigen::Vector2d>& at = std::nullopt);
@@ -208,6 +215,9 @@ class Agent {
   double wind_speed_sum_ = 0.0, wind_speed2_sum_ = 0.0;
   double wind_seconds_ = 0.0;
   std::optional<protocol::MeasuredWind> measured_wind() const;
+  // Belief checks: the measured wind's effect on the legs ahead and the way home.
+  WeatherCorrection weather_;
+  void correct_for_weather(double t_s);
   Navigator navigator_;
   Pilot pilot_;
   ReplanClient replan_;
@@ -232,6 +242,9 @@ class Agent {
   std::optional<BandedForecast> banded_forecast_;   // the last, while the plan is flown
   SupervisorDecision last_decision_;
   int replans_received_ = 0;
+  ReplanReason replan_reason_ = ReplanReason::kNone;  // of the replan last asked
+  BeliefCalibration calibration_;
+  bool boundary_due_ = false;  // a task boundary whose belief is still to be kept
   bool stopped_ = false;
   double t_ = 0.0;
 };

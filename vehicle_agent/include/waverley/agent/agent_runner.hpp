@@ -7,6 +7,7 @@
 #include "waverley/agent/agent.hpp"
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 namespace waverley::agent {
@@ -15,6 +16,8 @@ struct RunOptions {
   double speedup = 1.0;          // agent seconds per wall second; <= 0: no pacing
   double max_duration_s = 7200;  // agent time; the run stops (stranded) past it
   const std::atomic<bool>* stop_requested = nullptr;  // e.g. set by SIGINT/SIGTERM
+  // Called after every tick with the agent and its time (an evaluation watching the flight).
+  std::function<void(const Agent&, double t_s)> after_tick;
   bool IsValid(std::string* error) const;
 };
 

@@ -8,9 +8,14 @@
 //   1.  V_m < V_lim            -> emergency power save (latched: motors off for good)
 //   1b. V_m < V_low for T_low  -> return home (ArduPilot's BATT_LOW_VOLT / BATT_LOW_TIMER)
 //   2.  P(home from here <= usable left) < delta_r -> return home: the point of safe return
-//   3.  P(remaining route <= usable left) < delta_p, or the expected energy of the plan beyond
-//       its budget (by budget_tolerance) -> replan request (the caller: hold and ask the shore; out
-//       of its range, shorten_route() and fly on with what still fits, or go home)
+//   3.  at a task boundary, P(remaining route <= usable left) < delta_p or the expected energy
+//       of the plan beyond its budget (by budget_tolerance); on the way, P(fit) below the more
+//       urgent delta_p_en_route -> replan request (the caller: hold and ask the shore; out of
+//       its range, shorten_route() and fly on with what still fits, or go home)
+//   3b. at a task boundary in the shore's range, the route sure to fit (P >= delta_spare) with
+//       more than spare_legs of its mean leg left unspent of the budget and the usable energy
+//       -> replan request too (reason spare: a plan made in worse weather than the flight met
+//       asks for more tasks)
 //   4.  S_t(E_t) < delta_t on the belief's leg -> task-skip heuristic (Alg. 1)
 //   5.  otherwise continue.
 // The belief is evaluated every belief_period_s (and at once after an event); the checks run on
@@ -97,6 +102,13 @@ struct SupervisorOptions {
   // replan is asked (the plan fills its budget in expectation; the route's energy is
   // calibrated to 1-2 % in the weather it was told, so less would replan on noise).
   double budget_tolerance = 0.02;
+  // Belief checks: the plan check's threshold between task boundaries (a leg's news is then half
+  // in; the safe return guards the vehicle meanwhile).
+  double delta_p_en_route = 0.5;
+  // Check 3b: how sure the route must be to fit, and how much must be left, in the plan's mean
+  // legs, before a replan asks for more (< 0 disables).
+  double delta_spare = 0.999;
+  double spare_legs = 1.5;
   BeliefOptions belief;
   double belief_period_s = 1.0;  // > 0
   // The thresholds of the forecast checks (< 0 disables). Empty: the measured delta_b and
@@ -122,6 +134,15 @@ struct SupervisorInput {
   double usable_j = std::numeric_limits<double>::quiet_NaN();
   double usable_std_j = std::numeric_limits<double>::quiet_NaN();
   std::optional<Eigen::Vector2d> mean_wind_mps;
+  bool shore_in_range = true;  // a replan can be asked (check 3b asks only then)
+  // The weather has been measured long enough to price legs in (a replan asked before prices
+  // them on the forecast): the plan check waits for it between task boundaries.
+  bool weather_known = true;
+  // Belief checks: the measured weather's extra energy (weather_correction.hpp): on the way home
+  // from here (BeliefQuery::home_extra_j), per leg of the belief's route (leg_extra_j), and per
+  // whole leg, what a completed leg is measured against. Empty and 0: none.
+  double home_weather_extra_j = 0.0;
+  std::vector<double> leg_weather_extra_j, whole_leg_weather_extra_j;
   // The forecaster's energy over its horizon (J); NaN: no forecast, the forecast checks skipped.
   double forecast_energy_j = std::numeric_limits<double>::quiet_NaN();
 };
@@ -132,9 +153,8 @@ enum class Recourse { kContinue, kTaskSkip, kReplan, kReturnHome, kEmergency };
 // Why kReturnHome fired (the return_home event's "reason"): battery (S_b), safe_return (the
 // belief's point of safe return) or low_voltage.
 enum class ReturnReason { kNone, kBattery, kSafeReturn, kLowVoltage };
-// Why kReplan fired on belief checks: usable (the route may not fit the usable energy left) or
-// budget (its expected energy is beyond the plan's budget).
-enum class ReplanReason { kNone, kUsable, kBudget };
+// Why kReplan fired on belief checks (protocol/replan.hpp): usable, budget or spare.
+using protocol::ReplanReason;
 
 const char* to_string(SupervisorMode mode);
 const char* to_string(Recourse recourse);
@@ -196,8 +216,16 @@ class Supervisor {
   ShortenedRoute shorten_route();
   // The belief at the last tick, as a replan request carries it (belief checks; empty else).
   std::optional<protocol::VehicleBelief> belief_report() const;
+  // The remaining route's energy at the last tick, at the probabilities `p` (belief checks;
+  // empty else).
+  std::vector<double> belief_quantiles(const std::vector<double>& p) const;
+  // The belief's forecast of the energy over each horizon from the last tick (belief checks and
+  // a plan with worlds; empty else): the belief as a mission-scale forecaster.
+  std::vector<EnergyAhead> belief_energy_ahead(const std::vector<double>& horizons_s) const;
   // The shore could not be reached (out of range, timeouts): return home instead.
   void replan_failed();
+  // A replan asked for more (reason spare) came to nothing: follow the plan as it was.
+  void replan_declined();
   // Operator's abort-home command.
   void return_home();
   // While the operator holds the vehicle (pause, go to a waypoint), the plan and task checks
@@ -242,6 +270,8 @@ class Supervisor {
   BeliefRoute belief_route() const;
   // Belief checks, going home from here: the belief's route becomes the leg home.
   void belief_goes_home();
+  // Check 3b: energy to spare for more tasks.
+  bool spare(const SupervisorInput& in, const BeliefSummary& b) const;
 
   SupervisorOptions options_;
   SupervisorPlan plan_;
@@ -259,7 +289,9 @@ class Supervisor {
   std::optional<BeliefSummary> belief_summary_;
   std::optional<SupervisorInput> last_input_;
   double next_belief_s_ = -std::numeric_limits<double>::infinity();
-  bool leg_as_planned_ = true;  // the current leg is flown from its planned start
+  bool leg_as_planned_ = true;           // the current leg is flown from its planned start
+  bool at_boundary_ = false;             // a task was just done: check 3b is due
+  std::optional<double> leg_started_s_;  // when the current leg started (ticks' time)
 };
 
 }  // namespace waverley::agent
