@@ -78,6 +78,28 @@ double gaussian_above(double mean, double std) {
   return std > 0.0 ? core::normal_survival(-mean / std) : (mean > 0.0 ? 1.0 : 0.0);
 }
 
+// P(margin < 0) from the worlds themselves: each world's margin smoothed by a Gaussian of its own
+// spread (`spread`: the capacity's, the learned scale's) widened by Silverman's bandwidth, 0.9 σ
+// n_eff^(-1/5). Not a Gaussian fitted to the margins: the flown route energies' upper tail is
+// lighter than a Gaussian's (waverley-medium's route flown 2,949 times: the dearest at 2.55 σ),
+// and a fitted Gaussian turns a route that never runs out into one past the bound.
+double kernel_below_zero(const std::vector<double>& margin, const std::vector<double>& w,
+                         const std::vector<double>& spread, double margin_std) {
+  double sw = 0.0, sw2 = 0.0;
+  for (std::size_t i = 0; i < margin.size(); ++i) {
+    if (std::isfinite(margin[i])) sw += w[i], sw2 += w[i] * w[i];
+  }
+  if (!(sw > 0.0)) return 1.0;
+  const double bandwidth = 0.9 * margin_std * std::pow(sw * sw / sw2, -0.2);
+  double p = 0.0;
+  for (std::size_t i = 0; i < margin.size(); ++i) {
+    if (std::isfinite(margin[i])) {
+      p += w[i] * gaussian_above(-margin[i], std::hypot(bandwidth, spread[i]));
+    }
+  }
+  return p / sw;
+}
+
 double reward_of(const GroupState& g, int node) {
   return g.problem.rewards[static_cast<std::size_t>(node)];
 }
@@ -179,7 +201,7 @@ FlownRisk flown_risk(const flight::RouteEvaluation& e, const RouteLimits& limits
   const std::vector<double>& w = learned.weight;
   const auto n = static_cast<std::size_t>(e.scenarios);
   std::vector<double> route(n), margin(n);
-  std::vector<double> usable(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> usable(n, std::numeric_limits<double>::quiet_NaN()), scale_spread(n, 0.0);
   double over_budget = 0.0, out = 0.0, scale_var = 0.0;
   for (std::size_t s = 0; s < n; ++s) {
     route[s] = learned.scale[s] * e.route_j[s];
@@ -195,8 +217,8 @@ FlownRisk flown_risk(const flight::RouteEvaluation& e, const RouteLimits& limits
     if (route[s] > limits.budget_j) over_budget += w[s];
     if (margin[s] < 0.0) out += w[s];
     // The scale's own spread in this world, on its energy.
-    const double spread = learned.scale_std[s] * e.route_j[s];
-    scale_var += w[s] * spread * spread;
+    scale_spread[s] = learned.scale_std[s] * e.route_j[s];
+    scale_var += w[s] * scale_spread[s] * scale_spread[s];
   }
   const double finished = 1.0 - r.incomplete;
   std::tie(r.mean_j, r.std_j) = weighted_moments(route, w);
@@ -212,10 +234,11 @@ FlownRisk flown_risk(const flight::RouteEvaluation& e, const RouteLimits& limits
   r.p_exceed_gaussian = r.incomplete + finished * gaussian_above(r.mean_j - limits.budget_j,
                                                                  std::hypot(r.std_j, scale_std));
   r.p_exceed_scenarios = r.incomplete + over_budget;
-  const auto [margin_mean, margin_std] = weighted_moments(margin, w);
-  const double spread =
-      std::sqrt(margin_std * margin_std + scale_std * scale_std + r.usable_std_j * r.usable_std_j);
-  r.p_run_out = r.incomplete + std::max(finished * gaussian_above(-margin_mean, spread), out);
+  std::vector<double> spread(n);
+  for (std::size_t s = 0; s < n; ++s) spread[s] = std::hypot(scale_spread[s], r.usable_std_j);
+  const double margin_std = weighted_moments(margin, w).second;
+  r.p_run_out =
+      r.incomplete + std::max(finished * kernel_below_zero(margin, w, spread, margin_std), out);
   return r;
 }
 

@@ -56,10 +56,11 @@ RouteLimits route_limits(const protocol::Mission& mission, const protocol::Vehic
 
 // The flown route's risk figures. Each world's energy is its flight's times the learned scale,
 // weighed by the learned weights. P(exceed budget): under a Gaussian fitted to the flown route
-// energies, and in the flown worlds themselves. P(run out): the larger of the same two for the
-// margin, the battery's usable energy (down to its cut-off at the hotel load, from the route's
-// charge; or the vehicle's own estimate) less the route's energy, the Gaussian's spread widened
-// by the capacity's and the scale's. A flight that did not finish is over the budget and out.
+// energies, and in the flown worlds themselves. P(run out), for the margin (the battery's usable
+// energy, down to its cut-off at the hotel load from the route's charge, or the vehicle's own
+// estimate, less the route's energy): the flown worlds' margins smoothed by a kernel (the
+// capacity's and the scale's spread and Silverman's bandwidth), or the share of worlds that ran
+// out if larger. A flight that did not finish is over the budget and out.
 struct FlownRisk {
   double mean_j = 0.0, std_j = 0.0;  // of the finished flights' energies
   int finished = 0;

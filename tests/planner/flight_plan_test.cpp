@@ -103,8 +103,8 @@ TEST(FlightPlan, NearTheBatteryTheRouteKeepsTheRunOutBoundAndShipsItsWorlds) {
   protocol::Mission m = test::spiral_mission("battery", 10, 30000.0, 1, 3);
   m.planner.route_scenarios = 48;
   m.planner.threads = 2;
-  // A battery with 1.05 x the budget in it: the budget alone would let the route run it flat.
-  m.vehicles[0].state_of_charge = 1.05 * 30000.0 / m.vehicles[0].vessel.battery.capacity_j;
+  // A battery with 1.02 x the budget in it: the budget alone would let the route run it flat.
+  m.vehicles[0].state_of_charge = 1.02 * 30000.0 / m.vehicles[0].vessel.battery.capacity_j;
   const Plan bounded = plan_mission(m);
   m.planner.risk.run_out_alpha = -1.0;
   const Plan unbounded = plan_mission(m);

@@ -350,26 +350,38 @@ std::vector<double> MissionBelief::remaining_quantiles(const Mixture& m,
                                                        const std::vector<double>& median,
                                                        const std::vector<double>& spread,
                                                        const std::vector<double>& p) {
-  // Quantiles of the log-normal mixture, by bisection in log energy.
+  // Quantiles of the log-normal mixture, by bisection in log energy, over the components that
+  // carry weight (a tempered mixture leaves most of them at nothing).
+  struct Component {
+    double weight, log_median, spread;
+  };
+  std::vector<Component> parts;
+  double at_zero = 0.0;  // the weight of components with nothing left to spend
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t c = 0; c < median.size(); ++c) {
+    if (!(m.weight[c] > 1e-12)) continue;
+    if (median[c] <= 0.0) {
+      at_zero += m.weight[c];
+      continue;
+    }
+    const double log_median = std::log(median[c]);
+    parts.push_back({m.weight[c], log_median, spread[c]});
+    lo = std::min(lo, log_median - 6.0 * spread[c]);
+    hi = std::max(hi, log_median + 6.0 * spread[c]);
+  }
   const auto cdf = [&](double log_x) {
-    double f = 0.0;
-    for (std::size_t c = 0; c < median.size(); ++c) {
-      if (median[c] <= 0.0) {
-        f += m.weight[c];
-      } else if (spread[c] > 0.0) {
-        f += m.weight[c] * core::normal_cdf((log_x - std::log(median[c])) / spread[c]);
-      } else if (log_x >= std::log(median[c])) {
-        f += m.weight[c];
+    double f = at_zero;
+    for (const Component& c : parts) {
+      if (c.spread > 0.0) {
+        f += c.weight * core::normal_cdf((log_x - c.log_median) / c.spread);
+      } else if (log_x >= c.log_median) {
+        f += c.weight;
       }
     }
     return f;
   };
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t c = 0; c < median.size(); ++c) {
-    if (median[c] <= 0.0) continue;
-    lo = std::min(lo, std::log(median[c]) - 6.0 * spread[c]);
-    hi = std::max(hi, std::log(median[c]) + 6.0 * spread[c]);
-  }
+  // To 1e-5 in log energy: 0.001 % of the energy, far inside what the belief knows.
+  constexpr double kTolerance = 1e-5;
   std::vector<double> out;
   for (double q : p) {
     if (!(lo < hi)) {
@@ -377,7 +389,7 @@ std::vector<double> MissionBelief::remaining_quantiles(const Mixture& m,
       continue;
     }
     double a = lo, b = hi;
-    for (int k = 0; k < 40; ++k) {
+    while (b - a > kTolerance) {
       const double mid = 0.5 * (a + b);
       (cdf(mid) < q ? a : b) = mid;
     }

@@ -353,7 +353,10 @@ void Supervisor::update_belief(const SupervisorInput& in) {
   if (in.mean_wind_mps) belief_.observe_wind(*in.mean_wind_mps);
   if (belief_summary_ && in.time_s < next_belief_s_) return;
   next_belief_s_ = in.time_s + options_.belief_period_s;
-  belief_summary_ = belief_.evaluate(belief_query(in, 0.0));
+  const BeliefQuery q = belief_query(in, 0.0);
+  belief_summary_ = belief_.evaluate(q);
+  // S_t on the same cadence: a mixture per tick was most of a flight's cost.
+  belief_s_t_ = on_home_leg() ? kNaN : belief_.leg_survival(q, in.task_energy_j);
 }
 
 void Supervisor::belief_checks(const SupervisorInput& in, SupervisorDecision& d) {
@@ -361,7 +364,7 @@ void Supervisor::belief_checks(const SupervisorInput& in, SupervisorDecision& d)
   const BeliefQuery q = belief_query(in, 0.0);
   d.s_b = b.p_home;
   d.s_p = b.p_fit;
-  d.s_t = on_home_leg() ? kNaN : belief_.leg_survival(q, in.task_energy_j);
+  d.s_t = belief_s_t_;
   const bool forecast = std::isfinite(in.forecast_energy_j);
   const double ahead_j = forecast ? std::max(0.0, in.forecast_energy_j) : 0.0;
   if (forecast) {

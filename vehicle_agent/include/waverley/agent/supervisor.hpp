@@ -287,6 +287,7 @@ class Supervisor {
   // Belief checks.
   MissionBelief belief_;
   std::optional<BeliefSummary> belief_summary_;
+  double belief_s_t_ = std::numeric_limits<double>::quiet_NaN();  // at the belief's last update
   std::optional<SupervisorInput> last_input_;
   double next_belief_s_ = -std::numeric_limits<double>::infinity();
   bool leg_as_planned_ = true;           // the current leg is flown from its planned start
