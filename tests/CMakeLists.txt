@@ -57,6 +57,8 @@ if(WAVERLEY_BUILD_SHORESIDE)
   waverley_test_suite(solver_tests solver waverley_solver waverley_protocol)
   waverley_test_suite(planner_tests planner waverley_planner
                       ONE_PROCESS PlanMission Replan FlightPlan)
+  # Some planner tests check the planner's private parts (planner/src/*.hpp) directly.
+  target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
   waverley_test_suite(cli_tests cli waverley_protocol waverley_forecast
                       ONE_PROCESS IdentifyCommand ForecastCommand)
   # The server tests (and the link and acceptance tests, through tests/server/test_server.hpp)

@@ -1,10 +1,10 @@
 #include "waverley/planner/replan.hpp"
 
+#include "measured_weather.hpp"
 #include "planner_support.hpp"
 #include "route_description.hpp"
 #include "route_plan.hpp"
 
-#include "waverley/energy_model/environment.hpp"
 #include "waverley/protocol/error.hpp"
 #include "waverley/protocol/invalid.hpp"
 #include "waverley/solver/replan.hpp"
@@ -103,7 +103,8 @@ RouteStart route_start(const protocol::Mission& mission, const GroupState& g, st
 
 // The solver's new route (group nodes, location = kLocation), warm-started from what is left of
 // the current one; sets the status. Empty when nothing fits.
-std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState& g, std::size_t k,
+std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState& g,
+                              const solver::Problem& problem, std::size_t k,
                               const RouteStart& start, const std::set<int>& done,
                               const ReplanRequest& request, const ReplanOptions& options,
                               ReplanOutcome& out) {
@@ -138,53 +139,12 @@ std::vector<int> solve_replan(const protocol::Mission& mission, const GroupState
   solver_options.risk = detail::risk_options(mission.planner.risk);
   solver::ReplanResult result;
   try {
-    result = solver::Replan(g.problem, routes, r, solver_options);
+    result = solver::Replan(problem, routes, r, solver_options);
   } catch (const std::invalid_argument& e) {
     throw Error(ErrorCode::kInvalidField, std::string("replan: ") + e.what());
   }
   out.status = detail::plan_status(result.result.status);
   return result.route_original;
-}
-
-// The forecast with its mean wind replaced by the measured one (speed, direction and gusts), and
-// the mean's uncertainty that of a measurement: over T seconds of gusts of standard deviation g
-// with an integral time scale of kGustTimeScaleS, the mean's error is g sqrt(2 tau / T); and the
-// wind to come may differ from the wind so far by kWindPersistence of its speed (both assumed,
-// docs/energy-model.md). The scenarios draw the speed log-normally: its sigma is the one whose
-// 3-sigma upper point is the measurement's (a log-normal with the error's relative size as its
-// sigma would reach far stronger winds than the error allows). The current stays the forecast's.
-constexpr double kGustTimeScaleS = 8.0;  // the simulated plant's, a small lake's 5-15 s
-constexpr double kWindPersistence = 0.05;
-protocol::Environment measured_weather(protocol::Environment forecast,
-                                       const protocol::MeasuredWind& wind) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  const double speed = std::hypot(wind.east_mps, wind.north_mps);
-  forecast.wind_speed_mps = speed;
-  // Meteorological: the compass direction the air comes from, opposite to where it moves.
-  const double to_compass = 90.0 - std::atan2(wind.north_mps, wind.east_mps) * kDeg;
-  forecast.wind_from_deg = std::fmod(to_compass + 180.0 + 720.0, 360.0);
-  forecast.gust_mps = wind.gust_mps;
-  const double mean_error =
-      wind.gust_mps * std::sqrt(2.0 * kGustTimeScaleS / std::max(wind.seconds, 1.0));
-  const double relative = std::hypot(mean_error / std::max(speed, 0.5), kWindPersistence);
-  forecast.wind_speed_sigma = std::log1p(3.0 * relative) / 3.0;
-  forecast.wind_direction_sigma_deg = std::min(180.0, std::atan(relative) * kDeg);
-  return forecast;
-}
-
-// Whether the measured mean wind is further from the forecast's mean than twice the forecast's
-// spread of it (and 1 m/s): a wind the forecast's worlds do not hold. Within it the worlds and
-// what the vehicle learned of them are the better description.
-bool outside_forecast(const protocol::Environment& forecast, const protocol::MeasuredWind& wind) {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  const double to = energy::compass_to_enu(forecast.wind_from_deg + 180.0);
-  const Eigen::Vector2d mean =
-      forecast.wind_speed_mps * Eigen::Vector2d(std::cos(to), std::sin(to));
-  const double spread =
-      forecast.wind_speed_mps *
-      std::hypot(forecast.wind_speed_sigma, forecast.wind_direction_sigma_deg * kDeg);
-  const double away = (Eigen::Vector2d(wind.east_mps, wind.north_mps) - mean).norm();
-  return away > std::max(1.0, 2.0 * spread);
 }
 
 }  // namespace
@@ -225,9 +185,26 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
   out.time_limit_s = options.time_limit_s > 0.0
                          ? options.time_limit_s
                          : std::min(0.1 * mission.planner.time_limit_s, options.max_time_limit_s);
+  // Flight mode, in a wind the vehicle measured and the forecast did not hold: the legs are
+  // priced, and then flown, in that wind, and what was learned against the forecast's worlds is
+  // not applied again.
+  const std::optional<protocol::Environment> weather =
+      g.mode == protocol::TrajectoryMode::kFlight
+          ? detail::replan_weather(mission.environment, request.belief)
+          : std::nullopt;
+  std::optional<detail::RepricedLegs> repriced;
+  RouteStart priced = from;
+  if (weather) {
+    repriced = detail::reprice_legs(spec.vessel, g, mission.environment, *weather, from.row,
+                                    location.local);
+    priced.row = repriced->location_row;
+  }
   const auto solve_start = std::chrono::steady_clock::now();
   std::vector<int> route;
-  if (out.budget_j > 0.0) route = solve_replan(mission, g, k, from, done, request, options, out);
+  if (out.budget_j > 0.0) {
+    route = solve_replan(mission, g, repriced ? repriced->problem : g.problem, k, priced, done,
+                         request, options, out);
+  }
   out.solve_s = detail::seconds_since(solve_start);
   if (route.size() < 2) {
     // Not even the way home fits: go home anyway.
@@ -252,20 +229,16 @@ ReplanOutcome replan_vehicle(const protocol::Mission& mission, PlanState& state,
     flying.state_of_charge = std::clamp(
         (spec.launch_energy_j() - request.energy_consumed_j) / spec.vessel.battery.capacity_j,
         kMinStateOfCharge, 1.0);
-    if (request.belief) {
-      flying.learned = *request.belief;
-      if (const auto& wind = request.belief->wind; wind &&
-                                                   wind->seconds >= protocol::kMinMeasuredWindS &&
-                                                   outside_forecast(mission.environment, *wind)) {
-        // The vehicle measured a wind the forecast did not hold: the legs are flown in it, and
-        // what was learned against the forecast's worlds is not applied again.
-        flying.weather = measured_weather(mission.environment, *wind);
-        flying.learned.worlds.clear();
-        flying.learned.energy_scale = 1.0;
-        flying.learned.energy_scale_std = 0.0;
-      }
+    if (request.belief) flying.learned = *request.belief;
+    if (weather) {
+      flying.weather = weather;
+      flying.learned.worlds.clear();
+      flying.learned.energy_scale = 1.0;
+      flying.learned.energy_scale_std = 0.0;
     }
-    const detail::LegCost cost = [&](int a, int b) { return legs.mean(a, b); };
+    const detail::LegCost cost = [&](int a, int b) {
+      return repriced ? repriced->cost(a, b) : legs.mean(a, b);
+    };
     flown = detail::fly_and_repair(mission, spec, g, flying, out.budget_j, cost, &dropped);
     route = flying.nodes;
   }

@@ -302,10 +302,11 @@ test("in a wind the plan was not told about, the events say why the vehicle repl
   await page.waitForSelector(`${panel} [data-field='plan']:has-text('P(run out)')`);
   // Nothing flown yet: no belief.
   assert.equal(await page.textContent(`${panel} tbody.belief [data-b='remaining']`), "—");
-  // A strong southerly on a battery at 17 %, the shore's Wi-Fi only 10 m out: the route stops
-  // fitting (replan asked; out of range, tasks dropped), then the point of safe return.
+  // A strong southerly on a battery at 14 % (the plan was told 17 %), the shore's Wi-Fi only 10 m
+  // out: the route stops fitting (replan asked; out of range, tasks dropped), then the point of
+  // safe return.
   const windy = startAgent(server, id, "asv-1",
-    { speedup: 20, wind: "7,180,2.5", extra: ["--battery-soc", "0.172", "--shore-range", "10"] });
+    { speedup: 20, wind: "7,180,2.5", extra: ["--battery-soc", "0.14", "--shore-range", "10"] });
   let timer;
   const exit = await Promise.race([windy.exited, new Promise((r) => (timer = setTimeout(() => r("timeout"), 90000)))]);
   clearTimeout(timer);
@@ -314,8 +315,8 @@ test("in a wind the plan was not told about, the events say why the vehicle repl
   const home = printed("return_home").find((e) => e.reason === "safe_return");
   const asked = printed("replan_requested").filter((e) => e.reason === "usable" || e.reason === "budget");
   const shortened = printed("route_shortened");
-  // This flight (seed 1) asks for replans, shortens its route three times and reaches the point
-  // of safe return; what the page must explain is what the vehicle printed.
+  // This flight (seed 1) asks for a replan, shortens its route and reaches the point of safe
+  // return; what the page must explain is what the vehicle printed.
   const events = windy.events.map((e) => JSON.stringify(e)).join("\n");
   assert.ok(home && asked.length + shortened.length > 0, `no safe return, or neither replan nor shortening:\n${events}`);
 

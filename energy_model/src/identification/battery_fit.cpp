@@ -268,15 +268,20 @@ class BatteryFit {
   double current_span_a_ = 0.0;
 };
 
+// Why no parameter is identified when a log's voltage is beyond the open-circuit curve (empty:
+// none is).
+std::string beyond_curve(const BatteryFit& fit) {
+  const std::size_t beyond = fit.log_beyond_curve();
+  if (beyond >= fit.soc0().size()) return "";
+  return "implausible: log " + std::to_string(beyond) +
+         "'s voltage lies beyond the vessel's open-circuit curve (a battery of another nominal "
+         "voltage or chemistry, or the wrong vessel file?)";
+}
+
 // Why the capacity is not identified at `fit` (empty: it is), with sigma `sigma` (log space).
 std::string capacity_verdict(const BatteryFit& fit, double sigma,
                              const IdentificationOptions& options) {
-  const std::size_t beyond = fit.log_beyond_curve();
-  if (beyond < fit.soc0().size()) {
-    return "implausible: log " + std::to_string(beyond) +
-           "'s voltage lies beyond the vessel's open-circuit curve (a battery of another nominal "
-           "voltage or chemistry, or the wrong vessel file?)";
-  }
+  if (std::string why = beyond_curve(fit); !why.empty()) return why;
   if (fit.capacity_at_bound()) {
     return "implausible: the estimate is at " + short_number(options.max_factor) + " x or 1/" +
            short_number(options.max_factor) +
@@ -310,12 +315,7 @@ double reference_resistance(const BatteryFit& fit, double prior_ohm) {
 
 std::string resistance_verdict(const BatteryFit& fit, double sigma, double prior_ohm,
                                const IdentificationOptions& options) {
-  const std::size_t beyond = fit.log_beyond_curve();
-  if (beyond < fit.soc0().size()) {
-    return "implausible: log " + std::to_string(beyond) +
-           "'s voltage lies beyond the vessel's open-circuit curve (a battery of another nominal "
-           "voltage or chemistry, or the wrong vessel file?)";
-  }
+  if (std::string why = beyond_curve(fit); !why.empty()) return why;
   if (fit.resistance_at_bound()) {
     return "implausible: the estimate is at the search's limit (" +
            short_number(fit.resistance_ohm()) +
