@@ -157,6 +157,7 @@ protocol::Mission medium_mission() {
   m.planner.scenarios = 500;
   m.planner.route_scenarios = 16;
   m.planner.threads = 2;
+  m.planner.time_limit_s = 60.0;  // stagnation ends the search, the same on a busy machine
   return m;
 }
 

@@ -50,7 +50,9 @@ inline protocol::Mission spiral_mission(const std::string& name, int tasks, doub
   // flights are most of their time.
   m.planner.route_scenarios = 48;
   m.planner.threads = 2;
-  m.planner.time_limit_s = 0.5;
+  // Stagnation, not the clock, ends the search: the same routes on a busy machine (a 0.5 s limit
+  // cut the search short under ctest -j2 and changed a route a test compares).
+  m.planner.time_limit_s = 60.0;
   return m;
 }
 

@@ -49,7 +49,7 @@ struct MeasuredWind {
   double gust_mps = 0.0;                   // the standard deviation of its speed
   double seconds = 0.0;                    // measured over
 };
-inline constexpr double kMinMeasuredWindS = 60.0;
+inline constexpr double kMinMeasuredWindS = 20.0;
 struct VehicleBelief {
   double energy_scale = 1.0;
   double energy_scale_std = 0.0;
