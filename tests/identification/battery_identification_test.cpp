@@ -81,6 +81,15 @@ void record(const BatteryIdentification& b) {
 
 double relative_error(double estimate, double truth) { return estimate / truth - 1.0; }
 
+// Both identified, each within its tolerance of the plant's.
+void expect_the_true_battery(const BatteryIdentification& b) {
+  record(b);
+  ASSERT_TRUE(b.capacity.identified) << b.capacity.reason;
+  ASSERT_TRUE(b.resistance.identified) << b.resistance.reason;
+  EXPECT_NEAR(relative_error(b.capacity.estimate, true_capacity_j()), 0.0, kCapacityTolerance);
+  EXPECT_NEAR(relative_error(b.resistance.estimate, kTrueResistanceOhm), 0.0, kResistanceTolerance);
+}
+
 TEST(BatteryIdentification, RecoversCapacityAndResistanceFromAFlightLowOnCharge) {
   // From 30 % charge two 80 m survey legs and home spend about 60 kJ, 22 % of the charge, and
   // take the battery into the curve's knee below 10 %: the open-circuit voltage falls by 0.38 V.
@@ -90,11 +99,7 @@ TEST(BatteryIdentification, RecoversCapacityAndResistanceFromAFlightLowOnCharge)
   const energy::IdentificationResult r =
       energy::identify_vessel({energy::read_vehicle_log(dir.string(), 3)}, prior);
   const BatteryIdentification& b = r.battery;
-  record(b);
-  ASSERT_TRUE(b.capacity.identified) << b.capacity.reason;
-  ASSERT_TRUE(b.resistance.identified) << b.resistance.reason;
-  EXPECT_NEAR(relative_error(b.capacity.estimate, true_capacity_j()), 0.0, kCapacityTolerance);
-  EXPECT_NEAR(relative_error(b.resistance.estimate, kTrueResistanceOhm), 0.0, kResistanceTolerance);
+  expect_the_true_battery(b);
   // The start: the plant's charge when the agent's first voltage sample came in.
   ASSERT_EQ(b.initial_soc.size(), 1u);
   EXPECT_NEAR(b.initial_soc[0], 0.3, 0.01);
@@ -164,11 +169,7 @@ TEST(BatteryIdentification, LogsFromDifferentChargesShareOneCapacity) {
       energy::identify_vessel({energy::read_vehicle_log(flat, 3), energy::read_vehicle_log(low, 3)},
                               preset("waverley-asv"));
   const BatteryIdentification& b = r.battery;
-  record(b);
-  ASSERT_TRUE(b.capacity.identified) << b.capacity.reason;
-  ASSERT_TRUE(b.resistance.identified) << b.resistance.reason;
-  EXPECT_NEAR(relative_error(b.capacity.estimate, true_capacity_j()), 0.0, kCapacityTolerance);
-  EXPECT_NEAR(relative_error(b.resistance.estimate, kTrueResistanceOhm), 0.0, kResistanceTolerance);
+  expect_the_true_battery(b);
   ASSERT_EQ(b.initial_soc.size(), 2u);
   EXPECT_NEAR(b.initial_soc[0], 0.7, 0.01);
   EXPECT_NEAR(b.initial_soc[1], 0.3, 0.01);

@@ -33,21 +33,14 @@ const orNull = (x) => (on(x) ? x : null);
 // The survival plot's series: what the supervisor checks, by its kind of checks.
 function survivalSeries(checks, thresholds) {
   const label = (name, key) => (on(thresholds[key]) ? `${name} ${thresholds[key]}` : `${name} off`);
-  if (checks === "belief") {
-    return [
-      { label: "P(safe return)", stroke: "#166534", width: 2 },
-      { label: "P(fit)", stroke: "#0b5cad", width: 2 },
-      { label: "S_t", stroke: "#9a3412", width: 2 },
-      { label: label("δ_r", "delta_r"), stroke: "#166534", dash: [4, 4] },
-      { label: label("δ_p", "delta_p"), stroke: "#0b5cad", dash: [4, 4] },
-      { label: label("δ_t", "delta_t"), stroke: "#9a3412", dash: [4, 4] },
-    ];
-  }
+  // The belief's checks put P(safe return) and P(fit) where the paper's put S_b and S_p.
+  const belief = checks === "belief";
+  const [first, firstDelta, firstKey] = belief ? ["P(safe return)", "δ_r", "delta_r"] : ["S_b", "δ_b", "delta_b"];
   return [
-    { label: "S_b", stroke: "#166534", width: 2 },
-    { label: "S_p", stroke: "#0b5cad", width: 2 },
+    { label: first, stroke: "#166534", width: 2 },
+    { label: belief ? "P(fit)" : "S_p", stroke: "#0b5cad", width: 2 },
     { label: "S_t", stroke: "#9a3412", width: 2 },
-    { label: label("δ_b", "delta_b"), stroke: "#166534", dash: [4, 4] },
+    { label: label(firstDelta, firstKey), stroke: "#166534", dash: [4, 4] },
     { label: label("δ_p", "delta_p"), stroke: "#0b5cad", dash: [4, 4] },
     { label: label("δ_t", "delta_t"), stroke: "#9a3412", dash: [4, 4] },
   ];
