@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace waverley::planner::detail {
 
@@ -114,9 +115,8 @@ RepricedLegs reprice_legs(const protocol::Vessel& vessel, const GroupState& g,
   out.location_row = location_row;
   if (!location_row.mean_j.empty()) {
     const energy::MatrixNode here{"location", location, 0.0};
-    out.location_factor.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
-      const double f = out.location_factor[j] = factor(here, g.nodes[j]);
+      const double f = factor(here, g.nodes[j]);
       out.location_row.mean_j[j] *= f;
       if (j < out.location_row.std_j.size()) out.location_row.std_j[j] *= f;
       const auto ns = static_cast<std::size_t>(location_row.scenarios);

@@ -9,9 +9,8 @@
 #include "waverley/protocol/mission.hpp"
 #include "waverley/protocol/replan.hpp"
 #include "waverley/solver/problem.hpp"
-#include "waverley/solver/risk.hpp"
+#include "waverley/solver/risk.hpp"  // solver::ScenarioMatrix, the problem's samples
 
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -39,9 +38,8 @@ std::optional<protocol::Environment> replan_weather(const protocol::Environment&
 // calibration factor for the turns and the guidance (flight_model/flight_matrix.hpp), which the
 // wind changes far less than the leg itself.
 struct RepricedLegs {
-  std::vector<double> factor;           // [i * n + j]
-  std::vector<double> location_factor;  // [j], the legs from a replan location
-  solver::Problem problem;              // owns its scenario samples
+  std::vector<double> factor;  // [i * n + j]
+  solver::Problem problem;     // owns its scenario samples
   energy::LegRow location_row;
   double cost(int from, int to) const;  // the problem's, from may be solver's kLocation
 };
